@@ -1,0 +1,1 @@
+//! drop (to be written).

@@ -1,0 +1,27 @@
+//! # catcher
+//!
+//! Design toolkit for the catcher (backup) bearings of rotors on active
+//! magnetic bearings. Data flows one way:
+//!
+//! machine -> bearing -> drop -> objective -> optim / surrogate / study -> report
+//!
+//! * [`machine`]: the TOML machine description, validation, `base` files, `--set` overrides.
+//! * [`bearing`]: Hertz point contact, the quasi-static ball bearing model (paper Eqs. 19-25),
+//!   the speed-dependent stiffness table, Palmgren drag (Eqs. 14-16).
+//! * [`drop`]: the rotor-drop simulator (paper section 2 and Appendix A).
+//! * [`objective`]: black-box objectives over a bounded design space.
+//! * [`optim`]: the optimisation driver and the optimisers.
+//! * [`surrogate`]: Kriging, RBF and quadratic response surfaces.
+//! * [`study`]: parallel parameter studies with resume.
+//! * [`report`]: CSV, SVG plots and markdown reports.
+#![warn(missing_docs)]
+
+pub mod bearing;
+pub mod drop;
+pub mod machine;
+pub mod objective;
+pub mod optim;
+pub mod report;
+pub mod study;
+pub mod surrogate;
+pub mod util;

@@ -1,0 +1,1 @@
+//! The machine description (to be written).

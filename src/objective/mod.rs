@@ -1,0 +1,1 @@
+//! objective (to be written).
