@@ -19,6 +19,8 @@
 //! * Bounds are always respected: the driver rejects (clamps, and records that it clamped)
 //!   a point outside the bounds, so an optimiser bug never evaluates outside them.
 
+pub mod doe;
+
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 use std::time::Instant;
