@@ -1,1 +1,201 @@
-//! The machine description (to be written).
+//! The machine description: a TOML file (see `studies/reference-machine.toml`), validated
+//! once into a [`Machine`], the type the simulator requires.
+//!
+//! * A file may start from another: `base = "../reference-machine.toml"` (relative to the
+//!   file) and override only what differs; tables merge key by key, recursively.
+//! * `--set KEY=VALUE` overrides any key by its dotted TOML path after the merge
+//!   ([`Overrides`]); VALUE is a TOML value (`0.3`, `true`, `"text"`).
+//! * Unknown keys, missing keys, wrong types, NaN/inf, non-positive masses, inertias,
+//!   clearances or stiffnesses and impossible bearing geometry are errors that name the
+//!   file, the key path and the value ([`MachineError`]). Nothing is loaded on error.
+
+mod load;
+pub mod spec;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+pub use load::{apply_override, load_table, Overrides};
+pub use spec::MachineSpec;
+
+use crate::bearing::{BallBearing, Material};
+
+/// A problem with a machine file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MachineError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {message}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The OS error.
+        message: String,
+    },
+    /// TOML syntax.
+    #[error("{file}: invalid TOML: {message}")]
+    Syntax {
+        /// The file.
+        file: PathBuf,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// A key's value is wrong, unknown or missing.
+    #[error("{file}: {key} = {value}: {message}")]
+    Field {
+        /// The file (for merged files, the case file; its bases are listed in `message`).
+        file: PathBuf,
+        /// Dotted key path.
+        key: String,
+        /// The offending value as written (or `(missing)`).
+        value: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl MachineError {
+    pub(crate) fn field(
+        file: &Path,
+        key: &str,
+        value: impl ToString,
+        message: impl Into<String>,
+    ) -> Self {
+        MachineError::Field {
+            file: file.to_path_buf(),
+            key: key.to_string(),
+            value: value.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
+/// A validated machine, with the derived quantities the simulator needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Machine {
+    spec: MachineSpec,
+    /// Where it came from (for messages and reports).
+    pub source: PathBuf,
+}
+
+impl std::ops::Deref for Machine {
+    type Target = MachineSpec;
+    fn deref(&self) -> &MachineSpec {
+        &self.spec
+    }
+}
+
+impl Machine {
+    /// Load a machine file, its `base` chain and `overrides`, and validate it.
+    pub fn load(path: impl AsRef<Path>, overrides: &Overrides) -> Result<Machine, MachineError> {
+        let path = path.as_ref();
+        let mut table = load_table(path)?;
+        for (k, v) in overrides.iter() {
+            apply_override(&mut table, path, k, v)?;
+        }
+        Self::from_table(table, path)
+    }
+
+    /// Validate an already merged TOML table (named `source` in messages).
+    pub fn from_table(table: toml::Table, source: &Path) -> Result<Machine, MachineError> {
+        let spec: MachineSpec = load::deserialize(table, source)?;
+        Self::from_spec(spec, source)
+    }
+
+    /// Validate a spec.
+    pub fn from_spec(spec: MachineSpec, source: &Path) -> Result<Machine, MachineError> {
+        validate::validate(&spec, source)?;
+        Ok(Machine { spec, source: source.to_path_buf() })
+    }
+
+    /// The spec as written (after merges and overrides).
+    pub fn spec(&self) -> &MachineSpec {
+        &self.spec
+    }
+
+    /// The resolved machine as TOML text (every input, for reproduction and cache keys).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.spec).expect("a validated spec serialises")
+    }
+
+    /// Total polar moment of inertia I_pt (shaft + flywheel + motor: hubs are torsionally
+    /// rigid), kg m^2.
+    pub fn total_polar_inertia(&self) -> f64 {
+        let r = &self.spec.rotor;
+        r.shaft.polar_inertia_kg_m2 + r.flywheel.polar_inertia_kg_m2 + r.motor.polar_inertia_kg_m2
+    }
+
+    /// Total rotor mass, kg.
+    pub fn rotor_mass(&self) -> f64 {
+        let r = &self.spec.rotor;
+        r.shaft.mass_kg + r.flywheel.mass_kg + r.motor.mass_kg
+    }
+
+    /// Inner race bore radius R_b, m.
+    pub fn race_radius(&self) -> f64 {
+        0.5 * self.spec.catcher_bearing.bore_m
+    }
+
+    /// Journal radius R_r = R_b - c, m.
+    pub fn journal_radius(&self) -> f64 {
+        self.race_radius() - self.spec.catcher_bearing.radial_clearance_m
+    }
+
+    /// Initial spin, rad/s.
+    pub fn initial_spin(&self) -> f64 {
+        self.spec.initial.spin_rpm * RPM
+    }
+
+    /// Axial face contact stiffness K_c, N/m: the given value, or Timoshenko's
+    /// `E sqrt(pi (r2^2 - r1^2)) / (0.96 (1 - nu^2))` (paper section 2, after Eq. 12;
+    /// the square root covers the area only, as reference-machine.md reads the formula).
+    pub fn face_stiffness(&self) -> f64 {
+        let c = &self.spec.contact;
+        c.axial_stiffness_n_per_m.unwrap_or_else(|| {
+            let m = &self.spec.catcher_bearing.race_material;
+            let area = std::f64::consts::PI
+                * (c.face_outer_radius_m.powi(2) - c.face_inner_radius_m.powi(2));
+            m.youngs_modulus_pa * area.sqrt() / (0.96 * (1.0 - m.poisson_ratio.powi(2)))
+        })
+    }
+
+    /// Effective friction radius of the axial face, m: Eq. 13 is `T_za = mu_d r_eff F_cz`
+    /// with `r_eff = 2 (r2^3 - r1^3) / (3 (r2^2 - r1^2))`.
+    pub fn face_friction_radius(&self) -> f64 {
+        let c = &self.spec.contact;
+        let (r1, r2) = (c.face_inner_radius_m, c.face_outer_radius_m);
+        2.0 * (r2.powi(3) - r1.powi(3)) / (3.0 * (r2 * r2 - r1 * r1))
+    }
+
+    /// The catcher bearing as the bearing model's input.
+    pub fn ball_bearing(&self) -> BallBearing {
+        let cb = &self.spec.catcher_bearing;
+        let mat = |m: &spec::MaterialSpec| Material {
+            density_kg_per_m3: m.density_kg_per_m3,
+            youngs_modulus_pa: m.youngs_modulus_pa,
+            poisson_ratio: m.poisson_ratio,
+        };
+        BallBearing {
+            rows: cb.rows,
+            bore_m: cb.bore_m,
+            outer_diameter_m: cb.outer_diameter_m,
+            pitch_diameter_m: cb.pitch_diameter_m,
+            ball_count: cb.ball_count,
+            ball_diameter_m: cb.ball_diameter_m,
+            inner_groove_radius_m: cb.inner_groove_radius_m,
+            outer_groove_radius_m: cb.outer_groove_radius_m,
+            free_contact_angle_rad: cb.free_contact_angle_deg.to_radians(),
+            preload_n: cb.preload_n,
+            ball: mat(&cb.ball_material),
+            race: mat(&cb.race_material),
+            viscosity_cst: cb.lubricant.viscosity_cst,
+            drag_load_factor: cb.lubricant.drag_load_factor,
+            drag_viscous_factor: cb.lubricant.drag_viscous_factor,
+        }
+    }
+}
+
+/// rad/s per rpm.
+pub const RPM: f64 = std::f64::consts::PI / 30.0;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,171 @@
+//! Reading machine files: `base` chains, deep merge, `--set` overrides, deserialisation with
+//! key paths in every error.
+
+use std::path::{Path, PathBuf};
+
+use super::{MachineError, MachineSpec};
+
+/// `--set KEY=VALUE` overrides, applied in order after the `base` merge.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides(pub Vec<(String, String)>);
+
+impl Overrides {
+    /// No overrides.
+    pub fn none() -> Self {
+        Overrides(Vec::new())
+    }
+
+    /// Parse `KEY=VALUE` strings.
+    pub fn parse(items: &[String]) -> Result<Self, String> {
+        let mut v = Vec::new();
+        for it in items {
+            let (k, val) = it.split_once('=').ok_or_else(|| {
+                format!("--set {it}: expected KEY=VALUE (e.g. contact.dynamic_friction=0.2)")
+            })?;
+            v.push((k.trim().to_string(), val.trim().to_string()));
+        }
+        Ok(Overrides(v))
+    }
+
+    /// Iterate over (key, value) pairs.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.0.iter().map(|(k, v)| (k.as_str(), v.as_str()))
+    }
+}
+
+fn read_toml(path: &Path) -> Result<toml::Table, MachineError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| MachineError::Io { file: path.to_path_buf(), message: e.to_string() })?;
+    text.parse::<toml::Table>()
+        .map_err(|e| MachineError::Syntax { file: path.to_path_buf(), message: e.to_string() })
+}
+
+/// Recursively merge `over` into `base` (tables key by key; other values replaced).
+pub(crate) fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+/// Read a file and its `base` chain, merged (the file's own keys win). The `base` key is
+/// removed.
+pub fn load_table(path: &Path) -> Result<toml::Table, MachineError> {
+    let mut chain: Vec<PathBuf> = Vec::new();
+    load_chain(path, &mut chain)
+}
+
+fn load_chain(path: &Path, chain: &mut Vec<PathBuf>) -> Result<toml::Table, MachineError> {
+    let canon = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    if chain.contains(&canon) {
+        return Err(MachineError::field(path, "base", path.display(), "cycle in the base chain"));
+    }
+    chain.push(canon);
+    let mut t = read_toml(path)?;
+    match t.remove("base") {
+        None => Ok(t),
+        Some(toml::Value::String(b)) => {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            let bpath = dir.join(&b);
+            if !bpath.exists() {
+                return Err(MachineError::field(
+                    path,
+                    "base",
+                    format!("\"{b}\""),
+                    format!("base file {} does not exist", bpath.display()),
+                ));
+            }
+            let mut base = load_chain(&bpath, chain)?;
+            merge(&mut base, t);
+            Ok(base)
+        }
+        Some(v) => Err(MachineError::field(path, "base", v, "expected a file path string")),
+    }
+}
+
+/// Set `key` (dotted path) to `value` (TOML syntax; a bare word is taken as a string).
+pub fn apply_override(
+    table: &mut toml::Table,
+    file: &Path,
+    key: &str,
+    value: &str,
+) -> Result<(), MachineError> {
+    let parsed: toml::Value = match format!("v = {value}").parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").expect("parsed key"),
+        Err(_) => toml::Value::String(value.to_string()),
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(MachineError::field(file, key, value, "--set: empty part in the key path"));
+    }
+    let mut cur = table;
+    for p in &parts[..parts.len() - 1] {
+        let entry =
+            cur.entry(p.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = match entry {
+            toml::Value::Table(t) => t,
+            _ => {
+                return Err(MachineError::field(
+                    file,
+                    key,
+                    value,
+                    format!("--set: `{p}` is not a table"),
+                ))
+            }
+        };
+    }
+    cur.insert(parts[parts.len() - 1].to_string(), parsed);
+    Ok(())
+}
+
+/// Deserialise a merged table into the spec, naming the key path of any error.
+pub(crate) fn deserialize(table: toml::Table, file: &Path) -> Result<MachineSpec, MachineError> {
+    let value = toml::Value::Table(table.clone());
+    serde_path_to_error::deserialize::<_, MachineSpec>(value).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner().to_string();
+        // For an unknown field the path points at the parent; name the field itself.
+        let (key, val) = if let Some(f) = unknown_field(&inner) {
+            let k = if path == "." || path.is_empty() {
+                f.clone()
+            } else if path == f || path.ends_with(&format!(".{f}")) {
+                path.clone()
+            } else {
+                format!("{path}.{f}")
+            };
+            let v = lookup(&table, &k).map(|v| v.to_string()).unwrap_or_default();
+            (k, v)
+        } else if let Some(f) = missing_field(&inner) {
+            let k = if path == "." || path.is_empty() { f } else { format!("{path}.{f}") };
+            (k, "(missing)".to_string())
+        } else {
+            let v = lookup(&table, &path).map(|v| v.to_string()).unwrap_or_default();
+            (path, v)
+        };
+        MachineError::field(file, &key, val, inner)
+    })
+}
+
+fn unknown_field(msg: &str) -> Option<String> {
+    let rest = msg.strip_prefix("unknown field `")?;
+    Some(rest.split('`').next()?.to_string())
+}
+
+fn missing_field(msg: &str) -> Option<String> {
+    let rest = msg.strip_prefix("missing field `")?;
+    Some(rest.split('`').next()?.to_string())
+}
+
+/// Look up a dotted key path.
+pub(crate) fn lookup<'a>(t: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.');
+    let mut v = t.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}

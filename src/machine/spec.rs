@@ -1,0 +1,358 @@
+//! The machine file as written: plain data, one struct per TOML table, every unknown key an
+//! error (`deny_unknown_fields`). SI units; each key names its unit.
+
+use serde::{Deserialize, Serialize};
+
+/// The whole machine file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MachineSpec {
+    /// Case name (used for output folders).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Rotor system: shaft, flywheel, motor, hubs, gravity.
+    pub rotor: RotorSpec,
+    /// Axial positions of the catcher and magnetic bearings.
+    pub geometry: GeometrySpec,
+    /// Magnetic bearing clearance and side load.
+    pub magnetic_bearing: MagneticBearingSpec,
+    /// The catcher bearing design (both CBs).
+    pub catcher_bearing: CatcherBearingSpec,
+    /// The damper liner (support) of each CB.
+    pub support: SupportSpec,
+    /// Shaft-to-race contacts and friction.
+    pub contact: ContactSpec,
+    /// Initial conditions.
+    pub initial: InitialSpec,
+    /// Simulated time and solver settings.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+}
+
+/// Rotor system.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorSpec {
+    /// Gravitational acceleration along +Z (down), m/s^2.
+    pub gravity_m_per_s2: f64,
+    /// The shaft (carries the journals).
+    pub shaft: BodySpec,
+    /// The flywheel, on its hub.
+    pub flywheel: HubbedBodySpec,
+    /// The motor rotor, on its hub.
+    pub motor: HubbedBodySpec,
+}
+
+/// A rigid body's mass properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Polar moment of inertia about the spin axis, kg m^2.
+    pub polar_inertia_kg_m2: f64,
+    /// Transverse moment of inertia about its mass centre, kg m^2.
+    pub transverse_inertia_kg_m2: f64,
+}
+
+/// A body mounted on the shaft through a flexible, torsionally rigid hub.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HubbedBodySpec {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Polar moment of inertia, kg m^2.
+    pub polar_inertia_kg_m2: f64,
+    /// Transverse moment of inertia, kg m^2.
+    pub transverse_inertia_kg_m2: f64,
+    /// Axial (z) position of its mass centre from the shaft's, m (Z down).
+    pub axial_position_m: f64,
+    /// Unbalance eccentricity, m.
+    pub unbalance_eccentricity_m: f64,
+    /// Unbalance phase ahead of the spin angle, degrees.
+    pub unbalance_phase_deg: f64,
+    /// The hub.
+    pub hub: HubSpec,
+}
+
+/// Hub stiffness and damping between a body and the shaft.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HubSpec {
+    /// Translational stiffness K_xx = K_yy, N/m.
+    pub radial_stiffness_n_per_m: f64,
+    /// Translational damping, N s/m.
+    pub radial_damping_n_s_per_m: f64,
+    /// Cross-coupled translational stiffness K_xy, N/m.
+    #[serde(default)]
+    pub cross_stiffness_xy_n_per_m: f64,
+    /// Cross-coupled translational stiffness K_yx, N/m.
+    #[serde(default)]
+    pub cross_stiffness_yx_n_per_m: f64,
+    /// Tilt stiffness, N m/rad.
+    pub tilt_stiffness_n_m_per_rad: f64,
+    /// Tilt damping, N m s/rad.
+    pub tilt_damping_n_m_s_per_rad: f64,
+    /// Cross-coupled tilt stiffness K_r,xy, N m/rad.
+    #[serde(default)]
+    pub tilt_cross_stiffness_xy_n_m_per_rad: f64,
+    /// Cross-coupled tilt stiffness K_r,yx, N m/rad.
+    #[serde(default)]
+    pub tilt_cross_stiffness_yx_n_m_per_rad: f64,
+    /// Axial stiffness, N/m.
+    pub axial_stiffness_n_per_m: f64,
+    /// Axial damping, N s/m.
+    pub axial_damping_n_s_per_m: f64,
+}
+
+/// Axial positions (z, Z down, from the shaft's mass centre).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    /// Top CB, z = -l1, m.
+    pub top_catcher_position_m: f64,
+    /// Bottom CB, z = +l2, m.
+    pub bottom_catcher_position_m: f64,
+    /// Top MB, m.
+    pub top_magnetic_bearing_position_m: f64,
+    /// Bottom MB, m.
+    pub bottom_magnetic_bearing_position_m: f64,
+}
+
+/// Magnetic bearings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MagneticBearingSpec {
+    /// Radial air gap, m.
+    pub radial_clearance_m: f64,
+    /// Constant side load on the rotor along X, N.
+    #[serde(default)]
+    pub side_load_x_n: f64,
+    /// Constant side load on the rotor along Y, N.
+    #[serde(default)]
+    pub side_load_y_n: f64,
+}
+
+/// The catcher bearing (both CBs are this design).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CatcherBearingSpec {
+    /// Radial clearance c between journal and inner race bore, m.
+    pub radial_clearance_m: f64,
+    /// Rows in the pair.
+    pub rows: usize,
+    /// Bore diameter, m.
+    pub bore_m: f64,
+    /// Outside diameter, m.
+    pub outer_diameter_m: f64,
+    /// Width of one row, m.
+    pub row_width_m: f64,
+    /// Pitch diameter, m.
+    pub pitch_diameter_m: f64,
+    /// Balls per row.
+    pub ball_count: usize,
+    /// Ball diameter, m.
+    pub ball_diameter_m: f64,
+    /// Inner race groove radius, m.
+    pub inner_groove_radius_m: f64,
+    /// Outer race groove radius, m.
+    pub outer_groove_radius_m: f64,
+    /// Free contact angle, degrees, in (0, 45).
+    pub free_contact_angle_deg: f64,
+    /// Axial preload, N.
+    pub preload_n: f64,
+    /// Inner race mass, kg.
+    pub inner_race_mass_kg: f64,
+    /// Outer race mass, kg.
+    pub outer_race_mass_kg: f64,
+    /// Inner race polar moment of inertia I_pb, kg m^2.
+    pub inner_race_polar_inertia_kg_m2: f64,
+    /// Radial damping C_b between inner and outer race, N s/m.
+    pub radial_damping_n_s_per_m: f64,
+    /// Axial damping C_ba, N s/m.
+    pub axial_damping_n_s_per_m: f64,
+    /// Ball material.
+    pub ball_material: MaterialSpec,
+    /// Race material.
+    pub race_material: MaterialSpec,
+    /// Lubricant and Palmgren factors.
+    pub lubricant: LubricantSpec,
+}
+
+/// An elastic material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Density, kg/m^3.
+    pub density_kg_per_m3: f64,
+    /// Young's modulus, Pa.
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio.
+    pub poisson_ratio: f64,
+}
+
+/// Lubricant and drag factors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LubricantSpec {
+    /// Kinematic viscosity, cSt.
+    pub viscosity_cst: f64,
+    /// Palmgren load factor f1.
+    pub drag_load_factor: f64,
+    /// Palmgren viscous factor f0.
+    pub drag_viscous_factor: f64,
+}
+
+/// Damper liner of each CB.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SupportSpec {
+    /// Radial stiffness K_s, N/m.
+    pub radial_stiffness_n_per_m: f64,
+    /// Radial damping C_s, N s/m (the paper's Table 3 gives N s/mm: multiply by 1000).
+    pub radial_damping_n_s_per_m: f64,
+    /// Axial stiffness K_sa (bottom CB), N/m.
+    pub axial_stiffness_n_per_m: f64,
+    /// Axial damping C_sa (bottom CB), N s/m.
+    pub axial_damping_n_s_per_m: f64,
+}
+
+/// Contacts and friction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Radial contact constant K of F = K s^n, N/m^n.
+    pub radial_stiffness_n_per_m_pow_n: f64,
+    /// Radial contact exponent n (10/9 line, 3/2 point).
+    pub radial_exponent: f64,
+    /// Inner radius r1 of the axial face annulus, m.
+    pub face_inner_radius_m: f64,
+    /// Outer (relieved face) radius r2, m.
+    pub face_outer_radius_m: f64,
+    /// Axial face contact stiffness K_c, N/m; default Timoshenko's formula from the face
+    /// radii and the race material.
+    #[serde(default)]
+    pub axial_stiffness_n_per_m: Option<f64>,
+    /// Static friction coefficient mu_s.
+    pub static_friction: f64,
+    /// Dynamic friction coefficient mu_d.
+    pub dynamic_friction: f64,
+    /// Rolling band on the spin slip u = R_r w_r - R_b w_i, m/s.
+    #[serde(default = "default_band")]
+    pub rolling_band_m_per_s: f64,
+    /// Scale of the drag torque's reversal at zero race speed, rad/s (drag is
+    /// `T_d tanh(w / scale)`).
+    #[serde(default = "default_drag_reversal")]
+    pub drag_reversal_rad_per_s: f64,
+    /// Include Palmgren drag torques (set false for idealised checks).
+    #[serde(default = "yes")]
+    pub drag: bool,
+}
+
+fn default_band() -> f64 {
+    1e-4
+}
+fn default_drag_reversal() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+
+/// Initial conditions (the MBs let go at t = 0).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Rotor spin, rpm.
+    pub spin_rpm: f64,
+    /// Lateral velocity of every rotor body along X, m/s.
+    pub lateral_velocity_x_m_per_s: f64,
+    /// Lateral velocity of every rotor body along Y, m/s.
+    pub lateral_velocity_y_m_per_s: f64,
+    /// Initial axial gap to the bottom CB face, delta_drop, m.
+    pub axial_gap_m: f64,
+    /// Initial spin angle of the rotor, degrees (turns the unbalance).
+    #[serde(default)]
+    pub spin_angle_deg: f64,
+}
+
+/// Simulated time and solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated time, s.
+    #[serde(default = "d_end")]
+    pub end_time_s: f64,
+    /// Interval of the written time history, s.
+    #[serde(default = "d_out")]
+    pub output_interval_s: f64,
+    /// Relative tolerance of the integrator.
+    #[serde(default = "d_rtol")]
+    pub relative_tolerance: f64,
+    /// Absolute tolerance scale: each state's absolute tolerance is this times its
+    /// characteristic size (clearance for positions, clearance x 1000/s for velocities,
+    /// initial spin for spin rates).
+    #[serde(default = "d_atol")]
+    pub absolute_tolerance_scale: f64,
+    /// Largest step, s.
+    #[serde(default = "d_hmax")]
+    pub max_step_s: f64,
+    /// Smallest step before the run is declared failed, s.
+    #[serde(default = "d_hmin")]
+    pub min_step_s: f64,
+    /// Most steps before the run is declared failed.
+    #[serde(default = "d_maxsteps")]
+    pub max_steps: usize,
+    /// The stiffness table spans 0 .. this factor x the initial spin.
+    #[serde(default = "d_table")]
+    pub stiffness_table_speed_factor: f64,
+    /// A penetration deeper than this many clearances is a divergence.
+    #[serde(default = "d_pen")]
+    pub max_penetration_clearances: f64,
+}
+
+fn d_end() -> f64 {
+    1.0
+}
+fn d_out() -> f64 {
+    4e-5
+}
+fn d_rtol() -> f64 {
+    1e-6
+}
+fn d_atol() -> f64 {
+    1e-6
+}
+fn d_hmax() -> f64 {
+    1e-4
+}
+fn d_hmin() -> f64 {
+    1e-12
+}
+fn d_maxsteps() -> usize {
+    20_000_000
+}
+fn d_table() -> f64 {
+    1.2
+}
+fn d_pen() -> f64 {
+    1.0
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        SimulationSpec {
+            end_time_s: d_end(),
+            output_interval_s: d_out(),
+            relative_tolerance: d_rtol(),
+            absolute_tolerance_scale: d_atol(),
+            max_step_s: d_hmax(),
+            min_step_s: d_hmin(),
+            max_steps: d_maxsteps(),
+            stiffness_table_speed_factor: d_table(),
+            max_penetration_clearances: d_pen(),
+        }
+    }
+}

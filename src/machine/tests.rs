@@ -1,0 +1,155 @@
+use super::*;
+use std::io::Write;
+
+fn reference() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies/reference-machine.toml")
+}
+
+fn load_with(set: &[(&str, &str)]) -> Result<Machine, MachineError> {
+    let o = Overrides(set.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect());
+    Machine::load(reference(), &o)
+}
+
+fn err_of(set: &[(&str, &str)]) -> (String, String, String) {
+    match load_with(set) {
+        Err(MachineError::Field { key, value, message, .. }) => (key, value, message),
+        other => panic!("expected a field error, got {other:?}"),
+    }
+}
+
+#[test]
+fn reference_machine_loads_with_derived_values() {
+    let m = load_with(&[]).unwrap();
+    assert!((m.total_polar_inertia() - 0.7308).abs() < 1e-12);
+    assert!((m.rotor_mass() - 31.75).abs() < 1e-12);
+    assert!((m.journal_radius() - 8.246e-3).abs() < 1e-12);
+    // reference-machine.md: K_c = 2.601e9 N/m, face friction radius from Eq. 13.
+    assert!((m.face_stiffness() / 2.601e9 - 1.0).abs() < 1e-3, "{}", m.face_stiffness());
+    let r_eff = 2.0 * (10.5e-3f64.powi(3) - 8.5e-3f64.powi(3))
+        / (3.0 * (10.5e-3f64.powi(2) - 8.5e-3f64.powi(2)));
+    assert!((m.face_friction_radius() - r_eff).abs() < 1e-15);
+    assert_eq!(m.ball_bearing().ball_count, 16);
+}
+
+#[test]
+fn set_overrides_change_only_their_key() {
+    let m = load_with(&[("contact.dynamic_friction", "0.2"), ("name", "x")]).unwrap();
+    assert_eq!(m.contact.dynamic_friction, 0.2);
+    assert_eq!(m.name, "x");
+    assert_eq!(m.contact.static_friction, 0.3);
+}
+
+#[test]
+fn base_chain_merges_and_overrides() {
+    let dir = std::env::temp_dir().join(format!("catcher-base-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = dir.join("case.toml");
+    let mut f = std::fs::File::create(&case).unwrap();
+    writeln!(
+        f,
+        "base = {:?}\nname = \"case\"\n[support]\nradial_damping_n_s_per_m = 3500.0",
+        reference().display().to_string()
+    )
+    .unwrap();
+    let m = Machine::load(&case, &Overrides::none()).unwrap();
+    assert_eq!(m.name, "case");
+    assert_eq!(m.support.radial_damping_n_s_per_m, 3500.0);
+    assert_eq!(m.support.radial_stiffness_n_per_m, 3.5e6); // from the base
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn unknown_key_is_named() {
+    let (key, value, msg) = err_of(&[("support.radial_dampng_n_s_per_m", "1.0")]);
+    assert_eq!(key, "support.radial_dampng_n_s_per_m");
+    assert_eq!(value, "1.0");
+    assert!(msg.contains("unknown field"), "{msg}");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let (key, _, msg) = err_of(&[("rotor.shaft.mass_kg", "\"heavy\"")]);
+    assert_eq!(key, "rotor.shaft.mass_kg");
+    assert!(msg.contains("invalid type"), "{msg}");
+}
+
+#[test]
+fn missing_key_is_named() {
+    let mut t = load_table(&reference()).unwrap();
+    t["rotor"].as_table_mut().unwrap()["shaft"].as_table_mut().unwrap().remove("mass_kg");
+    match Machine::from_table(t, &reference()) {
+        Err(MachineError::Field { key, value, .. }) => {
+            assert_eq!(key, "rotor.shaft.mass_kg");
+            assert_eq!(value, "(missing)");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn nan_and_inf_rejected() {
+    let (key, _, msg) = err_of(&[("support.axial_damping_n_s_per_m", "nan")]);
+    assert_eq!(key, "support.axial_damping_n_s_per_m");
+    assert!(msg.contains("finite"));
+    let (key, _, _) = err_of(&[("rotor.flywheel.mass_kg", "inf")]);
+    assert_eq!(key, "rotor.flywheel.mass_kg");
+}
+
+#[test]
+fn non_positive_physical_values_rejected() {
+    for (k, v) in [
+        ("rotor.motor.mass_kg", "-2.65"),
+        ("rotor.shaft.transverse_inertia_kg_m2", "0.0"),
+        ("catcher_bearing.radial_clearance_m", "0.0"),
+        ("magnetic_bearing.radial_clearance_m", "-1e-3"),
+        ("support.radial_stiffness_n_per_m", "0.0"),
+        ("rotor.flywheel.hub.tilt_stiffness_n_m_per_rad", "-1.0"),
+    ] {
+        let (key, value, msg) = err_of(&[(k, v)]);
+        assert_eq!(key, k);
+        assert_eq!(value.parse::<f64>().unwrap(), v.parse::<f64>().unwrap());
+        assert!(msg.contains("positive"), "{k}: {msg}");
+    }
+}
+
+#[test]
+fn impossible_bearing_geometry_rejected() {
+    let (key, _, msg) = err_of(&[("catcher_bearing.free_contact_angle_deg", "50.0")]);
+    assert_eq!(key, "catcher_bearing.free_contact_angle_deg");
+    assert!(msg.contains("(0, 45)"));
+    let (key, _, _) = err_of(&[("catcher_bearing.free_contact_angle_deg", "0.0")]);
+    assert_eq!(key, "catcher_bearing.free_contact_angle_deg");
+    let (key, _, msg) = err_of(&[("catcher_bearing.inner_groove_radius_m", "1.9e-3")]);
+    assert_eq!(key, "catcher_bearing.inner_groove_radius_m");
+    assert!(msg.contains("does not fit"));
+    let (key, _, _) = err_of(&[("catcher_bearing.outer_groove_radius_m", "1.9845e-3")]);
+    assert_eq!(key, "catcher_bearing.outer_groove_radius_m");
+    let (key, _, msg) = err_of(&[("catcher_bearing.pitch_diameter_m", "0.036")]);
+    assert_eq!(key, "catcher_bearing.pitch_diameter_m");
+    assert!(msg.contains("bore..OD"));
+    let (key, _, _) = err_of(&[("catcher_bearing.pitch_diameter_m", "0.016")]);
+    assert_eq!(key, "catcher_bearing.pitch_diameter_m");
+}
+
+#[test]
+fn error_message_names_file_key_and_value() {
+    let e = load_with(&[("contact.static_friction", "0.05")]).unwrap_err().to_string();
+    assert!(e.contains("reference-machine.toml"), "{e}");
+    assert!(e.contains("contact.static_friction = 0.05"), "{e}");
+    assert!(e.contains("dynamic_friction"), "{e}");
+}
+
+#[test]
+fn syntax_and_missing_files() {
+    let e = Machine::load("/nonexistent/m.toml", &Overrides::none()).unwrap_err();
+    assert!(matches!(e, MachineError::Io { .. }));
+    let dir = std::env::temp_dir().join(format!("catcher-syntax-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("bad.toml");
+    std::fs::write(&p, "name = \n").unwrap();
+    assert!(matches!(Machine::load(&p, &Overrides::none()), Err(MachineError::Syntax { .. })));
+    std::fs::write(&p, "base = \"missing.toml\"\n").unwrap();
+    let e = Machine::load(&p, &Overrides::none()).unwrap_err().to_string();
+    assert!(e.contains("base") && e.contains("missing.toml"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,243 @@
+//! Physical validation of a machine spec. Every error names the key and the value.
+
+use std::path::Path;
+
+use super::{MachineError, MachineSpec};
+
+/// Walk every number of the spec: NaN and infinity are never valid.
+fn check_finite(v: &toml::Value, path: &str, file: &Path) -> Result<(), MachineError> {
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => {
+            Err(MachineError::field(file, path, f, "must be a finite number"))
+        }
+        toml::Value::Table(t) => {
+            for (k, v) in t {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                check_finite(v, &p, file)?;
+            }
+            Ok(())
+        }
+        toml::Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                check_finite(v, &format!("{path}[{i}]"), file)?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+struct Checker<'a> {
+    file: &'a Path,
+}
+
+impl Checker<'_> {
+    fn positive(&self, key: &str, v: f64) -> Result<(), MachineError> {
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(MachineError::field(self.file, key, v, "must be positive"))
+        }
+    }
+    fn non_negative(&self, key: &str, v: f64) -> Result<(), MachineError> {
+        if v >= 0.0 {
+            Ok(())
+        } else {
+            Err(MachineError::field(self.file, key, v, "must not be negative"))
+        }
+    }
+    fn range(&self, key: &str, v: f64, lo: f64, hi: f64, what: &str) -> Result<(), MachineError> {
+        if v > lo && v < hi {
+            Ok(())
+        } else {
+            Err(MachineError::field(self.file, key, v, format!("must be inside {what}")))
+        }
+    }
+    fn fail(
+        &self,
+        key: &str,
+        v: impl ToString,
+        msg: impl Into<String>,
+    ) -> Result<(), MachineError> {
+        Err(MachineError::field(self.file, key, v, msg))
+    }
+}
+
+pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError> {
+    let value = toml::Value::try_from(s).expect("spec serialises");
+    check_finite(&value, "", file)?;
+    let c = Checker { file };
+
+    let r = &s.rotor;
+    c.non_negative("rotor.gravity_m_per_s2", r.gravity_m_per_s2)?;
+    c.positive("rotor.shaft.mass_kg", r.shaft.mass_kg)?;
+    c.positive("rotor.shaft.polar_inertia_kg_m2", r.shaft.polar_inertia_kg_m2)?;
+    c.positive("rotor.shaft.transverse_inertia_kg_m2", r.shaft.transverse_inertia_kg_m2)?;
+    for (name, b) in [("flywheel", &r.flywheel), ("motor", &r.motor)] {
+        let k = |f: &str| format!("rotor.{name}.{f}");
+        c.positive(&k("mass_kg"), b.mass_kg)?;
+        c.positive(&k("polar_inertia_kg_m2"), b.polar_inertia_kg_m2)?;
+        c.positive(&k("transverse_inertia_kg_m2"), b.transverse_inertia_kg_m2)?;
+        c.non_negative(&k("unbalance_eccentricity_m"), b.unbalance_eccentricity_m)?;
+        let h = &b.hub;
+        c.positive(&k("hub.radial_stiffness_n_per_m"), h.radial_stiffness_n_per_m)?;
+        c.non_negative(&k("hub.radial_damping_n_s_per_m"), h.radial_damping_n_s_per_m)?;
+        c.positive(&k("hub.tilt_stiffness_n_m_per_rad"), h.tilt_stiffness_n_m_per_rad)?;
+        c.non_negative(&k("hub.tilt_damping_n_m_s_per_rad"), h.tilt_damping_n_m_s_per_rad)?;
+        c.positive(&k("hub.axial_stiffness_n_per_m"), h.axial_stiffness_n_per_m)?;
+        c.non_negative(&k("hub.axial_damping_n_s_per_m"), h.axial_damping_n_s_per_m)?;
+    }
+
+    let g = &s.geometry;
+    if g.top_catcher_position_m >= g.bottom_catcher_position_m {
+        c.fail(
+            "geometry.top_catcher_position_m",
+            g.top_catcher_position_m,
+            format!(
+                "the top CB must be above the bottom CB (smaller z, Z points down); bottom is at {}",
+                g.bottom_catcher_position_m
+            ),
+        )?;
+    }
+
+    c.positive("magnetic_bearing.radial_clearance_m", s.magnetic_bearing.radial_clearance_m)?;
+
+    let b = &s.catcher_bearing;
+    let k = |f: &str| format!("catcher_bearing.{f}");
+    c.positive(&k("radial_clearance_m"), b.radial_clearance_m)?;
+    if b.rows == 0 {
+        c.fail(&k("rows"), b.rows, "must be at least 1")?;
+    }
+    if b.ball_count < 3 {
+        c.fail(&k("ball_count"), b.ball_count, "must be at least 3")?;
+    }
+    for (f, v) in [
+        ("bore_m", b.bore_m),
+        ("outer_diameter_m", b.outer_diameter_m),
+        ("row_width_m", b.row_width_m),
+        ("pitch_diameter_m", b.pitch_diameter_m),
+        ("ball_diameter_m", b.ball_diameter_m),
+        ("inner_groove_radius_m", b.inner_groove_radius_m),
+        ("outer_groove_radius_m", b.outer_groove_radius_m),
+        ("preload_n", b.preload_n),
+        ("inner_race_mass_kg", b.inner_race_mass_kg),
+        ("outer_race_mass_kg", b.outer_race_mass_kg),
+        ("inner_race_polar_inertia_kg_m2", b.inner_race_polar_inertia_kg_m2),
+    ] {
+        c.positive(&k(f), v)?;
+    }
+    c.non_negative(&k("radial_damping_n_s_per_m"), b.radial_damping_n_s_per_m)?;
+    c.non_negative(&k("axial_damping_n_s_per_m"), b.axial_damping_n_s_per_m)?;
+    if b.outer_diameter_m <= b.bore_m {
+        c.fail(
+            &k("outer_diameter_m"),
+            b.outer_diameter_m,
+            format!("must exceed the bore {}", b.bore_m),
+        )?;
+    }
+    c.range(
+        &k("pitch_diameter_m"),
+        b.pitch_diameter_m,
+        b.bore_m,
+        b.outer_diameter_m,
+        &format!("the bore..OD range ({} .. {}) m", b.bore_m, b.outer_diameter_m),
+    )?;
+    c.range(&k("free_contact_angle_deg"), b.free_contact_angle_deg, 0.0, 45.0, "(0, 45) degrees")?;
+    let rb = 0.5 * b.ball_diameter_m;
+    for f in ["inner_groove_radius_m", "outer_groove_radius_m"] {
+        let v =
+            if f.starts_with("inner") { b.inner_groove_radius_m } else { b.outer_groove_radius_m };
+        if v <= rb {
+            c.fail(
+                &k(f),
+                v,
+                format!("the ball does not fit the groove: groove radius must exceed the ball radius {rb}"),
+            )?;
+        }
+    }
+    if b.ball_diameter_m >= 0.5 * (b.outer_diameter_m - b.bore_m) {
+        c.fail(
+            &k("ball_diameter_m"),
+            b.ball_diameter_m,
+            format!(
+                "the ball is larger than the section (OD - bore)/2 = {}",
+                0.5 * (b.outer_diameter_m - b.bore_m)
+            ),
+        )?;
+    }
+    if b.ball_count as f64 * b.ball_diameter_m >= std::f64::consts::PI * b.pitch_diameter_m {
+        c.fail(&k("ball_count"), b.ball_count, "the balls do not fit around the pitch circle")?;
+    }
+    if b.radial_clearance_m >= 0.5 * b.bore_m {
+        c.fail(
+            &k("radial_clearance_m"),
+            b.radial_clearance_m,
+            "must be smaller than the bore radius",
+        )?;
+    }
+    for (m, mat) in [("ball_material", &b.ball_material), ("race_material", &b.race_material)] {
+        c.positive(&k(&format!("{m}.density_kg_per_m3")), mat.density_kg_per_m3)?;
+        c.positive(&k(&format!("{m}.youngs_modulus_pa")), mat.youngs_modulus_pa)?;
+        c.range(&k(&format!("{m}.poisson_ratio")), mat.poisson_ratio, 0.0, 0.5, "(0, 0.5)")?;
+    }
+    c.positive(&k("lubricant.viscosity_cst"), b.lubricant.viscosity_cst)?;
+    c.non_negative(&k("lubricant.drag_load_factor"), b.lubricant.drag_load_factor)?;
+    c.non_negative(&k("lubricant.drag_viscous_factor"), b.lubricant.drag_viscous_factor)?;
+
+    let su = &s.support;
+    c.positive("support.radial_stiffness_n_per_m", su.radial_stiffness_n_per_m)?;
+    c.non_negative("support.radial_damping_n_s_per_m", su.radial_damping_n_s_per_m)?;
+    c.positive("support.axial_stiffness_n_per_m", su.axial_stiffness_n_per_m)?;
+    c.non_negative("support.axial_damping_n_s_per_m", su.axial_damping_n_s_per_m)?;
+
+    let ct = &s.contact;
+    c.positive("contact.radial_stiffness_n_per_m_pow_n", ct.radial_stiffness_n_per_m_pow_n)?;
+    if !(1.0..=2.0).contains(&ct.radial_exponent) {
+        c.fail(
+            "contact.radial_exponent",
+            ct.radial_exponent,
+            "must be in [1, 2] (10/9 line, 3/2 point contact)",
+        )?;
+    }
+    c.positive("contact.face_inner_radius_m", ct.face_inner_radius_m)?;
+    if ct.face_outer_radius_m <= ct.face_inner_radius_m {
+        c.fail(
+            "contact.face_outer_radius_m",
+            ct.face_outer_radius_m,
+            format!("must exceed face_inner_radius_m = {}", ct.face_inner_radius_m),
+        )?;
+    }
+    if let Some(kc) = ct.axial_stiffness_n_per_m {
+        c.positive("contact.axial_stiffness_n_per_m", kc)?;
+    }
+    c.non_negative("contact.dynamic_friction", ct.dynamic_friction)?;
+    if ct.static_friction < ct.dynamic_friction {
+        c.fail(
+            "contact.static_friction",
+            ct.static_friction,
+            format!("must not be below dynamic_friction = {}", ct.dynamic_friction),
+        )?;
+    }
+    c.positive("contact.rolling_band_m_per_s", ct.rolling_band_m_per_s)?;
+    c.positive("contact.drag_reversal_rad_per_s", ct.drag_reversal_rad_per_s)?;
+
+    c.non_negative("initial.spin_rpm", s.initial.spin_rpm)?;
+    c.non_negative("initial.axial_gap_m", s.initial.axial_gap_m)?;
+
+    let sim = &s.simulation;
+    c.positive("simulation.end_time_s", sim.end_time_s)?;
+    c.positive("simulation.output_interval_s", sim.output_interval_s)?;
+    c.range("simulation.relative_tolerance", sim.relative_tolerance, 0.0, 0.1, "(0, 0.1)")?;
+    c.positive("simulation.absolute_tolerance_scale", sim.absolute_tolerance_scale)?;
+    c.positive("simulation.max_step_s", sim.max_step_s)?;
+    c.positive("simulation.min_step_s", sim.min_step_s)?;
+    if sim.stiffness_table_speed_factor < 1.1 {
+        c.fail(
+            "simulation.stiffness_table_speed_factor",
+            sim.stiffness_table_speed_factor,
+            "must be at least 1.1 (the races can exceed the initial spin slightly)",
+        )?;
+    }
+    c.positive("simulation.max_penetration_clearances", sim.max_penetration_clearances)?;
+    Ok(())
+}
