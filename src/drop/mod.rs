@@ -1,1 +1,19 @@
-//! drop (to be written).
+//! The rotor-drop simulator (paper section 2 and Appendix A).
+//!
+//! * [`state`]: the state layout (the one place that knows it).
+//! * [`model`]: the equations of motion of Appendix A, drag, the energy account's terms.
+//! * [`contact`]: Eqs. 1-3 and the slip/roll logic of Eqs. 7-12.
+//! * [`integrator`]: Dormand-Prince 5(4), PI control, dense output.
+//! * [`indices`]: the 15 performance indices.
+//! * [`run`]: a whole drop: loop, divergence checks, history, energy account.
+
+pub mod contact;
+pub mod indices;
+pub mod integrator;
+pub mod model;
+pub mod run;
+pub mod state;
+
+pub use indices::{Indices, OUTPUT_NAMES, PI_NAMES};
+pub use model::{CbStiffness, ConstantStiffness};
+pub use run::{simulate_with, DropResult, RunOptions, RunStatus, Sample};

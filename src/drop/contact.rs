@@ -1,0 +1,244 @@
+//! Shaft-to-inner-race contact (Eqs. 1-3) and the slip/roll logic (Eqs. 7-12).
+//!
+//! **Friction law used** (the paper's literal law, exact `sign(v_rel)` while sliding and
+//! rolling inside a 1e-8 band, cannot be integrated by an adaptive solver; see
+//! reference-machine.md):
+//! * The rolling band tests the **spin part** of the slip, `u = R_r w_r - R_b w_i`, the
+//!   quantity the rolling conditions Eqs. 7, 9, 11 constrain. While a contact is loaded and
+//!   `|u| < band`, it rolls: its friction force is the one that keeps `du/dt = 0` for every
+//!   rolling contact at once (Eqs. 8, 10, 12, solved together; Eq. 12 as re-derived in
+//!   reference-machine.md), accepted while `|F_t| <= mu_s F_n`. A contact whose required force
+//!   exceeds `mu_s F_n` slides with `mu_d F_n` in the direction of the required force, and the
+//!   others are re-solved.
+//! * Outside the band the contact slides: `F_t = mu_d F_n sat(v_rel / band)` where `v_rel` is
+//!   the full slip velocity at the contact point (spin and whirl terms, from the PL_2
+//!   expression); the saturation only matters in the rare case where the whirl terms cancel
+//!   the spin slip.
+
+/// Contact and friction constants.
+#[derive(Debug, Clone, Copy)]
+pub struct CbContact {
+    /// K of F = K s^n, N/m^n.
+    pub k: f64,
+    /// Exponent n.
+    pub n: f64,
+    /// Radial clearance c, m.
+    pub c: f64,
+    /// Journal radius R_r, m.
+    pub rr: f64,
+    /// Race bore radius R_b, m.
+    pub rb: f64,
+    /// Rotor polar inertia I_pt, kg m^2.
+    pub ip: f64,
+    /// Inner race polar inertia I_pb, kg m^2.
+    pub ipb: f64,
+    /// Static friction coefficient.
+    pub mu_s: f64,
+    /// Dynamic friction coefficient.
+    pub mu_d: f64,
+    /// Rolling band on u, m/s.
+    pub band: f64,
+}
+
+/// Geometry of one contact: rotor relative to its inner race.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactGeometry {
+    /// Penetration s = r - c (negative: gap), m.
+    pub s: f64,
+    /// cos(alpha).
+    pub ca: f64,
+    /// sin(alpha).
+    pub sa: f64,
+    /// Normal force F_n = K s^n (0 when s < 0), N.
+    pub fn_: f64,
+    /// Tangential relative velocity of the centres, `-dvx sin(a) + dvy cos(a)`, m/s.
+    pub vt: f64,
+    /// `dx dvy - dy dvx` = r^2 d(alpha)/dt, m^2/s.
+    pub cross: f64,
+    /// r^2, m^2.
+    pub r2: f64,
+}
+
+impl ContactGeometry {
+    /// Full slip velocity at the contact point, `v_rel = R_r w_r - R_b w_i + v_t`.
+    #[inline]
+    pub fn vrel(&self, c: &CbContact, w: f64, wi: f64) -> f64 {
+        c.rr * w - c.rb * wi + self.vt
+    }
+
+    /// Whirl rate d(alpha)/dt, rad/s (0 at the exact centre).
+    #[inline]
+    pub fn whirl(&self) -> f64 {
+        if self.r2 > 0.0 {
+            self.cross / self.r2
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Eqs. 1-2 from the rotor-minus-race displacement and velocity.
+#[inline]
+pub fn geometry(c: &CbContact, dx: f64, dy: f64, dvx: f64, dvy: f64) -> ContactGeometry {
+    let r2 = dx * dx + dy * dy;
+    let r = r2.sqrt();
+    let (ca, sa) = if r > 0.0 { (dx / r, dy / r) } else { (1.0, 0.0) };
+    let s = r - c.c;
+    let fn_ = if s > 0.0 { hertz(c.k, c.n, s) } else { 0.0 };
+    ContactGeometry { s, ca, sa, fn_, vt: -dvx * sa + dvy * ca, cross: dx * dvy - dy * dvx, r2 }
+}
+
+/// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by two cube roots).
+#[inline]
+pub fn hertz(k: f64, n: f64, s: f64) -> f64 {
+    if (n - 10.0 / 9.0).abs() < 1e-12 {
+        k * s * s.cbrt().cbrt()
+    } else if (n - 1.5).abs() < 1e-12 {
+        k * s * s.sqrt()
+    } else {
+        k * s.powf(n)
+    }
+}
+
+/// Friction forces on the two inner races and which contacts roll.
+#[derive(Debug, Clone, Copy)]
+pub struct Friction {
+    /// F_t1, F_t2 (positive drives the race in +spin), N.
+    pub ft: [f64; 2],
+    /// Rolling flags.
+    pub rolling: [bool; 2],
+}
+
+/// The slip/roll logic for both CBs at once. `td` are the signed drag torques, `tza` the
+/// axial friction torque (Eq. 13), `w` the rotor spin and `wi` the race spins.
+pub fn friction(
+    c: &CbContact,
+    w: f64,
+    wi: [f64; 2],
+    g: [&ContactGeometry; 2],
+    td: [f64; 2],
+    tza: f64,
+) -> Friction {
+    let mut ft = [0.0; 2];
+    let mut roll = [false; 2];
+    for j in 0..2 {
+        if g[j].fn_ <= 0.0 {
+            continue;
+        }
+        let u = c.rr * w - c.rb * wi[j];
+        if u.abs() < c.band {
+            roll[j] = true;
+        } else {
+            let vr = g[j].vrel(c, w, wi[j]);
+            ft[j] = c.mu_d * g[j].fn_ * (vr / c.band).clamp(-1.0, 1.0);
+        }
+    }
+    if !(roll[0] || roll[1]) {
+        return Friction { ft, rolling: roll };
+    }
+    // du_j/dt = a_j - sum_k M_jk F_k (from Eqs. 4-6).
+    let m_off = c.rr * c.rr / c.ip;
+    let m_diag = m_off + c.rb * c.rb / c.ipb;
+    let a = [
+        c.rb * td[0] / c.ipb - tza * c.rr / c.ip,
+        c.rb * td[1] / c.ipb - tza * (c.rr / c.ip + c.rb / c.ipb),
+    ];
+    for _ in 0..2 {
+        let req = match roll {
+            [true, true] => {
+                // Eq. 12: 2x2 symmetric system.
+                let det = m_diag * m_diag - m_off * m_off;
+                [(m_diag * a[0] - m_off * a[1]) / det, (m_diag * a[1] - m_off * a[0]) / det]
+            }
+            [true, false] => [(a[0] - m_off * ft[1]) / m_diag, ft[1]], // Eq. 8
+            [false, true] => [ft[0], (a[1] - m_off * ft[0]) / m_diag], // Eq. 10
+            [false, false] => break,
+        };
+        let mut changed = false;
+        for j in 0..2 {
+            if roll[j] {
+                if req[j].abs() <= c.mu_s * g[j].fn_ {
+                    ft[j] = req[j];
+                } else {
+                    roll[j] = false;
+                    ft[j] = c.mu_d * g[j].fn_ * req[j].signum();
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    Friction { ft, rolling: roll }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cb() -> CbContact {
+        CbContact {
+            k: 2.489e9,
+            n: 10.0 / 9.0,
+            c: 0.254e-3,
+            rr: 8.246e-3,
+            rb: 8.5e-3,
+            ip: 0.7308,
+            ipb: 1.24e-4,
+            mu_s: 0.3,
+            mu_d: 0.1,
+            band: 1e-4,
+        }
+    }
+
+    #[test]
+    fn hertz_fast_paths_match_powf() {
+        for s in [1e-9, 3e-7, 5e-6] {
+            assert!((hertz(2.0, 10.0 / 9.0, s) / (2.0 * s.powf(10.0 / 9.0)) - 1.0).abs() < 1e-13);
+            assert!((hertz(2.0, 1.5, s) / (2.0 * s.powf(1.5)) - 1.0).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn rolling_force_zeroes_the_spin_slip_rate() {
+        let c = cb();
+        let g = geometry(&c, c.c + 2e-6, 0.0, 0.0, 0.0);
+        let w = 4000.0;
+        let wi = [(c.rr * w - 5e-5) / c.rb, (c.rr * w + 5e-5) / c.rb];
+        let td = [0.01, 0.02];
+        let tza = 0.05;
+        let f = friction(&c, w, wi, [&g, &g], td, tza);
+        assert_eq!(f.rolling, [true, true]);
+        let dw = (-(f.ft[0] + f.ft[1]) * c.rr - tza) / c.ip;
+        let dw1 = (f.ft[0] * c.rb - td[0]) / c.ipb;
+        let dw2 = (f.ft[1] * c.rb - td[1] + tza) / c.ipb;
+        assert!((c.rr * dw - c.rb * dw1).abs() < 1e-9);
+        assert!((c.rr * dw - c.rb * dw2).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rolling_breaks_above_static_friction() {
+        let c = cb();
+        let g = geometry(&c, c.c + 1e-9, 0.0, 0.0, 0.0); // tiny normal force
+        let w = 4000.0;
+        let wi = [c.rr * w / c.rb; 2];
+        let f = friction(&c, w, wi, [&g, &g], [0.05, 0.0], 0.5);
+        assert_eq!(f.rolling, [false, false]);
+        for j in 0..2 {
+            assert!((f.ft[j].abs() - c.mu_d * g.fn_).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn sliding_opposes_slip() {
+        let c = cb();
+        let g = geometry(&c, 0.0, c.c + 1e-6, 0.0, 0.0);
+        let f = friction(&c, 4000.0, [0.0, 0.0], [&g, &g], [0.0; 2], 0.0);
+        assert!(f.ft[0] > 0.0 && (f.ft[0] - c.mu_d * g.fn_).abs() < 1e-9);
+        // No contact, no force.
+        let free = geometry(&c, 1e-5, 0.0, 0.0, 0.0);
+        let f = friction(&c, 4000.0, [0.0, 0.0], [&free, &free], [0.0; 2], 0.0);
+        assert_eq!(f.ft, [0.0, 0.0]);
+    }
+}

@@ -1,0 +1,127 @@
+//! The paper's 15 performance indices (section 4), plus a smooth backward-whirl measure.
+
+use serde::{Deserialize, Serialize};
+
+/// The 15 PIs by their machine-readable names, and the extra measures.
+///
+/// * `final_whirl_top_rpm` / `final_whirl_bottom_rpm`: the mean whirl rate d(alpha_j)/dt of
+///   the rotor in that CB over the **last 50 ms** of the run (the whole run if shorter),
+///   from the unwrapped contact angle; negative is backward whirl (against the spin).
+/// * `backward_whirl_rpm`: a backward-whirl measure an optimiser can minimise smoothly:
+///   the time average over the run and over both CBs of `max(0, -d(alpha)/dt) (r/c)^2`,
+///   where `r` is the rotor's eccentricity in the CB and `c` the clearance. Weighting by
+///   `(r/c)^2` makes it continuous (it is `max(0, -(dx dy' - dy dx'))/c^2`, no division by
+///   `r`) and counts whirl only where the rotor is near the race. Zero means no backward
+///   whirl; a fully developed backward whirl at rate W in contact gives about W.
+/// * `contact_time_fraction`: fraction of the run with either CB in radial contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Indices {
+    /// PI 1: peak radial normal contact force, either CB, N.
+    pub peak_radial_force_n: f64,
+    /// PI 2: peak axial normal contact force (bottom CB), N.
+    pub peak_axial_force_n: f64,
+    /// PI 3: radial impulse, the larger CB's time integral of F_n, N s.
+    pub radial_impulse_ns: f64,
+    /// PI 4: axial impulse, N s.
+    pub axial_impulse_ns: f64,
+    /// PI 5: shaft speed decrease, rpm.
+    pub shaft_speed_drop_rpm: f64,
+    /// PI 6: final inner race speed (the faster race), rpm.
+    pub final_race_speed_rpm: f64,
+    /// PI 7: maximum drag power loss (both CBs), W.
+    pub max_drag_power_w: f64,
+    /// PI 8: maximum contact friction power loss (both CBs), W.
+    pub max_contact_power_w: f64,
+    /// PI 9: maximum total power loss, W.
+    pub max_total_power_w: f64,
+    /// PI 10: drag heat, J.
+    pub drag_heat_j: f64,
+    /// PI 11: contact heat, J.
+    pub contact_heat_j: f64,
+    /// PI 12: total heat, J.
+    pub total_heat_j: f64,
+    /// PI 13: final whirl rate at the top CB (mean over the last 50 ms), rpm.
+    pub final_whirl_top_rpm: f64,
+    /// PI 14: final whirl rate at the bottom CB, rpm.
+    pub final_whirl_bottom_rpm: f64,
+    /// PI 15: minimum MB air gap, mm (negative: the rotor hit the MB stator).
+    pub min_air_gap_mm: f64,
+    /// Smooth backward-whirl measure, rpm (see the type's docs).
+    pub backward_whirl_rpm: f64,
+    /// Fraction of the run in radial contact.
+    pub contact_time_fraction: f64,
+}
+
+/// The 15 PI names in the paper's order.
+pub const PI_NAMES: [&str; 15] = [
+    "peak_radial_force_n",
+    "peak_axial_force_n",
+    "radial_impulse_ns",
+    "axial_impulse_ns",
+    "shaft_speed_drop_rpm",
+    "final_race_speed_rpm",
+    "max_drag_power_w",
+    "max_contact_power_w",
+    "max_total_power_w",
+    "drag_heat_j",
+    "contact_heat_j",
+    "total_heat_j",
+    "final_whirl_top_rpm",
+    "final_whirl_bottom_rpm",
+    "min_air_gap_mm",
+];
+
+/// Every output name an objective may use: the 15 PIs, the extra measures and the energy
+/// residual.
+pub const OUTPUT_NAMES: [&str; 19] = [
+    "peak_radial_force_n",
+    "peak_axial_force_n",
+    "radial_impulse_ns",
+    "axial_impulse_ns",
+    "shaft_speed_drop_rpm",
+    "final_race_speed_rpm",
+    "max_drag_power_w",
+    "max_contact_power_w",
+    "max_total_power_w",
+    "drag_heat_j",
+    "contact_heat_j",
+    "total_heat_j",
+    "final_whirl_top_rpm",
+    "final_whirl_bottom_rpm",
+    "min_air_gap_mm",
+    "backward_whirl_rpm",
+    "contact_time_fraction",
+    "energy_residual_percent",
+    "wall_seconds",
+];
+
+impl Indices {
+    /// The value of an index by name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "peak_radial_force_n" => self.peak_radial_force_n,
+            "peak_axial_force_n" => self.peak_axial_force_n,
+            "radial_impulse_ns" => self.radial_impulse_ns,
+            "axial_impulse_ns" => self.axial_impulse_ns,
+            "shaft_speed_drop_rpm" => self.shaft_speed_drop_rpm,
+            "final_race_speed_rpm" => self.final_race_speed_rpm,
+            "max_drag_power_w" => self.max_drag_power_w,
+            "max_contact_power_w" => self.max_contact_power_w,
+            "max_total_power_w" => self.max_total_power_w,
+            "drag_heat_j" => self.drag_heat_j,
+            "contact_heat_j" => self.contact_heat_j,
+            "total_heat_j" => self.total_heat_j,
+            "final_whirl_top_rpm" => self.final_whirl_top_rpm,
+            "final_whirl_bottom_rpm" => self.final_whirl_bottom_rpm,
+            "min_air_gap_mm" => self.min_air_gap_mm,
+            "backward_whirl_rpm" => self.backward_whirl_rpm,
+            "contact_time_fraction" => self.contact_time_fraction,
+            _ => return None,
+        })
+    }
+
+    /// (name, value) pairs of the 15 PIs in order.
+    pub fn pis(&self) -> Vec<(&'static str, f64)> {
+        PI_NAMES.iter().map(|n| (*n, self.get(n).expect("known name"))).collect()
+    }
+}

@@ -1,0 +1,369 @@
+//! Dormand-Prince 5(4) with a PI step-size controller and 4th-order dense output.
+//!
+//! The method of Dormand & Prince (1980) in the FSAL form, error estimate from the embedded
+//! 4th-order solution, step control by the PI controller of Gustafsson (1991) as in
+//! Hairer, Norsett & Wanner, *Solving ODEs I*, sect. II.4 (beta = 0.04), dense output by
+//! the continuous extension of Hairer's DOPRI5 (same reference, sect. II.6). The state is a
+//! fixed-size array: no allocation anywhere in a step.
+//!
+//! The error norm is the RMS over the controlled components of
+//! `err_i / (atol_i + rtol * max(|y_i|, |y_new_i|))`; components with `atol_i = inf` are
+//! integrated but not controlled (quadratures: heat, impulses, work).
+
+/// A first-order system `y' = f(t, y)` of fixed size `N`.
+pub trait System<const N: usize> {
+    /// Evaluate the right-hand side.
+    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone)]
+pub struct Settings<const N: usize> {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance of each component (`inf`: not controlled).
+    pub atol: [f64; N],
+    /// Largest step.
+    pub h_max: f64,
+    /// Smallest step before failure.
+    pub h_min: f64,
+    /// Initial step.
+    pub h0: f64,
+}
+
+/// Work counters.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Counters {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+}
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Why a step attempt failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepFailure {
+    /// The step size fell below `h_min` at time `t`.
+    StepCollapse {
+        /// Time.
+        t: f64,
+        /// Step size.
+        h: f64,
+    },
+    /// A non-finite value appeared at time `t`.
+    NotFinite {
+        /// Time.
+        t: f64,
+    },
+}
+
+/// The stepper: holds the current state, the last step's dense output and the controller.
+pub struct Stepper<const N: usize> {
+    /// Current time.
+    pub t: f64,
+    /// Current state.
+    pub y: [f64; N],
+    /// Derivative at the current state (FSAL).
+    pub dy: [f64; N],
+    /// Proposed next step.
+    pub h: f64,
+    /// Work counters.
+    pub counters: Counters,
+    settings: Settings<N>,
+    err_old: f64,
+    rejected_last: bool,
+    // Dense output of the last accepted step [t_prev, t].
+    t_prev: f64,
+    h_last: f64,
+    r: [[f64; N]; 5],
+    k: [[f64; N]; 7],
+}
+
+impl<const N: usize> Stepper<N> {
+    /// Start at `(t0, y0)`.
+    pub fn new<S: System<N>>(sys: &S, t0: f64, y0: [f64; N], settings: Settings<N>) -> Self {
+        let mut dy = [0.0; N];
+        sys.rhs(t0, &y0, &mut dy);
+        let h = settings.h0.min(settings.h_max);
+        Stepper {
+            t: t0,
+            y: y0,
+            dy,
+            h,
+            counters: Counters { rhs_evaluations: 1, ..Default::default() },
+            settings,
+            err_old: 1e-4,
+            rejected_last: false,
+            t_prev: t0,
+            h_last: 0.0,
+            r: [[0.0; N]; 5],
+            k: [[0.0; N]; 7],
+        }
+    }
+
+    /// Start of the last accepted step.
+    pub fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    /// Restart the derivative at the current state (after the state was changed from
+    /// outside, e.g. at an event).
+    pub fn reset<S: System<N>>(&mut self, sys: &S) {
+        sys.rhs(self.t, &self.y, &mut self.dy);
+        self.counters.rhs_evaluations += 1;
+    }
+
+    /// Take one accepted step, not beyond `t_stop`. Rejected attempts are retried inside.
+    pub fn step<S: System<N>>(&mut self, sys: &S, t_stop: f64) -> Result<(), StepFailure> {
+        let s = &self.settings;
+        let mut tmp = [0.0; N];
+        loop {
+            let mut h = self.h.min(s.h_max);
+            let last = self.t + h >= t_stop - 1e-15 * t_stop.abs().max(1.0);
+            if last {
+                h = t_stop - self.t;
+            }
+            if h < s.h_min {
+                return Err(StepFailure::StepCollapse { t: self.t, h });
+            }
+            let t = self.t;
+            let y = &self.y;
+            self.k[0] = self.dy;
+            let k = &mut self.k;
+            for i in 0..N {
+                tmp[i] = y[i] + h * A21 * k[0][i];
+            }
+            sys.rhs(t + C2 * h, &tmp, &mut k[1]);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
+            }
+            sys.rhs(t + C3 * h, &tmp, &mut k[2]);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
+            }
+            sys.rhs(t + C4 * h, &tmp, &mut k[3]);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
+            }
+            sys.rhs(t + C5 * h, &tmp, &mut k[4]);
+            for i in 0..N {
+                tmp[i] = y[i]
+                    + h * (A61 * k[0][i]
+                        + A62 * k[1][i]
+                        + A63 * k[2][i]
+                        + A64 * k[3][i]
+                        + A65 * k[4][i]);
+            }
+            sys.rhs(t + h, &tmp, &mut k[5]);
+            let mut ynew = [0.0; N];
+            for i in 0..N {
+                ynew[i] = y[i]
+                    + h * (A71 * k[0][i]
+                        + A73 * k[2][i]
+                        + A74 * k[3][i]
+                        + A75 * k[4][i]
+                        + A76 * k[5][i]);
+            }
+            sys.rhs(t + h, &ynew, &mut k[6]);
+            self.counters.rhs_evaluations += 6;
+            // Error estimate.
+            let mut sum = 0.0;
+            let mut n_ctl = 0usize;
+            let mut finite = true;
+            for i in 0..N {
+                if !ynew[i].is_finite() {
+                    finite = false;
+                }
+                let at = s.atol[i];
+                if at.is_infinite() {
+                    continue;
+                }
+                let e = h
+                    * (E1 * k[0][i]
+                        + E3 * k[2][i]
+                        + E4 * k[3][i]
+                        + E5 * k[4][i]
+                        + E6 * k[5][i]
+                        + E7 * k[6][i]);
+                let sc = at + s.rtol * y[i].abs().max(ynew[i].abs());
+                sum += (e / sc) * (e / sc);
+                n_ctl += 1;
+            }
+            let err = (sum / n_ctl.max(1) as f64).sqrt();
+            if !finite || !err.is_finite() {
+                // Retry smaller; a genuinely non-finite state ends at h_min.
+                self.counters.rejected_steps += 1;
+                self.h = h * 0.1;
+                if self.h < s.h_min {
+                    return Err(StepFailure::NotFinite { t });
+                }
+                self.rejected_last = true;
+                continue;
+            }
+            const BETA: f64 = 0.04;
+            const EXPO: f64 = 0.2 - BETA * 0.75;
+            if err <= 1.0 {
+                let mut fac = err.max(1e-10).powf(-EXPO) * self.err_old.powf(BETA) * 0.9;
+                fac = fac.clamp(0.2, if self.rejected_last { 1.0 } else { 10.0 });
+                self.err_old = err.max(1e-4);
+                // Dense output coefficients.
+                for i in 0..N {
+                    let ydiff = ynew[i] - y[i];
+                    let bspl = h * k[0][i] - ydiff;
+                    self.r[0][i] = y[i];
+                    self.r[1][i] = ydiff;
+                    self.r[2][i] = bspl;
+                    self.r[3][i] = ydiff - h * k[6][i] - bspl;
+                    self.r[4][i] = h
+                        * (D1 * k[0][i]
+                            + D3 * k[2][i]
+                            + D4 * k[3][i]
+                            + D5 * k[4][i]
+                            + D6 * k[5][i]
+                            + D7 * k[6][i]);
+                }
+                self.t_prev = t;
+                self.h_last = h;
+                self.t = if last { t_stop } else { t + h };
+                self.y = ynew;
+                self.dy = k[6];
+                self.counters.steps += 1;
+                self.rejected_last = false;
+                // Keep the controller's proposal even when the last step was cut short.
+                self.h = if last { self.h.max(h) } else { h * fac };
+                return Ok(());
+            }
+            let fac = (err.powf(-EXPO) * 0.9).max(0.2);
+            self.h = h * fac;
+            self.counters.rejected_steps += 1;
+            self.rejected_last = true;
+        }
+    }
+
+    /// Dense output of component `i` at time `t` inside the last accepted step.
+    #[inline]
+    pub fn dense(&self, i: usize, t: f64) -> f64 {
+        if self.h_last == 0.0 {
+            return self.y[i];
+        }
+        let th = (t - self.t_prev) / self.h_last;
+        let th1 = 1.0 - th;
+        let r = &self.r;
+        r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])))
+    }
+
+    /// Dense output of the whole state at `t` inside the last accepted step.
+    pub fn dense_all(&self, t: f64, out: &mut [f64; N]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.dense(i, t);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Osc;
+    impl System<2> for Osc {
+        fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+        }
+    }
+
+    fn run(rtol: f64) -> (f64, Counters) {
+        let s = Settings { rtol, atol: [rtol; 2], h_max: 1.0, h_min: 1e-12, h0: 1e-3 };
+        let mut st = Stepper::new(&Osc, 0.0, [1.0, 0.0], s);
+        let t_end = 10.0;
+        while st.t < t_end {
+            st.step(&Osc, t_end).unwrap();
+        }
+        ((st.y[0] - t_end.cos()).abs().max((st.y[1] + t_end.sin()).abs()), st.counters)
+    }
+
+    #[test]
+    fn harmonic_oscillator_converges_at_fifth_order() {
+        let (e1, c1) = run(1e-6);
+        let (e2, c2) = run(1e-9);
+        assert!(e1 < 1e-4, "{e1}");
+        assert!(e2 < 1e-7, "{e2}");
+        // Order 5: tolerance 1000x tighter costs about 1000^(1/5) ~ 4x the steps.
+        let ratio = c2.steps as f64 / c1.steps as f64;
+        assert!(ratio > 2.5 && ratio < 6.0, "{ratio}");
+        assert_eq!(c1.rhs_evaluations, 1 + 6 * (c1.steps + c1.rejected_steps));
+    }
+
+    #[test]
+    fn dense_output_is_accurate_inside_steps() {
+        let s = Settings { rtol: 1e-8, atol: [1e-8; 2], h_max: 0.5, h_min: 1e-12, h0: 0.5 };
+        let mut st = Stepper::new(&Osc, 0.0, [1.0, 0.0], s);
+        let mut worst: f64 = 0.0;
+        while st.t < 5.0 {
+            st.step(&Osc, 5.0).unwrap();
+            for j in 1..4 {
+                let t = st.t_prev() + (st.t - st.t_prev()) * j as f64 / 4.0;
+                worst = worst.max((st.dense(0, t) - t.cos()).abs());
+            }
+        }
+        assert!(worst < 1e-6, "{worst}");
+    }
+
+    #[test]
+    fn uncontrolled_components_do_not_limit_the_step() {
+        struct Q;
+        impl System<2> for Q {
+            fn rhs(&self, t: f64, _y: &[f64; 2], dy: &mut [f64; 2]) {
+                dy[0] = 1.0;
+                dy[1] = (1e4 * t).sin() * 1e6; // wild quadrature
+            }
+        }
+        let s =
+            Settings { rtol: 1e-6, atol: [1e-6, f64::INFINITY], h_max: 1.0, h_min: 1e-12, h0: 0.1 };
+        let mut st = Stepper::new(&Q, 0.0, [0.0, 0.0], s);
+        while st.t < 10.0 {
+            st.step(&Q, 10.0).unwrap();
+        }
+        assert!(st.counters.steps < 30, "{:?}", st.counters);
+        assert!((st.y[0] - 10.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,598 @@
+//! The equations of motion of Appendix A, with the contact and friction laws of section 2.
+//!
+//! Axes as `reference-machine.md`: Z down, spin positive about +Z, a body point at axial
+//! position z moves by `x = x_c + z theta_y`, `y = y_c - z theta_x`. Each equation below
+//! carries the name it has in the paper. The paper's typos are corrected as the reference
+//! fixes them: stiffness terms use tilt angles (not rates), the spin equation uses the
+//! total polar inertia I_pt, and Eq. 12 is re-derived from Eqs. 4-6.
+
+use super::contact::{self, CbContact, Friction};
+use super::state::*;
+use crate::machine::{Machine, RPM};
+
+/// Speed-dependent CB stiffness (radial K_b, axial K_ba, N/m) at an inner-race speed.
+pub trait CbStiffness: Send + Sync {
+    /// Stiffness at `|speed|` (rad/s): (radial, axial).
+    fn at(&self, speed_rad_s: f64) -> (f64, f64);
+}
+
+/// A speed-independent stiffness (for idealised checks).
+#[derive(Debug, Clone, Copy)]
+pub struct ConstantStiffness(pub f64, pub f64);
+
+impl CbStiffness for ConstantStiffness {
+    fn at(&self, _: f64) -> (f64, f64) {
+        (self.0, self.1)
+    }
+}
+
+/// Palmgren's drag torque of one CB (Eqs. 14-16), as reference-machine.md fixes it.
+#[derive(Debug, Clone, Copy)]
+pub struct Drag {
+    /// Whether drag acts at all.
+    pub enabled: bool,
+    /// f1 d_m, m.
+    f1_dm: f64,
+    /// 0.9 cot(alpha0).
+    axial_factor: f64,
+    /// Viscous torque per (nu0 n)^(2/3) for all rows, N m.
+    visc_coeff: f64,
+    /// Viscous torque below nu0 n = 2000, all rows, N m.
+    visc_low: f64,
+    /// nu0 in cSt.
+    nu0: f64,
+}
+
+impl Drag {
+    /// From the machine's catcher bearing.
+    pub fn new(m: &Machine) -> Self {
+        let cb = &m.catcher_bearing;
+        let dm_mm = cb.pitch_diameter_m * 1e3;
+        let f0 = cb.lubricant.drag_viscous_factor;
+        let rows = cb.rows as f64;
+        Drag {
+            enabled: m.contact.drag,
+            f1_dm: cb.lubricant.drag_load_factor * cb.pitch_diameter_m,
+            axial_factor: 0.9 / cb.free_contact_angle_deg.to_radians().tan(),
+            // N mm -> N m: 1e-3.
+            visc_coeff: rows * 1e-7 * f0 * dm_mm.powi(3) * 1e-3,
+            visc_low: rows * 160e-7 * f0 * dm_mm.powi(3) * 1e-3,
+            nu0: cb.lubricant.viscosity_cst,
+        }
+    }
+
+    /// Drag torque magnitude, N m, at race speed `w` (rad/s) with radial load `fr` and axial
+    /// load `fa` (N): `f1 F_beta d_m + T_dv`, `F_beta = max(0.9 F_a cot(alpha0) - 0.1 F_r, F_r)`.
+    #[inline]
+    pub fn torque(&self, w: f64, fr: f64, fa: f64) -> f64 {
+        if !self.enabled {
+            return 0.0;
+        }
+        let fbeta = (self.axial_factor * fa - 0.1 * fr).max(fr);
+        let nun = self.nu0 * w.abs() / RPM;
+        let tv = if nun > 2000.0 {
+            let c = nun.cbrt();
+            self.visc_coeff * c * c
+        } else {
+            self.visc_low
+        };
+        self.f1_dm * fbeta + tv
+    }
+}
+
+/// Hub parameters of one body.
+#[derive(Debug, Clone, Copy)]
+struct Hub {
+    m: f64,
+    ip: f64,
+    it: f64,
+    d: f64,
+    me: f64,
+    phase: f64,
+    kt: f64,
+    kxy: f64,
+    kyx: f64,
+    ct: f64,
+    kr: f64,
+    krxy: f64,
+    kryx: f64,
+    cr: f64,
+    ka: f64,
+    ca: f64,
+}
+
+/// Everything the right-hand side needs, precomputed from a [`Machine`].
+pub struct Model {
+    g: f64,
+    ms: f64,
+    ips: f64,
+    its: f64,
+    ipt: f64,
+    fly: Hub,
+    mot: Hub,
+    z1: f64,
+    z2: f64,
+    /// Initial spin w0, rad/s.
+    pub w0: f64,
+    /// Side load, N.
+    fsl: (f64, f64),
+    mi: f64,
+    mo: f64,
+    ipb: f64,
+    cb: f64,
+    cba: f64,
+    ks: f64,
+    cs: f64,
+    ksa: f64,
+    csa: f64,
+    preload: f64,
+    /// Contact and friction parameters.
+    pub contact: CbContact,
+    kc: f64,
+    delta_drop: f64,
+    face_r: f64,
+    drag: Drag,
+    drag_rev: f64,
+    /// Speed-dependent CB stiffness.
+    pub stiffness: Box<dyn CbStiffness>,
+    /// CB radial clearance, m.
+    pub clearance: f64,
+}
+
+/// The forces and powers at one state (for indices, the time history and the energy
+/// account).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Forces {
+    /// Radial normal contact force, top / bottom CB, N.
+    pub fn_: [f64; 2],
+    /// Tangential (friction) force on the inner race, N.
+    pub ft: [f64; 2],
+    /// Contact angle alpha_j, rad.
+    pub alpha: [f64; 2],
+    /// Penetration s_j (negative: gap), m.
+    pub s: [f64; 2],
+    /// Whirl rate d alpha_j / dt, rad/s (0 at the centre).
+    pub whirl: [f64; 2],
+    /// Axial contact force F_cz, N.
+    pub fcz: f64,
+    /// Axial friction torque T_za, N m.
+    pub tza: f64,
+    /// Drag torque (signed, against the race's spin), N m.
+    pub td: [f64; 2],
+    /// Drag power PL1, W.
+    pub pl1: [f64; 2],
+    /// Contact sliding power PL2 (bottom: with the axial face term), W.
+    pub pl2: [f64; 2],
+    /// Which contacts roll.
+    pub rolling: [bool; 2],
+    /// Rotor spin rate, rad/s.
+    pub w: f64,
+    /// Bearing stiffness (radial top, radial bottom, axial bottom), N/m.
+    pub kb: [f64; 3],
+}
+
+#[inline]
+fn hub_of(b: &crate::machine::spec::HubbedBodySpec) -> Hub {
+    let h = &b.hub;
+    Hub {
+        m: b.mass_kg,
+        ip: b.polar_inertia_kg_m2,
+        it: b.transverse_inertia_kg_m2,
+        d: b.axial_position_m,
+        me: b.mass_kg * b.unbalance_eccentricity_m,
+        phase: b.unbalance_phase_deg.to_radians(),
+        kt: h.radial_stiffness_n_per_m,
+        kxy: h.cross_stiffness_xy_n_per_m,
+        kyx: h.cross_stiffness_yx_n_per_m,
+        ct: h.radial_damping_n_s_per_m,
+        kr: h.tilt_stiffness_n_m_per_rad,
+        krxy: h.tilt_cross_stiffness_xy_n_m_per_rad,
+        kryx: h.tilt_cross_stiffness_yx_n_m_per_rad,
+        cr: h.tilt_damping_n_m_s_per_rad,
+        ka: h.axial_stiffness_n_per_m,
+        ca: h.axial_damping_n_s_per_m,
+    }
+}
+
+/// Forces and moments a hub puts on its body (the shaft gets the opposite, at z = d).
+#[derive(Default, Clone, Copy)]
+struct HubLoads {
+    fx: f64,
+    fy: f64,
+    mx: f64,
+    my: f64,
+    fz: f64,
+    /// Damper power (dissipated), W.
+    diss: f64,
+    /// Power of the antisymmetric cross-coupled stiffness, W.
+    cross: f64,
+}
+
+#[inline]
+fn hub_loads(h: &Hub, y: &[f64; N], b: [usize; 5]) -> HubLoads {
+    let [bx, by, bz, btx, bty] = b;
+    // Relative displacement of the body to the shaft point at z = d (Appendix A).
+    let ex = y[bx] - y[XR] - h.d * y[TYR];
+    let ey = y[by] - y[YR] + h.d * y[TXR];
+    let vex = y[v(bx)] - y[v(XR)] - h.d * y[v(TYR)];
+    let vey = y[v(by)] - y[v(YR)] + h.d * y[v(TXR)];
+    let etx = y[btx] - y[TXR];
+    let ety = y[bty] - y[TYR];
+    let vetx = y[v(btx)] - y[v(TXR)];
+    let vety = y[v(bty)] - y[v(TYR)];
+    let ez = y[bz] - y[ZR];
+    let vez = y[v(bz)] - y[v(ZR)];
+    let fx = -h.kt * ex - h.kxy * ey - h.ct * vex;
+    let fy = -h.kt * ey - h.kyx * ex - h.ct * vey;
+    let mx = -h.kr * etx - h.krxy * ety - h.cr * vetx;
+    let my = -h.kr * ety - h.kryx * etx - h.cr * vety;
+    let fz = -h.ka * ez - h.ca * vez;
+    let diss =
+        h.ct * (vex * vex + vey * vey) + h.cr * (vetx * vetx + vety * vety) + h.ca * vez * vez;
+    // Antisymmetric parts do work: K_xy = ks + ka, K_yx = ks - ka.
+    let ka_t = 0.5 * (h.kxy - h.kyx);
+    let ka_r = 0.5 * (h.krxy - h.kryx);
+    let cross = -ka_t * (ey * vex - ex * vey) - ka_r * (ety * vetx - etx * vety);
+    HubLoads { fx, fy, mx, my, fz, diss, cross }
+}
+
+impl Model {
+    /// Precompute from a validated machine and its CB stiffness.
+    pub fn new(m: &Machine, stiffness: Box<dyn CbStiffness>) -> Self {
+        let r = &m.rotor;
+        let cb = &m.catcher_bearing;
+        let su = &m.support;
+        let ct = &m.contact;
+        Model {
+            g: r.gravity_m_per_s2,
+            ms: r.shaft.mass_kg,
+            ips: r.shaft.polar_inertia_kg_m2,
+            its: r.shaft.transverse_inertia_kg_m2,
+            ipt: m.total_polar_inertia(),
+            fly: hub_of(&r.flywheel),
+            mot: hub_of(&r.motor),
+            z1: m.geometry.top_catcher_position_m,
+            z2: m.geometry.bottom_catcher_position_m,
+            w0: m.initial_spin(),
+            fsl: (m.magnetic_bearing.side_load_x_n, m.magnetic_bearing.side_load_y_n),
+            mi: cb.inner_race_mass_kg,
+            mo: cb.outer_race_mass_kg,
+            ipb: cb.inner_race_polar_inertia_kg_m2,
+            cb: cb.radial_damping_n_s_per_m,
+            cba: cb.axial_damping_n_s_per_m,
+            ks: su.radial_stiffness_n_per_m,
+            cs: su.radial_damping_n_s_per_m,
+            ksa: su.axial_stiffness_n_per_m,
+            csa: su.axial_damping_n_s_per_m,
+            preload: cb.preload_n,
+            contact: CbContact {
+                k: ct.radial_stiffness_n_per_m_pow_n,
+                n: ct.radial_exponent,
+                c: cb.radial_clearance_m,
+                rr: m.journal_radius(),
+                rb: m.race_radius(),
+                ip: m.total_polar_inertia(),
+                ipb: cb.inner_race_polar_inertia_kg_m2,
+                mu_s: ct.static_friction,
+                mu_d: ct.dynamic_friction,
+                band: ct.rolling_band_m_per_s,
+            },
+            kc: m.face_stiffness(),
+            delta_drop: m.initial.axial_gap_m,
+            face_r: m.face_friction_radius(),
+            drag: Drag::new(m),
+            drag_rev: ct.drag_reversal_rad_per_s,
+            stiffness,
+            clearance: cb.radial_clearance_m,
+        }
+    }
+
+    /// Rotor spin rate from the state.
+    #[inline]
+    pub fn spin_rate(&self, y: &[f64; N]) -> f64 {
+        self.w0 + y[v(SPIN)]
+    }
+
+    /// Rotor position at axial position `z` (x, y, x', y').
+    #[inline]
+    pub fn rotor_at(&self, y: &[f64; N], z: f64) -> (f64, f64, f64, f64) {
+        (y[XR] + z * y[TYR], y[YR] - z * y[TXR], y[v(XR)] + z * y[v(TYR)], y[v(YR)] - z * y[v(TXR)])
+    }
+
+    /// Axial positions of the CBs (top, bottom), m.
+    pub fn cb_positions(&self) -> (f64, f64) {
+        (self.z1, self.z2)
+    }
+
+    /// The right-hand side; returns the contact forces and powers.
+    pub fn eval(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) -> Forces {
+        let w = self.spin_rate(y);
+        let theta = y[SPIN] + self.w0 * t;
+        let c = &self.contact;
+
+        // Kinematic rows: d(position)/dt = velocity.
+        for i in 0..NDOF {
+            dy[i] = y[v(i)];
+        }
+        dy[SPIN] = y[v(SPIN)];
+
+        // --- Radial contacts (Eqs. 1-2) at the two CBs.
+        let (x1, y1, vx1, vy1) = self.rotor_at(y, self.z1);
+        let (x2, y2, vx2, vy2) = self.rotor_at(y, self.z2);
+        let g1 = contact::geometry(c, x1 - y[XI1], y1 - y[YI1], vx1 - y[v(XI1)], vy1 - y[v(YI1)]);
+        let g2 = contact::geometry(c, x2 - y[XI2], y2 - y[YI2], vx2 - y[v(XI2)], vy2 - y[v(YI2)]);
+
+        // --- Axial face contact and Eq. 13.
+        let delta = (y[ZR] - y[ZI2]) - self.delta_drop;
+        let fcz = if delta > 0.0 { self.kc * delta } else { 0.0 };
+        let w1 = y[v(SI1)];
+        let w2 = y[v(SI2)];
+        let dwz = w - w2;
+        let tza = c.mu_d * self.face_r * fcz * (dwz / self.drag_rev).tanh();
+
+        // --- Drag (Eqs. 14-16), against each race's rotation.
+        let td1 = self.drag.torque(w1, g1.fn_, self.preload) * (w1 / self.drag_rev).tanh();
+        let td2 = self.drag.torque(w2, g2.fn_, self.preload + fcz) * (w2 / self.drag_rev).tanh();
+
+        // --- Friction: slip/roll (Eqs. 3, 7-12).
+        let Friction { ft, rolling } =
+            contact::friction(c, w, [w1, w2], [&g1, &g2], [td1, td2], tza);
+
+        // --- Forces on the rotor at the CBs (Appendix A): -F_n a_n - F_t a_t.
+        let fx1 = -g1.fn_ * g1.ca + ft[0] * g1.sa;
+        let fy1 = -g1.fn_ * g1.sa - ft[0] * g1.ca;
+        let fx2 = -g2.fn_ * g2.ca + ft[1] * g2.sa;
+        let fy2 = -g2.fn_ * g2.sa - ft[1] * g2.ca;
+
+        // --- Hubs.
+        let hf = hub_loads(&self.fly, y, [XF, YF, ZF, TXF, TYF]);
+        let hm = hub_loads(&self.mot, y, [XM, YM, ZM, TXM, TYM]);
+
+        // --- Unbalance (motor leads with phase 0, flywheel with its phase; Appendix A).
+        let w2sq = w * w;
+        let (sf, cf) = (theta + self.fly.phase).sin_cos();
+        let (sm, cm) = (theta + self.mot.phase).sin_cos();
+        let (ufx, ufy) = (self.fly.me * w2sq * cf, self.fly.me * w2sq * sf);
+        let (umx, umy) = (self.mot.me * w2sq * cm, self.mot.me * w2sq * sm);
+
+        // --- Flywheel and motor.
+        for (h, l, (ux, uy), [bx, by, bz, btx, bty]) in [
+            (&self.fly, &hf, (ufx, ufy), [XF, YF, ZF, TXF, TYF]),
+            (&self.mot, &hm, (umx, umy), [XM, YM, ZM, TXM, TYM]),
+        ] {
+            dy[v(bx)] = (l.fx + ux) / h.m;
+            dy[v(by)] = (l.fy + uy) / h.m;
+            dy[v(bz)] = l.fz / h.m + self.g;
+            dy[v(btx)] = (-h.ip * w * y[v(bty)] + l.mx) / h.it;
+            dy[v(bty)] = (h.ip * w * y[v(btx)] + l.my) / h.it;
+        }
+
+        // --- Shaft: hub reactions at z = d, contacts at z1, z2, side load at the centre.
+        let fx = -hf.fx - hm.fx + fx1 + fx2 + self.fsl.0;
+        let fy = -hf.fy - hm.fy + fy1 + fy2 + self.fsl.1;
+        // A force (Fx, Fy) at axial position z gives M_x = -z Fy, M_y = z Fx.
+        let mx =
+            self.fly.d * hf.fy + self.mot.d * hm.fy - hf.mx - hm.mx - self.z1 * fy1 - self.z2 * fy2;
+        let my = -self.fly.d * hf.fx - self.mot.d * hm.fx - hf.my - hm.my
+            + self.z1 * fx1
+            + self.z2 * fx2;
+        dy[v(XR)] = fx / self.ms;
+        dy[v(YR)] = fy / self.ms;
+        dy[v(ZR)] = (-hf.fz - hm.fz - fcz) / self.ms + self.g;
+        dy[v(TXR)] = (-self.ips * w * y[v(TYR)] + mx) / self.its;
+        dy[v(TYR)] = (self.ips * w * y[v(TXR)] + my) / self.its;
+        // Eq. 4 with I_pt.
+        let dw = (-(ft[0] + ft[1]) * c.rr - tza) / self.ipt;
+        dy[v(SPIN)] = dw;
+
+        // --- Catcher bearings (Appendix A, Fig. 2-3).
+        let (kb1, _) = self.stiffness.at(w1);
+        let (kb2, kba) = self.stiffness.at(w2);
+        let mut d_cb = 0.0;
+        let mut d_sup = 0.0;
+        let p_param;
+        let races = [(XI1, YI1, XO1, YO1, kb1, g1, ft[0]), (XI2, YI2, XO2, YO2, kb2, g2, ft[1])];
+        for (xi, yi, xo, yo, kb, g, f) in races {
+            let dxb = y[xi] - y[xo];
+            let dyb = y[yi] - y[yo];
+            let dvx = y[v(xi)] - y[v(xo)];
+            let dvy = y[v(yi)] - y[v(yo)];
+            let fbx = -kb * dxb - self.cb * dvx;
+            let fby = -kb * dyb - self.cb * dvy;
+            dy[v(xi)] = (g.fn_ * g.ca - f * g.sa + fbx) / self.mi;
+            dy[v(yi)] = (g.fn_ * g.sa + f * g.ca + fby) / self.mi;
+            dy[v(xo)] = (-fbx - self.ks * y[xo] - self.cs * y[v(xo)]) / self.mo;
+            dy[v(yo)] = (-fby - self.ks * y[yo] - self.cs * y[v(yo)]) / self.mo;
+            d_cb += self.cb * (dvx * dvx + dvy * dvy);
+            d_sup += self.cs * (y[v(xo)].powi(2) + y[v(yo)].powi(2));
+        }
+        // Eqs. 5-6.
+        let dw1 = (ft[0] * c.rb - td1) / self.ipb;
+        let dw2 = (ft[1] * c.rb - td2 + tza) / self.ipb;
+        dy[v(SI1)] = dw1;
+        dy[v(SI2)] = dw2;
+        // Axial model of Fig. 3.
+        let dz = y[ZI2] - y[ZO2];
+        let dvz = y[v(ZI2)] - y[v(ZO2)];
+        let fba = -kba * dz - self.cba * dvz;
+        dy[v(ZI2)] = (fba + fcz) / self.mi;
+        dy[v(ZO2)] = (-fba - self.ksa * y[ZO2] - self.csa * y[v(ZO2)]) / self.mo;
+        d_cb += self.cba * dvz * dvz;
+        d_sup += self.csa * y[v(ZO2)].powi(2);
+
+        // Parametric stiffness power 1/2 dK/dw * dw/dt * d^2 (for the energy account only).
+        {
+            let h = 1e-3 * (1.0 + w1.abs());
+            let (kp, _) = self.stiffness.at(w1.abs() + h);
+            let (km, _) = self.stiffness.at((w1.abs() - h).max(0.0));
+            let dk1 = (kp - km) / ((w1.abs() + h) - (w1.abs() - h).max(0.0)) * w1.signum();
+            let h2 = 1e-3 * (1.0 + w2.abs());
+            let (kp2, kap) = self.stiffness.at(w2.abs() + h2);
+            let (km2, kam) = self.stiffness.at((w2.abs() - h2).max(0.0));
+            let den2 = (w2.abs() + h2) - (w2.abs() - h2).max(0.0);
+            let dk2 = (kp2 - km2) / den2 * w2.signum();
+            let dka = (kap - kam) / den2 * w2.signum();
+            let d1sq = (y[XI1] - y[XO1]).powi(2) + (y[YI1] - y[YO1]).powi(2);
+            let d2sq = (y[XI2] - y[XO2]).powi(2) + (y[YI2] - y[YO2]).powi(2);
+            p_param = 0.5 * (dk1 * dw1 * d1sq + dk2 * dw2 * d2sq + dka * dw2 * dz * dz);
+        }
+
+        // --- Power losses (PL1, PL2) and quadratures.
+        let pl1 = [td1 * w1, td2 * w2];
+        let pl2 = [ft[0] * g1.vrel(c, w, w1), ft[1] * g2.vrel(c, w, w2) + tza * dwz];
+        dy[Q_DRAG1] = pl1[0];
+        dy[Q_DRAG2] = pl1[1];
+        dy[Q_CONT1] = pl2[0];
+        dy[Q_CONT2] = pl2[1];
+        dy[Q_IMP1] = g1.fn_;
+        dy[Q_IMP2] = g2.fn_;
+        dy[Q_IMPZ] = fcz;
+        dy[Q_DHUB] = hf.diss + hm.diss;
+        dy[Q_DCB] = d_cb;
+        dy[Q_DSUP] = d_sup;
+        dy[Q_WUNB] = ufx * y[v(XF)] + ufy * y[v(YF)] + umx * y[v(XM)] + umy * y[v(YM)];
+        dy[Q_WCROSS] = hf.cross + hm.cross;
+        dy[Q_WPARAM] = p_param;
+        let cc = c.c * c.c;
+        dy[Q_BW1] = (-g1.cross).max(0.0) / cc;
+        dy[Q_BW2] = (-g2.cross).max(0.0) / cc;
+        dy[Q_TCONT] = if g1.fn_ > 0.0 || g2.fn_ > 0.0 { 1.0 } else { 0.0 };
+
+        Forces {
+            fn_: [g1.fn_, g2.fn_],
+            ft,
+            alpha: [g1.sa.atan2(g1.ca), g2.sa.atan2(g2.ca)],
+            s: [g1.s, g2.s],
+            whirl: [g1.whirl(), g2.whirl()],
+            fcz,
+            tza,
+            td: [td1, td2],
+            pl1,
+            pl2,
+            rolling,
+            w,
+            kb: [kb1, kb2, kba],
+        }
+    }
+
+    /// The energy account at a state (paper Fig. 18).
+    pub fn energy(&self, y: &[f64; N]) -> EnergyTerms {
+        let w = self.spin_rate(y);
+        let sq = |a: f64, b: f64| a * a + b * b;
+        // Rotor kinetic energy less the initial spin's: 1/2 I (w^2 - w0^2) without cancellation.
+        let dwr = y[v(SPIN)];
+        let spin_ke_change = 0.5 * self.ipt * dwr * (2.0 * self.w0 + dwr);
+        let mut ke = spin_ke_change
+            + 0.5 * self.ms * (sq(y[v(XR)], y[v(YR)]) + y[v(ZR)].powi(2))
+            + 0.5 * self.its * sq(y[v(TXR)], y[v(TYR)]);
+        let mut pe_g = -self.ms * self.g * y[ZR];
+        for (h, [bx, by, bz, btx, bty]) in
+            [(&self.fly, [XF, YF, ZF, TXF, TYF]), (&self.mot, [XM, YM, ZM, TXM, TYM])]
+        {
+            ke += 0.5 * h.m * (sq(y[v(bx)], y[v(by)]) + y[v(bz)].powi(2))
+                + 0.5 * h.it * sq(y[v(btx)], y[v(bty)]);
+            pe_g -= h.m * self.g * y[bz];
+        }
+        let pe_side = -(self.fsl.0 * y[XR] + self.fsl.1 * y[YR]);
+        // Hubs (symmetric part of the cross coupling is conservative).
+        let mut pe_hub = 0.0;
+        for (h, [bx, by, bz, btx, bty]) in
+            [(&self.fly, [XF, YF, ZF, TXF, TYF]), (&self.mot, [XM, YM, ZM, TXM, TYM])]
+        {
+            let ex = y[bx] - y[XR] - h.d * y[TYR];
+            let ey = y[by] - y[YR] + h.d * y[TXR];
+            let etx = y[btx] - y[TXR];
+            let ety = y[bty] - y[TYR];
+            let ez = y[bz] - y[ZR];
+            pe_hub += 0.5 * h.kt * sq(ex, ey)
+                + 0.5 * (h.kxy + h.kyx) * ex * ey
+                + 0.5 * h.kr * sq(etx, ety)
+                + 0.5 * (h.krxy + h.kryx) * etx * ety
+                + 0.5 * h.ka * ez * ez;
+        }
+        let race_ke = 0.5
+            * self.mi
+            * (sq(y[v(XI1)], y[v(YI1)]) + sq(y[v(XI2)], y[v(YI2)]) + y[v(ZI2)].powi(2))
+            + 0.5
+                * self.mo
+                * (sq(y[v(XO1)], y[v(YO1)]) + sq(y[v(XO2)], y[v(YO2)]) + y[v(ZO2)].powi(2))
+            + 0.5 * self.ipb * (y[v(SI1)].powi(2) + y[v(SI2)].powi(2));
+        let (kb1, _) = self.stiffness.at(y[v(SI1)]);
+        let (kb2, kba) = self.stiffness.at(y[v(SI2)]);
+        let pe_cb = 0.5 * kb1 * sq(y[XI1] - y[XO1], y[YI1] - y[YO1])
+            + 0.5 * kb2 * sq(y[XI2] - y[XO2], y[YI2] - y[YO2])
+            + 0.5 * kba * (y[ZI2] - y[ZO2]).powi(2);
+        let pe_sup = 0.5 * self.ks * (sq(y[XO1], y[YO1]) + sq(y[XO2], y[YO2]))
+            + 0.5 * self.ksa * y[ZO2].powi(2);
+        let c = &self.contact;
+        let mut pe_contact = 0.0;
+        for (z, xi, yi) in [(self.z1, XI1, YI1), (self.z2, XI2, YI2)] {
+            let (x, yy, _, _) = self.rotor_at(y, z);
+            let s = (x - y[xi]).hypot(yy - y[yi]) - c.c;
+            if s > 0.0 {
+                pe_contact += c.k * s.powf(c.n + 1.0) / (c.n + 1.0);
+            }
+        }
+        let delta = (y[ZR] - y[ZI2]) - self.delta_drop;
+        if delta > 0.0 {
+            pe_contact += 0.5 * self.kc * delta * delta;
+        }
+        let _ = w;
+        EnergyTerms {
+            rotor_mechanical: ke + pe_g + pe_side,
+            input_work: y[Q_WUNB] + y[Q_WCROSS],
+            race_kinetic: race_ke,
+            hub_elastic: pe_hub,
+            bearing_elastic: pe_cb,
+            support_elastic: pe_sup,
+            contact_elastic: pe_contact,
+            hub_dissipated: y[Q_DHUB],
+            damper_dissipated: y[Q_DCB] + y[Q_DSUP],
+            heat: y[Q_DRAG1] + y[Q_DRAG2] + y[Q_CONT1] + y[Q_CONT2],
+            parametric: y[Q_WPARAM],
+        }
+    }
+}
+
+/// Terms of the energy account (J). The rotor's mechanical energy is counted relative to the
+/// initial spin's kinetic energy.
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct EnergyTerms {
+    /// Rotor kinetic + gravity + side-load potential energy (less the initial spin energy).
+    pub rotor_mechanical: f64,
+    /// Work done on the rotor by the unbalance forces and non-conservative hub stiffness.
+    pub input_work: f64,
+    /// Races' kinetic energy.
+    pub race_kinetic: f64,
+    /// Hub springs.
+    pub hub_elastic: f64,
+    /// Bearing springs K_b, K_ba.
+    pub bearing_elastic: f64,
+    /// Support springs K_s, K_sa.
+    pub support_elastic: f64,
+    /// Radial Hertz and axial face contact energy.
+    pub contact_elastic: f64,
+    /// Dissipated in the hub dampers.
+    pub hub_dissipated: f64,
+    /// Dissipated in the bearing and support dampers.
+    pub damper_dissipated: f64,
+    /// Heat: drag and contact sliding.
+    pub heat: f64,
+    /// Energy put into the bearing springs by the speed dependence of their stiffness.
+    pub parametric: f64,
+}
+
+impl EnergyTerms {
+    /// Energy transferred out of the rotor's "source" terms (Fig. 18, "accounted").
+    pub fn accounted(&self) -> f64 {
+        self.race_kinetic
+            + self.hub_elastic
+            + self.bearing_elastic
+            + self.support_elastic
+            + self.contact_elastic
+            + self.hub_dissipated
+            + self.damper_dissipated
+            + self.heat
+            - self.parametric
+    }
+}

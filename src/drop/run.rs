@@ -1,0 +1,488 @@
+//! Running a drop: initial state, the integration loop, divergence checks, index tracking,
+//! the time history and the energy account.
+
+use std::cell::Cell;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::contact::hertz;
+use super::indices::Indices;
+use super::integrator::{Counters, Settings, StepFailure, Stepper, System};
+use super::model::{CbStiffness, EnergyTerms, Forces, Model};
+use super::state::*;
+use crate::machine::{Machine, RPM};
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum RunStatus {
+    /// Reached the end time.
+    Completed,
+    /// Stopped early: the time and the reason.
+    Failed {
+        /// Simulated time of the failure, s.
+        t: f64,
+        /// What happened.
+        reason: String,
+    },
+}
+
+/// Solver work and time.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// RHS evaluations.
+    pub rhs_evaluations: u64,
+    /// Wall time of the integration, s.
+    pub wall_seconds: f64,
+    /// Simulated time, s.
+    pub simulated_seconds: f64,
+}
+
+/// The energy account (paper Fig. 18).
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct EnergyAccount {
+    /// Drop of the rotor's kinetic + potential energy (plus the work the unbalance forces
+    /// put in), J.
+    pub rotor_energy_drop_j: f64,
+    /// What went into race kinetic energy, springs, dampers, hubs and heat, J.
+    pub accounted_j: f64,
+    /// `rotor_energy_drop_j - accounted_j`, J.
+    pub residual_j: f64,
+    /// Residual as a percentage of the rotor's energy drop.
+    pub residual_percent: f64,
+    /// The terms at the end of the run.
+    pub terms: EnergyTerms,
+}
+
+/// One row of the time history.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Rotor at the top CB, x, m.
+    pub x_top_m: f64,
+    /// Rotor at the top CB, y, m.
+    pub y_top_m: f64,
+    /// Rotor at the bottom CB, x, m.
+    pub x_bottom_m: f64,
+    /// Rotor at the bottom CB, y, m.
+    pub y_bottom_m: f64,
+    /// Top inner race x, m.
+    pub inner_x_top_m: f64,
+    /// Top inner race y, m.
+    pub inner_y_top_m: f64,
+    /// Bottom inner race x, m.
+    pub inner_x_bottom_m: f64,
+    /// Bottom inner race y, m.
+    pub inner_y_bottom_m: f64,
+    /// Top outer race x, m.
+    pub outer_x_top_m: f64,
+    /// Top outer race y, m.
+    pub outer_y_top_m: f64,
+    /// Bottom outer race x, m.
+    pub outer_x_bottom_m: f64,
+    /// Bottom outer race y, m.
+    pub outer_y_bottom_m: f64,
+    /// Shaft axial position (down), m.
+    pub z_shaft_m: f64,
+    /// Bottom inner race axial position, m.
+    pub z_inner_m: f64,
+    /// Bottom outer race axial position, m.
+    pub z_outer_m: f64,
+    /// Rotor spin, rpm.
+    pub shaft_speed_rpm: f64,
+    /// Top inner race spin, rpm.
+    pub race_speed_top_rpm: f64,
+    /// Bottom inner race spin, rpm.
+    pub race_speed_bottom_rpm: f64,
+    /// Whirl rate at the top CB, rpm.
+    pub whirl_top_rpm: f64,
+    /// Whirl rate at the bottom CB, rpm.
+    pub whirl_bottom_rpm: f64,
+    /// Contact angle at the top CB, deg.
+    pub alpha_top_deg: f64,
+    /// Contact angle at the bottom CB, deg.
+    pub alpha_bottom_deg: f64,
+    /// Normal force, top CB, N.
+    pub normal_force_top_n: f64,
+    /// Normal force, bottom CB, N.
+    pub normal_force_bottom_n: f64,
+    /// Friction force, top CB, N.
+    pub friction_force_top_n: f64,
+    /// Friction force, bottom CB, N.
+    pub friction_force_bottom_n: f64,
+    /// Axial contact force, N.
+    pub axial_force_n: f64,
+    /// Drag power, both CBs, W.
+    pub drag_power_w: f64,
+    /// Contact power, both CBs, W.
+    pub contact_power_w: f64,
+    /// Drag heat so far, J.
+    pub drag_heat_j: f64,
+    /// Contact heat so far, J.
+    pub contact_heat_j: f64,
+    /// Radial impulse so far, top CB, N s.
+    pub radial_impulse_top_ns: f64,
+    /// Radial impulse so far, bottom CB, N s.
+    pub radial_impulse_bottom_ns: f64,
+    /// Axial impulse so far, N s.
+    pub axial_impulse_ns: f64,
+    /// Rotor energy drop so far, J.
+    pub rotor_energy_drop_j: f64,
+    /// Energy accounted for so far, J.
+    pub accounted_j: f64,
+    /// 1 while the top contact rolls.
+    pub rolling_top: u8,
+    /// 1 while the bottom contact rolls.
+    pub rolling_bottom: u8,
+}
+
+/// Options of one run.
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// Override the machine's end time, s.
+    pub t_end: Option<f64>,
+    /// Record the time history at the machine's output interval.
+    pub record_history: bool,
+    /// Called now and then with the simulated time (progress bars).
+    pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+    /// Override the relative tolerance.
+    pub rtol: Option<f64>,
+}
+
+/// Everything a run produces.
+#[derive(Debug, Clone, Serialize)]
+pub struct DropResult {
+    /// How it ended.
+    pub status: RunStatus,
+    /// The indices (for a failed run: up to the failure).
+    pub indices: Indices,
+    /// The energy account.
+    pub energy: EnergyAccount,
+    /// Solver counters.
+    pub solver: SolverStats,
+    /// Friction law used (see `drop::contact`).
+    pub friction_law: String,
+    /// Time history (empty unless requested).
+    #[serde(skip)]
+    pub history: Vec<Sample>,
+}
+
+impl DropResult {
+    /// Whether the run reached its end time.
+    pub fn completed(&self) -> bool {
+        self.status == RunStatus::Completed
+    }
+}
+
+struct Sys<'a> {
+    model: &'a Model,
+    last: Cell<Forces>,
+}
+
+impl System<N> for Sys<'_> {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.last.set(self.model.eval(t, y, dy));
+    }
+}
+
+/// The initial state: the MBs let go at t = 0; every rotor body moves laterally at the
+/// initial velocity, nothing moves axially, hubs undeflected, races at rest.
+pub fn initial_state(m: &Machine) -> [f64; N] {
+    let mut y = [0.0; N];
+    let (vx, vy) = (m.initial.lateral_velocity_x_m_per_s, m.initial.lateral_velocity_y_m_per_s);
+    for (x, yy) in [(XR, YR), (XF, YF), (XM, YM)] {
+        y[v(x)] = vx;
+        y[v(yy)] = vy;
+    }
+    y[SPIN] = m.initial.spin_angle_deg.to_radians();
+    y
+}
+
+/// Absolute tolerances per state component from the machine's characteristic sizes.
+fn tolerances(m: &Machine) -> [f64; N] {
+    let s = m.simulation.absolute_tolerance_scale;
+    let c = m.catcher_bearing.radial_clearance_m;
+    let l = m.geometry.bottom_catcher_position_m.abs().max(m.geometry.top_catcher_position_m.abs());
+    let vref = c * 1e3; // clearance per millisecond
+    let mut a = [f64::INFINITY; N];
+    for i in [XR, YR, ZR, XF, YF, ZF, XM, YM, ZM, XI1, YI1, XO1, YO1, XI2, YI2, ZI2, XO2, YO2, ZO2]
+    {
+        a[i] = s * c;
+        a[v(i)] = s * vref;
+    }
+    for i in [TXR, TYR, TXF, TYF, TXM, TYM] {
+        a[i] = s * c / l;
+        a[v(i)] = s * vref / l;
+    }
+    a[SPIN] = 1e-3; // spin angle (deviation): only phases the unbalance
+    a[v(SPIN)] = s; // rotor spin deviation, rad/s
+    let w0 = m.initial_spin().max(1.0);
+    a[v(SI1)] = s * w0;
+    a[v(SI2)] = s * w0;
+    a
+}
+
+fn wrap(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    a - tau * ((a + std::f64::consts::PI) / tau).floor()
+}
+
+/// Run a drop with a given CB stiffness model.
+pub fn simulate_with(
+    m: &Machine,
+    stiffness: Box<dyn CbStiffness>,
+    opts: &RunOptions,
+) -> DropResult {
+    let model = Model::new(m, stiffness);
+    let sim = &m.simulation;
+    let t_end = opts.t_end.unwrap_or(sim.end_time_s);
+    let settings = Settings {
+        rtol: opts.rtol.unwrap_or(sim.relative_tolerance),
+        atol: tolerances(m),
+        h_max: sim.max_step_s,
+        h_min: sim.min_step_s,
+        h0: 1e-6,
+    };
+    let sys = Sys { model: &model, last: Cell::new(Forces::default()) };
+    let y0 = initial_state(m);
+    let wall = Instant::now();
+    let mut st = Stepper::new(&sys, 0.0, y0, settings);
+    let e0 = model.energy(&y0);
+
+    let c = model.contact.c;
+    let mbc = m.magnetic_bearing.radial_clearance_m;
+    let (zmb1, zmb2) =
+        (m.geometry.top_magnetic_bearing_position_m, m.geometry.bottom_magnetic_bearing_position_m);
+    let (z1, z2) = model.cb_positions();
+    let max_pen = sim.max_penetration_clearances * c;
+    let whirl_window = 0.05f64.min(t_end);
+    let t_whirl = t_end - whirl_window;
+
+    let mut ix = Indices::default();
+    let mut max_exc: f64 = 0.0;
+    let mut alpha_prev = [0.0f64; 2];
+    let mut alpha_acc = [0.0f64; 2];
+    let mut in_window = t_whirl <= 0.0;
+    let mut history = Vec::new();
+    let out_dt = sim.output_interval_s;
+    let mut next_out = 0.0;
+    let mut status = RunStatus::Completed;
+    let mut next_progress = 0.0;
+
+    let excursion = |y: &[f64; N]| -> f64 {
+        let (a, b, _, _) = model.rotor_at(y, zmb1);
+        let (p, q, _, _) = model.rotor_at(y, zmb2);
+        a.hypot(b).max(p.hypot(q))
+    };
+    let alphas = |y: &[f64; N]| -> [f64; 2] {
+        let (a, b, _, _) = model.rotor_at(y, z1);
+        let (p, q, _, _) = model.rotor_at(y, z2);
+        [(b - y[YI1]).atan2(a - y[XI1]), (q - y[YI2]).atan2(p - y[XI2])]
+    };
+    alpha_prev = if in_window { alphas(&y0) } else { alpha_prev };
+    let sample = |t: f64, y: &[f64; N], f: &Forces, out: &mut Vec<Sample>| {
+        let (x1, y1, _, _) = model.rotor_at(y, z1);
+        let (x2, y2, _, _) = model.rotor_at(y, z2);
+        let e = model.energy(y);
+        out.push(Sample {
+            t_s: t,
+            x_top_m: x1,
+            y_top_m: y1,
+            x_bottom_m: x2,
+            y_bottom_m: y2,
+            inner_x_top_m: y[XI1],
+            inner_y_top_m: y[YI1],
+            inner_x_bottom_m: y[XI2],
+            inner_y_bottom_m: y[YI2],
+            outer_x_top_m: y[XO1],
+            outer_y_top_m: y[YO1],
+            outer_x_bottom_m: y[XO2],
+            outer_y_bottom_m: y[YO2],
+            z_shaft_m: y[ZR],
+            z_inner_m: y[ZI2],
+            z_outer_m: y[ZO2],
+            shaft_speed_rpm: f.w / RPM,
+            race_speed_top_rpm: y[v(SI1)] / RPM,
+            race_speed_bottom_rpm: y[v(SI2)] / RPM,
+            whirl_top_rpm: f.whirl[0] / RPM,
+            whirl_bottom_rpm: f.whirl[1] / RPM,
+            alpha_top_deg: f.alpha[0].to_degrees(),
+            alpha_bottom_deg: f.alpha[1].to_degrees(),
+            normal_force_top_n: f.fn_[0],
+            normal_force_bottom_n: f.fn_[1],
+            friction_force_top_n: f.ft[0],
+            friction_force_bottom_n: f.ft[1],
+            axial_force_n: f.fcz,
+            drag_power_w: f.pl1[0] + f.pl1[1],
+            contact_power_w: f.pl2[0] + f.pl2[1],
+            drag_heat_j: y[Q_DRAG1] + y[Q_DRAG2],
+            contact_heat_j: y[Q_CONT1] + y[Q_CONT2],
+            radial_impulse_top_ns: y[Q_IMP1],
+            radial_impulse_bottom_ns: y[Q_IMP2],
+            axial_impulse_ns: y[Q_IMPZ],
+            rotor_energy_drop_j: e0.rotor_mechanical - e.rotor_mechanical + e.input_work,
+            accounted_j: e.accounted() - e0.accounted(),
+            rolling_top: f.rolling[0] as u8,
+            rolling_bottom: f.rolling[1] as u8,
+        });
+    };
+    let mut scratch = [0.0; N];
+    let mut dscratch = [0.0; N];
+
+    while st.t < t_end {
+        if let Err(e) = st.step(&sys, t_end) {
+            status = RunStatus::Failed {
+                t: st.t,
+                reason: match e {
+                    StepFailure::StepCollapse { t, h } => {
+                        format!("step size collapsed to {h:.3e} s at t = {t:.6} s")
+                    }
+                    StepFailure::NotFinite { t } => {
+                        format!("the state became NaN/infinite at t = {t:.6} s")
+                    }
+                },
+            };
+            break;
+        }
+        let y = &st.y;
+        let f = sys.last.get(); // forces at the step end (the FSAL stage)
+                                // Divergence: a penetration no real contact reaches.
+        let smax = f.s[0].max(f.s[1]).max(y[ZR] - y[ZI2] - m.initial.axial_gap_m);
+        if smax > max_pen {
+            status = RunStatus::Failed {
+                t: st.t,
+                reason: format!(
+                    "diverged: contact penetration {:.3e} m exceeds {:.3e} m at t = {:.6} s",
+                    smax, max_pen, st.t
+                ),
+            };
+            break;
+        }
+        if st.counters.steps as usize >= sim.max_steps {
+            status = RunStatus::Failed {
+                t: st.t,
+                reason: format!(
+                    "more than {} steps (simulation.max_steps) by t = {:.6} s",
+                    sim.max_steps, st.t
+                ),
+            };
+            break;
+        }
+        // Peaks: the step end, and inside contact steps the dense output at 3 interior points.
+        let mut peak_r = f.fn_[0].max(f.fn_[1]);
+        let mut peak_z = f.fcz;
+        max_exc = max_exc.max(excursion(y));
+        let (ta, tb) = (st.t_prev(), st.t);
+        if peak_r > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
+            for j in 1..4 {
+                let t = ta + (tb - ta) * j as f64 / 4.0;
+                for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2] {
+                    scratch[i] = st.dense(i, t);
+                }
+                let (a, b, _, _) = model.rotor_at(&scratch, z1);
+                let (p, q, _, _) = model.rotor_at(&scratch, z2);
+                for s in [
+                    (a - scratch[XI1]).hypot(b - scratch[YI1]) - c,
+                    (p - scratch[XI2]).hypot(q - scratch[YI2]) - c,
+                ] {
+                    if s > 0.0 {
+                        peak_r = peak_r.max(hertz(model.contact.k, model.contact.n, s));
+                    }
+                }
+                let d = scratch[ZR] - scratch[ZI2] - m.initial.axial_gap_m;
+                if d > 0.0 {
+                    peak_z = peak_z.max(m.face_stiffness() * d);
+                }
+                max_exc = max_exc.max(excursion(&scratch));
+            }
+        }
+        ix.peak_radial_force_n = ix.peak_radial_force_n.max(peak_r);
+        ix.peak_axial_force_n = ix.peak_axial_force_n.max(peak_z);
+        let p1 = f.pl1[0] + f.pl1[1];
+        let p2 = f.pl2[0] + f.pl2[1];
+        ix.max_drag_power_w = ix.max_drag_power_w.max(p1);
+        ix.max_contact_power_w = ix.max_contact_power_w.max(p2);
+        ix.max_total_power_w = ix.max_total_power_w.max(p1 + p2);
+        // Final whirl: unwrapped contact angle over the last window.
+        if !in_window && tb >= t_whirl {
+            for i in 0..N {
+                scratch[i] = st.dense(i, t_whirl);
+            }
+            alpha_prev = alphas(&scratch);
+            in_window = true;
+        }
+        if in_window {
+            let a = alphas(y);
+            for j in 0..2 {
+                alpha_acc[j] += wrap(a[j] - alpha_prev[j]);
+            }
+            alpha_prev = a;
+        }
+        if opts.record_history {
+            while next_out <= tb + 1e-12 && next_out <= t_end + 1e-12 {
+                st.dense_all(next_out.min(tb), &mut scratch);
+                let fo = model.eval(next_out, &scratch, &mut dscratch);
+                sample(next_out, &scratch, &fo, &mut history);
+                next_out += out_dt;
+            }
+        }
+        if let Some(p) = opts.progress {
+            if st.t >= next_progress {
+                p(st.t);
+                next_progress = st.t + t_end / 200.0;
+            }
+        }
+    }
+
+    let y = st.y;
+    let t_done = st.t;
+    ix.radial_impulse_ns = y[Q_IMP1].max(y[Q_IMP2]);
+    ix.axial_impulse_ns = y[Q_IMPZ];
+    ix.shaft_speed_drop_rpm = -y[v(SPIN)] / RPM;
+    ix.final_race_speed_rpm = y[v(SI1)].max(y[v(SI2)]) / RPM;
+    ix.drag_heat_j = y[Q_DRAG1] + y[Q_DRAG2];
+    ix.contact_heat_j = y[Q_CONT1] + y[Q_CONT2];
+    ix.total_heat_j = ix.drag_heat_j + ix.contact_heat_j;
+    let win = (t_done - t_whirl).max(1e-12).min(whirl_window);
+    ix.final_whirl_top_rpm = alpha_acc[0] / win / RPM;
+    ix.final_whirl_bottom_rpm = alpha_acc[1] / win / RPM;
+    ix.min_air_gap_mm = (mbc - max_exc) * 1e3;
+    ix.backward_whirl_rpm = 0.5 * (y[Q_BW1] + y[Q_BW2]) / t_done.max(1e-12) / RPM;
+    ix.contact_time_fraction = y[Q_TCONT] / t_done.max(1e-12);
+
+    let e = model.energy(&y);
+    let drop = e0.rotor_mechanical - e.rotor_mechanical + e.input_work - e0.input_work;
+    let acc = e.accounted() - e0.accounted();
+    let energy = EnergyAccount {
+        rotor_energy_drop_j: drop,
+        accounted_j: acc,
+        residual_j: drop - acc,
+        residual_percent: if drop.abs() > 0.0 { 100.0 * (drop - acc) / drop } else { 0.0 },
+        terms: e,
+    };
+    let Counters { steps, rejected_steps, rhs_evaluations } = st.counters;
+    DropResult {
+        status,
+        indices: ix,
+        energy,
+        solver: SolverStats {
+            steps,
+            rejected_steps,
+            rhs_evaluations,
+            wall_seconds: wall.elapsed().as_secs_f64(),
+            simulated_seconds: t_done,
+        },
+        friction_law: format!(
+            "rolling band |u| < {:.1e} m/s on the spin slip, mu_s clip, mu_d sliding",
+            model.contact.band
+        ),
+        history,
+    }
+}

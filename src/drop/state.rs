@@ -1,0 +1,117 @@
+//! The one place that knows the state layout.
+//!
+//! 28 degrees of freedom (paper section 2): rotor 16 (shaft x, y, z, theta_x, theta_y, spin;
+//! flywheel and motor x, y, z, theta_x, theta_y), top CB 5 (inner race x, y, spin; outer race
+//! x, y), bottom CB 7 (inner race x, y, z, spin; outer race x, y, z). The state holds the 28
+//! positions, then the 28 velocities, then quadratures (heat, impulses, work terms).
+//!
+//! The rotor's spin is stored as its deviation from the initial spin, `w - w0` (and the spin
+//! angle as `theta - w0 t`), so that the relative tolerance acts on the small change the
+//! contacts make rather than on 40 000 rpm; the energy account then keeps its accuracy.
+
+/// Degrees of freedom.
+pub const NDOF: usize = 28;
+/// Quadrature states.
+pub const NQ: usize = 16;
+/// State size.
+pub const N: usize = 2 * NDOF + NQ;
+
+// Positions (velocities are at the same index + NDOF).
+/// Shaft x.
+pub const XR: usize = 0;
+/// Shaft y.
+pub const YR: usize = 1;
+/// Shaft z (down).
+pub const ZR: usize = 2;
+/// Shaft tilt about x.
+pub const TXR: usize = 3;
+/// Shaft tilt about y.
+pub const TYR: usize = 4;
+/// Rotor spin angle less `w0 t`.
+pub const SPIN: usize = 5;
+/// Flywheel x.
+pub const XF: usize = 6;
+/// Flywheel y.
+pub const YF: usize = 7;
+/// Flywheel z.
+pub const ZF: usize = 8;
+/// Flywheel tilt x.
+pub const TXF: usize = 9;
+/// Flywheel tilt y.
+pub const TYF: usize = 10;
+/// Motor x.
+pub const XM: usize = 11;
+/// Motor y.
+pub const YM: usize = 12;
+/// Motor z.
+pub const ZM: usize = 13;
+/// Motor tilt x.
+pub const TXM: usize = 14;
+/// Motor tilt y.
+pub const TYM: usize = 15;
+/// Top inner race x.
+pub const XI1: usize = 16;
+/// Top inner race y.
+pub const YI1: usize = 17;
+/// Top inner race spin angle.
+pub const SI1: usize = 18;
+/// Top outer race x.
+pub const XO1: usize = 19;
+/// Top outer race y.
+pub const YO1: usize = 20;
+/// Bottom inner race x.
+pub const XI2: usize = 21;
+/// Bottom inner race y.
+pub const YI2: usize = 22;
+/// Bottom inner race z.
+pub const ZI2: usize = 23;
+/// Bottom inner race spin angle.
+pub const SI2: usize = 24;
+/// Bottom outer race x.
+pub const XO2: usize = 25;
+/// Bottom outer race y.
+pub const YO2: usize = 26;
+/// Bottom outer race z.
+pub const ZO2: usize = 27;
+
+/// Velocity index of position index `i`.
+#[inline]
+pub const fn v(i: usize) -> usize {
+    i + NDOF
+}
+
+// Quadratures.
+const Q0: usize = 2 * NDOF;
+/// Drag heat, top CB, J.
+pub const Q_DRAG1: usize = Q0;
+/// Drag heat, bottom CB, J.
+pub const Q_DRAG2: usize = Q0 + 1;
+/// Contact (sliding) heat, top CB, J.
+pub const Q_CONT1: usize = Q0 + 2;
+/// Contact (sliding) heat, bottom CB, incl. axial face sliding, J.
+pub const Q_CONT2: usize = Q0 + 3;
+/// Radial impulse, top CB, N s.
+pub const Q_IMP1: usize = Q0 + 4;
+/// Radial impulse, bottom CB, N s.
+pub const Q_IMP2: usize = Q0 + 5;
+/// Axial impulse, N s.
+pub const Q_IMPZ: usize = Q0 + 6;
+/// Energy dissipated in the hub dampers, J.
+pub const Q_DHUB: usize = Q0 + 7;
+/// Energy dissipated in the bearing dampers C_b, C_ba, J.
+pub const Q_DCB: usize = Q0 + 8;
+/// Energy dissipated in the support dampers C_s, C_sa, J.
+pub const Q_DSUP: usize = Q0 + 9;
+/// Work of the unbalance forces, J.
+pub const Q_WUNB: usize = Q0 + 10;
+/// Work of the non-conservative (antisymmetric cross-coupled) hub stiffness, J.
+pub const Q_WCROSS: usize = Q0 + 11;
+/// Energy put into the bearing springs by their speed-dependent stiffness
+/// (`integral of 1/2 dK/dt d^2`), J.
+pub const Q_WPARAM: usize = Q0 + 12;
+/// Backward-whirl integral, top CB: `integral of max(0, -(dx dy' - dy dx'))/c^2`, rad.
+pub const Q_BW1: usize = Q0 + 13;
+/// Backward-whirl integral, bottom CB, rad.
+pub const Q_BW2: usize = Q0 + 14;
+/// Contact time (either CB in radial contact), s.
+pub const Q_TCONT: usize = Q0 + 15;
