@@ -16,4 +16,4 @@ pub mod state;
 
 pub use indices::{Indices, OUTPUT_NAMES, PI_NAMES};
 pub use model::{CbStiffness, ConstantStiffness};
-pub use run::{simulate_with, DropResult, RunOptions, RunStatus, Sample};
+pub use run::{simulate, simulate_with, DropResult, RunOptions, RunStatus, Sample};

@@ -168,9 +168,36 @@ pub struct DropResult {
     pub solver: SolverStats,
     /// Friction law used (see `drop::contact`).
     pub friction_law: String,
+    /// Discrete events.
+    pub events: Events,
     /// Time history (empty unless requested).
     #[serde(skip)]
     pub history: Vec<Sample>,
+    /// The state at the end of the run (layout: [`super::state`]).
+    #[serde(skip)]
+    pub final_state: Vec<f64>,
+}
+
+/// Discrete events, located on the dense output.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Events {
+    /// First axial contact with the bottom CB's face, s.
+    pub first_axial_contact_s: Option<f64>,
+    /// First radial contact in either CB, s.
+    pub first_radial_contact_s: Option<f64>,
+}
+
+/// Locate the root of `f` on `[a, b]` (f(a) <= 0 < f(b)) by bisection.
+fn bisect(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if f(m) > 0.0 {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    0.5 * (a + b)
 }
 
 impl DropResult {
@@ -335,6 +362,8 @@ pub fn simulate_with(
     };
     let mut scratch = [0.0; N];
     let mut dscratch = [0.0; N];
+    let mut events = Events::default();
+    let gap = m.initial.axial_gap_m;
 
     while st.t < t_end {
         if let Err(e) = st.step(&sys, t_end) {
@@ -402,6 +431,23 @@ pub fn simulate_with(
                 }
                 max_exc = max_exc.max(excursion(&scratch));
             }
+        }
+        if events.first_axial_contact_s.is_none() && y[ZR] - y[ZI2] - gap > 0.0 {
+            events.first_axial_contact_s =
+                Some(bisect(ta, tb, |t| st.dense(ZR, t) - st.dense(ZI2, t) - gap));
+        }
+        if events.first_radial_contact_s.is_none() && peak_r > 0.0 {
+            let pen = |t: f64| {
+                let mut q = [0.0; N];
+                for i in [XR, YR, TXR, TYR, XI1, YI1, XI2, YI2] {
+                    q[i] = st.dense(i, t);
+                }
+                let (a, b, _, _) = model.rotor_at(&q, z1);
+                let (p, r, _, _) = model.rotor_at(&q, z2);
+                ((a - q[XI1]).hypot(b - q[YI1]) - c).max((p - q[XI2]).hypot(r - q[YI2]) - c)
+            };
+            events.first_radial_contact_s =
+                Some(if pen(ta) > 0.0 { ta } else { bisect(ta, tb, pen) });
         }
         ix.peak_radial_force_n = ix.peak_radial_force_n.max(peak_r);
         ix.peak_axial_force_n = ix.peak_axial_force_n.max(peak_z);
@@ -483,6 +529,14 @@ pub fn simulate_with(
             "rolling band |u| < {:.1e} m/s on the spin slip, mu_s clip, mu_d sliding",
             model.contact.band
         ),
+        events,
         history,
+        final_state: y.to_vec(),
     }
+}
+
+/// Run a drop of `m` with the CB stiffness table built from its ball bearing model.
+pub fn simulate(m: &Machine, opts: &RunOptions) -> DropResult {
+    // Placeholder until the bearing model lands: a constant stiffness.
+    simulate_with(m, Box::new(super::model::ConstantStiffness(2.0e7, 1.0e7)), opts)
 }
