@@ -82,17 +82,35 @@ impl ContactGeometry {
 pub fn geometry(c: &CbContact, dx: f64, dy: f64, dvx: f64, dvy: f64) -> ContactGeometry {
     let r2 = dx * dx + dy * dy;
     let r = r2.sqrt();
+    debug_assert!(r.is_finite() || r.is_nan());
     let (ca, sa) = if r > 0.0 { (dx / r, dy / r) } else { (1.0, 0.0) };
     let s = r - c.c;
     let fn_ = if s > 0.0 { hertz(c.k, c.n, s) } else { 0.0 };
     ContactGeometry { s, ca, sa, fn_, vt: -dvx * sa + dvy * ca, cross: dx * dvy - dy * dvx, r2 }
 }
 
+/// Cube root of a positive finite number to full double precision: an exponent-bit
+/// estimate (about 3% off) refined by three Halley steps `y <- y (y^3 + 2x) / (2 y^3 + x)`
+/// (cubic convergence: 3e-2, 1e-5, 1e-15, below rounding). About 4x faster than `f64::cbrt`
+/// on this toolchain, whose software cube root was a third of the simulator's time.
+#[inline]
+pub fn cbrt_pos(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_normal()) {
+        return x.cbrt();
+    }
+    let mut y = f64::from_bits(x.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
+    for _ in 0..3 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    y
+}
+
 /// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by two cube roots).
 #[inline]
 pub fn hertz(k: f64, n: f64, s: f64) -> f64 {
     if (n - 10.0 / 9.0).abs() < 1e-12 {
-        k * s * s.cbrt().cbrt()
+        k * s * cbrt_pos(cbrt_pos(s))
     } else if (n - 1.5).abs() < 1e-12 {
         k * s * s.sqrt()
     } else {
@@ -190,6 +208,15 @@ mod tests {
             mu_d: 0.1,
             band: 1e-4,
         }
+    }
+
+    #[test]
+    fn fast_cube_root_is_exact_to_rounding() {
+        for x in [1e-300, 1e-20, 3.7e-9, 0.5, 1.0, 2.0, 27.0, 1e5, 8.9e150] {
+            let y = cbrt_pos(x);
+            assert!((y / x.cbrt() - 1.0).abs() < 4e-16, "{x}: {y} vs {}", x.cbrt());
+        }
+        assert_eq!(cbrt_pos(0.0), 0.0);
     }
 
     #[test]

@@ -239,7 +239,7 @@ impl<const N: usize> Stepper<N> {
                 self.rejected_last = true;
                 continue;
             }
-            const BETA: f64 = 0.04;
+            const BETA: f64 = 0.08;
             const EXPO: f64 = 0.2 - BETA * 0.75;
             if err <= 1.0 {
                 let mut fac = err.max(1e-10).powf(-EXPO) * self.err_old.powf(BETA) * 0.9;

@@ -71,7 +71,7 @@ impl Drag {
         let fbeta = (self.axial_factor * fa - 0.1 * fr).max(fr);
         let nun = self.nu0 * w.abs() / RPM;
         let tv = if nun > 2000.0 {
-            let c = nun.cbrt();
+            let c = super::contact::cbrt_pos(nun);
             self.visc_coeff * c * c
         } else {
             self.visc_low
@@ -88,7 +88,8 @@ struct Hub {
     it: f64,
     d: f64,
     me: f64,
-    phase: f64,
+    cphase: f64,
+    sphase: f64,
     kt: f64,
     kxy: f64,
     kyx: f64,
@@ -147,8 +148,8 @@ pub struct Forces {
     pub fn_: [f64; 2],
     /// Tangential (friction) force on the inner race, N.
     pub ft: [f64; 2],
-    /// Contact angle alpha_j, rad.
-    pub alpha: [f64; 2],
+    /// cos and sin of the contact angle alpha_j (alpha = atan2(sin, cos)).
+    pub dir: [(f64, f64); 2],
     /// Penetration s_j (negative: gap), m.
     pub s: [f64; 2],
     /// Whirl rate d alpha_j / dt, rad/s (0 at the centre).
@@ -180,7 +181,8 @@ fn hub_of(b: &crate::machine::spec::HubbedBodySpec) -> Hub {
         it: b.transverse_inertia_kg_m2,
         d: b.axial_position_m,
         me: b.mass_kg * b.unbalance_eccentricity_m,
-        phase: b.unbalance_phase_deg.to_radians(),
+        cphase: b.unbalance_phase_deg.to_radians().cos(),
+        sphase: b.unbalance_phase_deg.to_radians().sin(),
         kt: h.radial_stiffness_n_per_m,
         kxy: h.cross_stiffness_xy_n_per_m,
         kyx: h.cross_stiffness_yx_n_per_m,
@@ -350,8 +352,15 @@ impl Model {
 
         // --- Unbalance (motor leads with phase 0, flywheel with its phase; Appendix A).
         let w2sq = w * w;
-        let (sf, cf) = (theta + self.fly.phase).sin_cos();
-        let (sm, cm) = (theta + self.mot.phase).sin_cos();
+        let (st, ct) = theta.sin_cos();
+        let (sf, cf) = (
+            st * self.fly.cphase + ct * self.fly.sphase,
+            ct * self.fly.cphase - st * self.fly.sphase,
+        );
+        let (sm, cm) = (
+            st * self.mot.cphase + ct * self.mot.sphase,
+            ct * self.mot.cphase - st * self.mot.sphase,
+        );
         let (ufx, ufy) = (self.fly.me * w2sq * cf, self.fly.me * w2sq * sf);
         let (umx, umy) = (self.mot.me * w2sq * cm, self.mot.me * w2sq * sm);
 
@@ -461,7 +470,7 @@ impl Model {
         Forces {
             fn_: [g1.fn_, g2.fn_],
             ft,
-            alpha: [g1.sa.atan2(g1.ca), g2.sa.atan2(g2.ca)],
+            dir: [(g1.ca, g1.sa), (g2.ca, g2.sa)],
             s: [g1.s, g2.s],
             whirl: [g1.whirl(), g2.whirl()],
             fcz,
