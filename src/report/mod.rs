@@ -1,1 +1,4 @@
-//! report (to be written).
+//! Reports: CSV files, SVG plots (plotters' SVG backend) and markdown.
+
+pub mod drop;
+pub mod plot;

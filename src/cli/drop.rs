@@ -1,0 +1,106 @@
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use catcher::drop::{simulate, RunOptions, RunStatus};
+use catcher::machine::{Machine, Overrides};
+use catcher::report;
+
+#[derive(Args, Debug)]
+pub struct DropArgs {
+    /// Machine or case file (TOML), e.g. studies/paper/case-I-2.toml.
+    case: PathBuf,
+    /// Print one JSON object {indices, energy, solver} to stdout instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Output folder for the time history and plots (default reports/<case name>/).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Simulated time, s (overrides simulation.end_time_s).
+    #[arg(long = "t-end")]
+    t_end: Option<f64>,
+    /// Override any machine key by its dotted TOML path, e.g. --set contact.dynamic_friction=0.2.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+pub fn run(a: DropArgs) -> Result<ExitCode, String> {
+    let overrides = Overrides::parse(&a.set)?;
+    let m = Machine::load(&a.case, &overrides).map_err(|e| e.to_string())?;
+    if let Some(t) = a.t_end {
+        if !(t > 0.0 && t.is_finite()) {
+            return Err(format!("--t-end {t}: must be a positive number of seconds"));
+        }
+    }
+    let t_end = a.t_end.unwrap_or(m.simulation.end_time_s);
+    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {percent:>3}% simulated, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap(),
+        );
+        b
+    });
+    let progress = |t: f64| {
+        if let Some(b) = &bar {
+            b.set_position((1000.0 * t / t_end) as u64);
+        }
+    };
+    let opts = RunOptions {
+        t_end: Some(t_end),
+        record_history: !a.json,
+        progress: Some(&progress),
+        ..Default::default()
+    };
+    let r = simulate(&m, &opts);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if a.json {
+        let v = serde_json::json!({
+            "case": m.name,
+            "status": r.status,
+            "indices": r.indices,
+            "energy": {
+                "rotor_energy_drop_j": r.energy.rotor_energy_drop_j,
+                "accounted_j": r.energy.accounted_j,
+                "residual_j": r.energy.residual_j,
+                "residual_percent": r.energy.residual_percent,
+                "terms": r.energy.terms,
+            },
+            "solver": r.solver,
+            "events": r.events,
+            "friction_law": r.friction_law,
+        });
+        println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+    } else {
+        println!(
+            "case {} ({}), {} s simulated",
+            m.name,
+            a.case.display(),
+            r.solver.simulated_seconds
+        );
+        print!("{}", report::drop::format_indices(&r));
+        let dir = a.out.clone().unwrap_or_else(|| super::default_out(&m.name));
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let csv = dir.join("history.csv");
+        report::drop::write_history_csv(&r.history, &csv)
+            .map_err(|e| format!("{}: {e}", csv.display()))?;
+        std::fs::write(dir.join("machine.toml"), m.to_toml()).map_err(|e| e.to_string())?;
+        let files = report::drop::write_plots(&r, m.catcher_bearing.radial_clearance_m, &dir)
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        println!("wrote {} and {} plots in {}", csv.display(), files.len(), dir.display());
+    }
+    Ok(match r.status {
+        RunStatus::Completed => ExitCode::SUCCESS,
+        RunStatus::Failed { reason, .. } => {
+            eprintln!("simulation failed: {reason}");
+            ExitCode::from(1)
+        }
+    })
+}

@@ -1,0 +1,43 @@
+//! Subcommands of the `catcher` binary.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod drop;
+
+/// catcher: design the catcher bearings of machines on active magnetic bearings.
+///
+/// A fast rotor-drop simulator with a quasi-static ball bearing model (the flywheel drop of
+/// the catcher-bearing paper), and a design layer that wraps it as a black-box objective for
+/// optimisers, parameter studies and Pareto trade studies. Machine files are TOML in SI units
+/// (see studies/reference-machine.toml).
+#[derive(Parser, Debug)]
+#[command(name = "catcher", version, about, long_about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Simulate one rotor drop and report the 15 performance indices.
+    ///
+    /// Without --json: a PI table on the terminal, and under --out (default
+    /// reports/<case name>/) the time-history CSV and SVG plots like the paper's Figs. 9-22.
+    /// With --json: one JSON object {indices, energy, solver} on stdout.
+    Drop(drop::DropArgs),
+}
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> Result<ExitCode, String> {
+    match cli.command {
+        Command::Drop(a) => drop::run(a),
+    }
+}
+
+/// Default output folder for a case.
+pub fn default_out(name: &str) -> PathBuf {
+    PathBuf::from("reports").join(name)
+}

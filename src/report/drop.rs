@@ -1,0 +1,236 @@
+//! The report of one drop: a readable PI table, the time-history CSV and SVG plots like the
+//! paper's Figs. 9-22.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use super::plot::{decimate, write_figure, Panel, Series, Style};
+use crate::drop::{DropResult, Sample, PI_NAMES};
+
+/// The PI table as aligned text, with the energy account and solver figures.
+pub fn format_indices(r: &DropResult) -> String {
+    let mut s = String::new();
+    s.push_str(&format!("{:<4} {:<26} {:>14}\n", "PI", "name", "value"));
+    for (i, (n, v)) in r.indices.pis().iter().enumerate() {
+        s.push_str(&format!("{:<4} {:<26} {:>14.4}\n", i + 1, n, v));
+    }
+    s.push_str(&format!(
+        "     {:<26} {:>14.4}\n",
+        "backward_whirl_rpm", r.indices.backward_whirl_rpm
+    ));
+    s.push_str(&format!(
+        "     {:<26} {:>14.4}\n",
+        "contact_time_fraction", r.indices.contact_time_fraction
+    ));
+    let e = &r.energy;
+    s.push_str(&format!(
+        "energy: rotor drop {:.3} J, accounted {:.3} J, residual {:.3e} J ({:.2e} %)\n",
+        e.rotor_energy_drop_j, e.accounted_j, e.residual_j, e.residual_percent
+    ));
+    let v = &r.solver;
+    s.push_str(&format!(
+        "solver: {} steps, {} rejected, {} RHS evaluations, {:.3} s wall for {:.3} s simulated\n",
+        v.steps, v.rejected_steps, v.rhs_evaluations, v.wall_seconds, v.simulated_seconds
+    ));
+    s.push_str(&format!("friction law: {}\n", r.friction_law));
+    debug_assert_eq!(PI_NAMES.len(), 15);
+    s
+}
+
+/// Write the time history as CSV.
+pub fn write_history_csv(history: &[Sample], path: &Path) -> io::Result<()> {
+    let mut w = csv::Writer::from_path(path).map_err(io::Error::other)?;
+    for s in history {
+        w.serialize(s).map_err(io::Error::other)?;
+    }
+    w.flush()
+}
+
+fn series(
+    h: &[Sample],
+    name: &str,
+    f: impl Fn(&Sample) -> f64,
+    x: impl Fn(&Sample) -> f64,
+) -> Series {
+    let pts: Vec<(f64, f64)> = h.iter().map(|s| (x(s), f(s))).collect();
+    Series::line(name, decimate(&pts, 3000))
+}
+
+/// Write the figures of a drop into `dir`; returns the files written.
+pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<Vec<PathBuf>> {
+    let h = &r.history;
+    let t = |s: &Sample| s.t_s;
+    let mm = 1e3;
+    let mut files = Vec::new();
+    let mut fig = |name: &str, title: &str, panels: Vec<Panel>, cols: usize| -> io::Result<()> {
+        let p = dir.join(name);
+        write_figure(&p, title, &panels, cols)?;
+        files.push(p);
+        Ok(())
+    };
+    // Figs. 10 / 21: orbits relative to the inner race, with the clearance circle.
+    let orbit = |name: &str, fx: fn(&Sample) -> f64, fy: fn(&Sample) -> f64| {
+        let step = h.len().div_ceil(8000).max(1);
+        let pts: Vec<(f64, f64)> =
+            h.iter().step_by(step).map(|s| (fx(s) * mm, fy(s) * mm)).collect();
+        Panel {
+            title: name.into(),
+            x_label: "x (mm)".into(),
+            y_label: "y (mm)".into(),
+            series: vec![Series::line("", pts)],
+            square: true,
+            circles: vec![clearance_m * mm],
+            ..Default::default()
+        }
+    };
+    fig(
+        "orbits.svg",
+        "Rotor orbit relative to the inner race (dashed: CB clearance)",
+        vec![
+            orbit("top CB", |s| s.x_top_m - s.inner_x_top_m, |s| s.y_top_m - s.inner_y_top_m),
+            orbit(
+                "bottom CB",
+                |s| s.x_bottom_m - s.inner_x_bottom_m,
+                |s| s.y_bottom_m - s.inner_y_bottom_m,
+            ),
+        ],
+        2,
+    )?;
+    // Fig. 9: rotor motion at the CBs.
+    fig(
+        "rotor-motion.svg",
+        "Rotor at the CBs (Fig. 9)",
+        vec![
+            Panel::new("top CB", "t (s)", "displacement (mm)")
+                .with(series(h, "x", |s| s.x_top_m * mm, t))
+                .with(series(h, "y", |s| s.y_top_m * mm, t)),
+            Panel::new("bottom CB", "t (s)", "displacement (mm)")
+                .with(series(h, "x", |s| s.x_bottom_m * mm, t))
+                .with(series(h, "y", |s| s.y_bottom_m * mm, t)),
+        ],
+        2,
+    )?;
+    // Figs. 11-12: races.
+    fig(
+        "races.svg",
+        "Inner and outer races (Figs. 11-12)",
+        vec![
+            Panel::new("top inner race", "t (s)", "mm")
+                .with(series(h, "x", |s| s.inner_x_top_m * mm, t))
+                .with(series(h, "y", |s| s.inner_y_top_m * mm, t)),
+            Panel::new("bottom inner race", "t (s)", "mm")
+                .with(series(h, "x", |s| s.inner_x_bottom_m * mm, t))
+                .with(series(h, "y", |s| s.inner_y_bottom_m * mm, t)),
+            Panel::new("top outer race", "t (s)", "mm")
+                .with(series(h, "x", |s| s.outer_x_top_m * mm, t))
+                .with(series(h, "y", |s| s.outer_y_top_m * mm, t)),
+            Panel::new("bottom outer race", "t (s)", "mm")
+                .with(series(h, "x", |s| s.outer_x_bottom_m * mm, t))
+                .with(series(h, "y", |s| s.outer_y_bottom_m * mm, t)),
+        ],
+        2,
+    )?;
+    // Fig. 13: spin speeds and whirl.
+    fig(
+        "speeds-whirl.svg",
+        "Spin speeds and whirl rates (Fig. 13; negative whirl = backward)",
+        vec![
+            Panel::new("rotor spin", "t (s)", "rpm").with(series(
+                h,
+                "shaft",
+                |s| s.shaft_speed_rpm,
+                t,
+            )),
+            Panel::new("inner race spin", "t (s)", "rpm")
+                .with(series(h, "top", |s| s.race_speed_top_rpm, t))
+                .with(series(h, "bottom", |s| s.race_speed_bottom_rpm, t)),
+            Panel::new("whirl rate, top CB", "t (s)", "rpm").with(series(
+                h,
+                "",
+                |s| s.whirl_top_rpm,
+                t,
+            )),
+            Panel::new("whirl rate, bottom CB", "t (s)", "rpm").with(series(
+                h,
+                "",
+                |s| s.whirl_bottom_rpm,
+                t,
+            )),
+        ],
+        2,
+    )?;
+    // Fig. 14: contact forces.
+    fig(
+        "contact-forces.svg",
+        "Contact forces (Fig. 14)",
+        vec![
+            Panel::new("normal force", "t (s)", "N")
+                .with(series(h, "top", |s| s.normal_force_top_n, t))
+                .with(series(h, "bottom", |s| s.normal_force_bottom_n, t)),
+            Panel::new("friction force", "t (s)", "N")
+                .with(series(h, "top", |s| s.friction_force_top_n, t))
+                .with(series(h, "bottom", |s| s.friction_force_bottom_n, t)),
+            Panel::new("radial impulse (Fig. 15)", "t (s)", "N s")
+                .with(series(h, "top", |s| s.radial_impulse_top_ns, t))
+                .with(series(h, "bottom", |s| s.radial_impulse_bottom_ns, t)),
+            Panel::new("contact angle", "t (s)", "deg")
+                .with(series(h, "top", |s| s.alpha_top_deg, t).styled(Style::Points))
+                .with(series(h, "bottom", |s| s.alpha_bottom_deg, t).styled(Style::Points)),
+        ],
+        2,
+    )?;
+    // Figs. 16-17: power and heat.
+    fig(
+        "power-heat.svg",
+        "Power loss and heat (Figs. 16-17)",
+        vec![
+            Panel::new("power loss", "t (s)", "W")
+                .with(series(h, "drag", |s| s.drag_power_w, t))
+                .with(series(h, "contact", |s| s.contact_power_w, t)),
+            Panel::new("heat", "t (s)", "J")
+                .with(series(h, "drag", |s| s.drag_heat_j, t))
+                .with(series(h, "contact", |s| s.contact_heat_j, t))
+                .with(series(h, "total", |s| s.drag_heat_j + s.contact_heat_j, t)),
+        ],
+        2,
+    )?;
+    // Figs. 19-20: axial.
+    fig(
+        "axial.svg",
+        "Axial motion and force (Figs. 19-20)",
+        vec![
+            Panel::new("axial position (down)", "t (s)", "mm")
+                .with(series(h, "shaft", |s| s.z_shaft_m * mm, t))
+                .with(series(h, "inner race", |s| s.z_inner_m * mm, t))
+                .with(series(h, "outer race", |s| s.z_outer_m * mm, t)),
+            Panel::new("axial contact force", "t (s)", "N").with(series(
+                h,
+                "",
+                |s| s.axial_force_n,
+                t,
+            )),
+        ],
+        2,
+    )?;
+    // Fig. 18: energy balance.
+    fig(
+        "energy.svg",
+        "Energy balance (Fig. 18)",
+        vec![
+            Panel::new("energy", "t (s)", "J")
+                .with(series(h, "rotor energy drop", |s| s.rotor_energy_drop_j, t))
+                .with(
+                    series(h, "accounted (races, springs, dampers, heat)", |s| s.accounted_j, t)
+                        .styled(Style::Dashed),
+                ),
+            Panel::new("residual", "t (s)", "J").with(series(
+                h,
+                "",
+                |s| s.rotor_energy_drop_j - s.accounted_j,
+                t,
+            )),
+        ],
+        2,
+    )?;
+    Ok(files)
+}

@@ -1,0 +1,314 @@
+//! Multi-panel SVG figures with plotters' SVG backend (no system fonts needed).
+
+use std::io;
+use std::path::Path;
+
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A polyline.
+    Line,
+    /// Markers.
+    Points,
+    /// A polyline with markers.
+    LinePoints,
+    /// A dashed polyline (reference curves).
+    Dashed,
+}
+
+/// One data series.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend text.
+    pub name: String,
+    /// (x, y) points.
+    pub points: Vec<(f64, f64)>,
+    /// Drawing style.
+    pub style: Style,
+}
+
+impl Series {
+    /// A line series.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series { name: name.into(), points, style: Style::Line }
+    }
+    /// A marker series.
+    pub fn points(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series { name: name.into(), points, style: Style::Points }
+    }
+    /// With another style.
+    pub fn styled(mut self, s: Style) -> Self {
+        self.style = s;
+        self
+    }
+}
+
+/// One panel of a figure.
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    /// Panel title.
+    pub title: String,
+    /// X axis label (with unit).
+    pub x_label: String,
+    /// Y axis label (with unit).
+    pub y_label: String,
+    /// The data.
+    pub series: Vec<Series>,
+    /// Logarithmic x axis.
+    pub x_log: bool,
+    /// Same scale on both axes, symmetric about 0 (orbit plots).
+    pub square: bool,
+    /// Circles of these radii about the origin (clearance circles).
+    pub circles: Vec<f64>,
+}
+
+impl Panel {
+    /// A panel with title and labels.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Default::default()
+        }
+    }
+    /// Add a series.
+    pub fn with(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+}
+
+/// Keep at most about `n` points, keeping each bucket's minimum and maximum so that peaks
+/// survive.
+pub fn decimate(points: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    if points.len() <= n || n < 4 {
+        return points.to_vec();
+    }
+    let bucket = points.len().div_ceil(n / 2);
+    let mut out = Vec::with_capacity(n + 2);
+    for chunk in points.chunks(bucket) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = i;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = i;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    out
+}
+
+const COLORS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+fn err(e: impl std::fmt::Display) -> io::Error {
+    io::Error::other(e.to_string())
+}
+
+/// Write a figure of `panels` in `cols` columns to `path`.
+pub fn write_figure(path: &Path, title: &str, panels: &[Panel], cols: usize) -> io::Result<()> {
+    let svg = render_figure(title, panels, cols)?;
+    std::fs::write(path, svg)
+}
+
+/// Render a figure to SVG text.
+pub fn render_figure(title: &str, panels: &[Panel], cols: usize) -> io::Result<String> {
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let (pw, ph) = (520u32, 380u32);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (pw * cols as u32, ph * rows as u32 + 40))
+            .into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
+        let areas = root.split_evenly((rows, cols));
+        for (area, p) in areas.iter().zip(panels) {
+            draw_panel(area, p)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
+    let tx = |x: f64| if p.x_log { x.log10() } else { x };
+    let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in &p.series {
+        for &(x, y) in &s.points {
+            if !(x.is_finite() && y.is_finite()) || (p.x_log && x <= 0.0) {
+                continue;
+            }
+            let x = tx(x);
+            xs = (xs.0.min(x), xs.1.max(x));
+            ys = (ys.0.min(y), ys.1.max(y));
+        }
+    }
+    for &r in &p.circles {
+        xs = (xs.0.min(-r), xs.1.max(r));
+        ys = (ys.0.min(-r), ys.1.max(r));
+    }
+    if !xs.0.is_finite() {
+        xs = (0.0, 1.0);
+        ys = (0.0, 1.0);
+    }
+    if p.square {
+        let m = xs.0.abs().max(xs.1.abs()).max(ys.0.abs()).max(ys.1.abs()) * 1.05;
+        return ((-m, m), (-m, m));
+    }
+    let pad = |(a, b): (f64, f64)| {
+        let d = if b > a { 0.05 * (b - a) } else { 0.5 * a.abs().max(1e-12) };
+        (a - d, b + d)
+    };
+    (pad(xs), pad(ys))
+}
+
+fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> io::Result<()> {
+    let ((x0, x1), (y0, y1)) = bounds(p);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    let log = p.x_log;
+    let fmt_x = move |v: &f64| {
+        let v = if log { 10f64.powf(*v) } else { *v };
+        short(v)
+    };
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .x_label_formatter(&fmt_x)
+        .y_label_formatter(&|v| short(*v))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    for &r in &p.circles {
+        let circle: Vec<(f64, f64)> = (0..=200)
+            .map(|i| i as f64 * std::f64::consts::TAU / 200.0)
+            .map(|a| (r * a.cos(), r * a.sin()))
+            .collect();
+        chart
+            .draw_series(DashedLineSeries::new(circle, 6, 4, BLACK.stroke_width(1)))
+            .map_err(err)?;
+    }
+    let mut any_legend = false;
+    for (k, s) in p.series.iter().enumerate() {
+        let col = COLORS[k % COLORS.len()];
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log || *x > 0.0))
+            .map(|&(x, y)| (if log { x.log10() } else { x }, y))
+            .collect();
+        let legend = !s.name.is_empty();
+        any_legend |= legend;
+        match s.style {
+            Style::Line | Style::LinePoints | Style::Dashed => {
+                let anno = if s.style == Style::Dashed {
+                    chart
+                        .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, col.stroke_width(2)))
+                        .map_err(err)?
+                } else {
+                    chart
+                        .draw_series(LineSeries::new(pts.clone(), col.stroke_width(1)))
+                        .map_err(err)?
+                };
+                if legend {
+                    anno.label(s.name.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2))
+                    });
+                }
+                if s.style == Style::LinePoints {
+                    chart
+                        .draw_series(pts.iter().map(|&q| Circle::new(q, 3, col.filled())))
+                        .map_err(err)?;
+                }
+            }
+            Style::Points => {
+                let anno = chart
+                    .draw_series(pts.iter().map(|&q| Circle::new(q, 4, col.filled())))
+                    .map_err(err)?;
+                if legend {
+                    anno.label(s.name.as_str())
+                        .legend(move |(x, y)| Circle::new((x + 8, y), 4, col.filled()));
+                }
+            }
+        }
+    }
+    if any_legend {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+fn short(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-12 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.2e}")
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_extremes() {
+        let pts: Vec<(f64, f64)> = (0..10_000)
+            .map(|i| (i as f64, if i == 4321 { 99.0 } else { (i as f64).sin() }))
+            .collect();
+        let d = decimate(&pts, 500);
+        assert!(d.len() <= 510);
+        assert!(d.iter().any(|p| p.1 == 99.0));
+        assert!(d.windows(2).all(|w| w[0].0 < w[1].0));
+    }
+
+    #[test]
+    fn renders_svg_with_labels() {
+        let p =
+            Panel::new("t", "x (s)", "y (N)").with(Series::line("a", vec![(0.0, 1.0), (1.0, 2.0)]));
+        let svg = render_figure("fig", &[p], 1).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("x (s)") && svg.contains("y (N)"));
+    }
+}
