@@ -25,12 +25,12 @@ pub mod quasi_static;
 pub mod stiffness_table;
 pub mod table;
 
-//T pub use bench::{bench, BenchFigures};
-//T pub use drag::PalmgrenDrag;
+pub use bench::{bench, BenchFigures};
+pub use drag::PalmgrenDrag;
 pub use hertz::HertzContact;
 pub use quasi_static::{RowModel, RowSolution};
-//T pub use stiffness_table::StiffnessTable;
-//T pub use table::{bearing_table, format_table, BearingRow};
+pub use stiffness_table::StiffnessTable;
+pub use table::{bearing_table, format_table, BearingRow};
 
 /// An isotropic elastic material.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -181,9 +181,8 @@ impl RowModel {
         let bd = self.groove_centre_distance();
         let c0 = self.alpha0.cos();
         let zf = self.ball_count as f64;
-        let g = |al: f64| {
-            zf * kn * bd.powf(1.5) * al.sin() * (c0 / al.cos() - 1.0).max(0.0).powf(1.5)
-        };
+        let g =
+            |al: f64| zf * kn * bd.powf(1.5) * al.sin() * (c0 / al.cos() - 1.0).max(0.0).powf(1.5);
         let (mut lo, mut hi) = (self.alpha0, 0.5 * PI - 1e-9);
         if g(hi) < axial_load_n {
             return Err(BearingError::InvalidInput(format!(
@@ -276,11 +275,8 @@ impl RowModel {
             let n = ic / dist;
             n * (self.c_o + self.outer_share * (dist - a).max(0.0))
         };
-        let mut bc = if warm.loaded {
-            Vector2::new(warm.centre_m[0], warm.centre_m[1])
-        } else {
-            straight()
-        };
+        let mut bc =
+            if warm.loaded { Vector2::new(warm.centre_m[0], warm.centre_m[1]) } else { straight() };
         let mut restarted = !warm.loaded;
         let mut last_res = f64::INFINITY;
         for it in 0..BALL_MAX_ITER {
