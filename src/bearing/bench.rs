@@ -42,7 +42,7 @@ pub fn bench() -> BenchFigures {
     bench_bearing(&BallBearing::reference())
 }
 
-/// As [`bench`] for bearing `b`.
+/// As [`fn@bench`] for bearing `b`.
 pub fn bench_bearing(b: &BallBearing) -> BenchFigures {
     let table_s = median_time(|| {
         std::hint::black_box(bearing_table(b, &DEFAULT_SPEEDS_RPM, &DEFAULT_PRELOADS_N)).is_ok()

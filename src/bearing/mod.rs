@@ -5,7 +5,7 @@
 //! * [`stiffness_table`]: radial and axial stiffness over inner race speed, interpolated.
 //! * [`drag`]: Palmgren's drag torques (Eqs. 14-16).
 //! * [`table`]: the `catcher bearing` table (Fig. 8 of the paper as numbers).
-//! * [`bench`]: timings of the table and of a stiffness table build.
+//! * [`mod@bench`]: timings of the table and of a stiffness table build.
 //!
 //! [`BallBearing`] is this module's own input, built by the machine description; the module
 //! knows nothing of rotors.
@@ -28,7 +28,7 @@ pub mod table;
 pub use bench::{bench, BenchFigures};
 pub use drag::PalmgrenDrag;
 pub use hertz::HertzContact;
-pub use quasi_static::{RowModel, RowSolution};
+pub use quasi_static::{cb_stiffness, AxialSolution, BallState, RowModel, RowSolution};
 pub use stiffness_table::StiffnessTable;
 pub use table::{bearing_table, format_table, BearingRow};
 
@@ -246,5 +246,35 @@ impl BallBearing {
     /// omega_c = omega_i (1 - gamma) / 2 (pure rolling kinematics at the free contact angle).
     pub fn cage_speed(&self, inner_speed_rad_s: f64) -> f64 {
         0.5 * inner_speed_rad_s * (1.0 - self.gamma())
+    }
+
+    /// One row mounted: under the preload `preload_n` at inner race speed `speed_rad_s`
+    /// (mounted contact angles, axial deflection, ball loads, row stiffness).
+    pub fn mounted(&self, speed_rad_s: f64) -> Result<quasi_static::AxialSolution, BearingError> {
+        quasi_static::RowModel::new(self)?.solve_axial(self.preload_n, speed_rad_s, None)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reference_bearing_is_valid_and_mounts() {
+        let b = BallBearing::reference();
+        b.validate().unwrap();
+        // Ball mass: 3200 pi/6 (3.969e-3)^3 = 1.0476e-4 kg.
+        assert!((b.ball_mass_kg() - 1.0476e-4).abs() < 1e-7, "{}", b.ball_mass_kg());
+        let m0 = b.mounted(0.0).unwrap();
+        let m1 = b.mounted(40_000.0 * std::f64::consts::PI / 30.0).unwrap();
+        let (ai, ao) = (m0.ball.contact_angle_inner_rad, m0.ball.contact_angle_outer_rad);
+        assert!(ai > b.free_contact_angle_rad && (ai - ao).abs() < 1e-12);
+        assert!(m1.ball.contact_angle_inner_rad > ai && m1.ball.contact_angle_outer_rad < ao);
+        let mut bad = b.clone();
+        bad.ball.poisson_ratio = f64::NAN;
+        assert!(bad.validate().is_err());
+        bad = b.clone();
+        bad.preload_n = -1.0;
+        assert!(matches!(bad.validate(), Err(BearingError::InvalidInput(_))));
     }
 }

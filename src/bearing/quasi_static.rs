@@ -1,6 +1,6 @@
 //! The quasi-static model of one angular-contact row with ball centrifugal force
 //! (paper section 3, Eqs. 19-25; Jones' formulation as de Mul, Vree & Maas, ASME J. Tribol.
-//! 111, 1989, paper ref. [15]).
+//! 111, 1989, paper ref. \[15\]).
 //!
 //! # Geometry and sign conventions
 //! The outer race is fixed. The inner race is a rigid body with the 5 displacements
