@@ -391,7 +391,10 @@ impl RowModel {
     /// `load = {F_x, F_y, F_z, M_x, M_y}` (N, N m; `F_z > 0` pushes the race into the row) at
     /// inner race speed `speed_rad_s`, by Newton-Raphson on Eq. 20 with the analytic
     /// stiffness and a backtracking line search. Starts from `guess` (a neighbouring
-    /// solution: warm start) or else from Harris' zero-speed axial solution for `F_z`.
+    /// solution: warm start) or else from Harris' zero-speed axial solution for `F_z`. Should
+    /// that fail, it follows the load from pure axial load to the asked one in adaptive steps
+    /// (continuation), each solved by Newton from the previous; an error means no step size
+    /// down to 1/1000 of the path worked (typically a load the row cannot carry).
     pub fn solve(
         &self,
         load: [f64; 5],
@@ -409,16 +412,56 @@ impl RowModel {
                 load[2]
             )));
         }
-        let target = Vector5::from(load);
-        let (mut x, mut balls) = match guess {
+        let harris_start = || -> Result<_, BearingError> {
+            let (_, dz, _) = self.harris_axial(load[2])?;
+            Ok((Vector5::new(0.0, 0.0, dz, 0.0, 0.0), vec![BallState::default(); self.ball_count]))
+        };
+        let (x, balls) = match guess {
             Some(g) if g.balls.len() == self.ball_count => {
                 (Vector5::from(g.displacement), g.balls.clone())
             }
-            _ => {
-                let (_, dz, _) = self.harris_axial(load[2])?;
-                (Vector5::new(0.0, 0.0, dz, 0.0, 0.0), vec![BallState::default(); self.ball_count])
-            }
+            _ => harris_start()?,
         };
+        let direct = match self.newton(load, speed_rad_s, x, balls) {
+            Err(BearingError::InvalidInput(m)) => return Err(BearingError::InvalidInput(m)),
+            other => other,
+        };
+        let Err(first_error) = direct else { return direct };
+        // Continuation: from the pure axial load (all balls alike, an easy solve) to the
+        // asked load along load(s) = {s F_x, s F_y, F_z, s M_x, s M_y}, with adaptive steps.
+        let axial = [0.0, 0.0, load[2], 0.0, 0.0];
+        let (x0, b0) = harris_start()?;
+        let mut cur = self.newton(axial, speed_rad_s, x0, b0)?;
+        let (mut s, mut ds, mut iterations) = (0.0_f64, 0.25_f64, cur.iterations);
+        while s < 1.0 {
+            let next = (s + ds).min(1.0);
+            let step_load =
+                [next * load[0], next * load[1], load[2], next * load[3], next * load[4]];
+            let start = (Vector5::from(cur.displacement), cur.balls.clone());
+            match self.newton(step_load, speed_rad_s, start.0, start.1) {
+                Ok(sol) => {
+                    iterations += sol.iterations;
+                    cur = sol;
+                    s = next;
+                    ds *= 2.0;
+                }
+                Err(_) if ds > 1e-3 => ds *= 0.25,
+                Err(_) => return Err(first_error),
+            }
+        }
+        cur.iterations = iterations;
+        Ok(cur)
+    }
+
+    /// Newton-Raphson on Eq. 20 from `x` with ball warm starts `balls`.
+    fn newton(
+        &self,
+        load: [f64; 5],
+        speed_rad_s: f64,
+        mut x: Vector5<f64>,
+        mut balls: Vec<BallState>,
+    ) -> Result<RowSolution, BearingError> {
+        let target = Vector5::from(load);
         let tol = 1e-11 * self.scaled_norm(&target).max(1.0);
         let fail = |residual: f64, iterations: usize| BearingError::NoConvergence {
             load,
@@ -774,6 +817,28 @@ mod tests {
                 assert!(s.max_ball_load_n > 0.0 && s.max_pressure_inner_pa > 1e8);
             }
         }
+    }
+
+    #[test]
+    fn cold_starts_converge_over_preload_speed_and_radial_load() {
+        let m = model();
+        for fa in [5.0, 88.964, 355.86, 1000.0] {
+            for rpm in [0.0, 40_000.0, 100_000.0] {
+                let w = rpm * PI / 30.0;
+                for fr in [0.0, 10.0, 300.0, 2000.0] {
+                    let load = [fr, 0.3 * fr, fa, 0.0, 0.0];
+                    let s = m.solve(load, w, None).unwrap_or_else(|e| panic!("{e}"));
+                    for (a, b) in s.load.iter().zip(load) {
+                        assert!((a - b).abs() < 1e-8 * (1.0 + fa + fr), "{load:?}: {:?}", s.load);
+                    }
+                }
+            }
+        }
+        // A moment the row can carry, with a radial load: solved, equilibrium holds.
+        let s = m.solve([100.0, 0.0, 222.41, 0.3, -0.2], 3000.0, None).unwrap();
+        assert!((s.load[3] - 0.3).abs() < 1e-9 && (s.load[4] + 0.2).abs() < 1e-9);
+        let s = m.solve([0.0, 0.0, 222.41, 0.3, 0.0], 3000.0, None).unwrap();
+        assert!(s.displacement[3] > 0.0 && s.displacement[4].abs() < 1e-12);
     }
 
     #[test]
