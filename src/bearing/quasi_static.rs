@@ -547,10 +547,13 @@ impl RowModel {
         speed_rad_s: f64,
         guess: Option<&AxialSolution>,
     ) -> Result<AxialSolution, BearingError> {
-        if !speed_rad_s.is_finite() {
-            return Err(BearingError::InvalidInput(format!("non-finite speed {speed_rad_s}")));
+        if !speed_rad_s.is_finite() || !(axial_load_n.is_finite() && axial_load_n > 0.0) {
+            return Err(BearingError::InvalidInput(format!(
+                "pure axial solve needs a finite speed and a positive axial load, got \
+                 {speed_rad_s} rad/s and {axial_load_n} N"
+            )));
         }
-        let (mut z, mut ball) = match guess {
+        let (mut z, ball) = match guess {
             Some(g) => (g.axial_displacement_m, g.ball),
             None => (self.harris_axial(axial_load_n)?.1, BallState::default()),
         };
@@ -593,7 +596,6 @@ impl RowModel {
                     if (axial_load_n - zf * et.force.y).abs() <= (1.0 - 1e-4 * lam) * r.abs() {
                         z += lam * step;
                         ev = et;
-                        ball = et.state;
                         accepted = true;
                         break;
                     }
@@ -609,7 +611,6 @@ impl RowModel {
                 });
             }
         }
-        let _ = ball;
         Err(BearingError::NoConvergence {
             load,
             speed_rad_s,
@@ -847,6 +848,8 @@ mod tests {
         assert!(m.solve([0.0, 0.0, -5.0, 0.0, 0.0], 0.0, None).is_err());
         assert!(m.solve([f64::NAN, 0.0, 5.0, 0.0, 0.0], 0.0, None).is_err());
         assert!(m.solve_axial(88.0, f64::INFINITY, None).is_err());
+        let g = m.solve_axial(88.0, 0.0, None).unwrap();
+        assert!(m.solve_axial(-1.0, 0.0, Some(&g)).is_err());
         let mut b = BallBearing::reference();
         b.inner_groove_radius_m = 1e-3;
         assert!(RowModel::new(&b).is_err());
