@@ -138,6 +138,24 @@ impl StiffnessTable {
         (c[0] + t * (c[1] + t * (c[2] + t * c[3])), c[4] + t * (c[5] + t * (c[6] + t * c[7])))
     }
 
+    /// Derivatives d(radial)/d|speed| and d(axial)/d|speed|, N m^-1 per rad/s, of the
+    /// interpolant at `speed_rad_s` (0 beyond the table). For the simulator's energy account.
+    #[inline]
+    pub fn slope(&self, speed_rad_s: f64) -> (f64, f64) {
+        let s = speed_rad_s.abs();
+        if !(s < self.max_speed_rad_s) {
+            return (0.0, 0.0);
+        }
+        let u = s * self.inv_h;
+        let i = (u as usize).min(self.coeffs.len() - 1);
+        let t = u - i as f64;
+        let c = &self.coeffs[i];
+        (
+            (c[1] + t * (2.0 * c[2] + 3.0 * t * c[3])) * self.inv_h,
+            (c[5] + t * (2.0 * c[6] + 3.0 * t * c[7])) * self.inv_h,
+        )
+    }
+
     /// The largest tabulated speed, rad/s.
     pub fn max_speed_rad_s(&self) -> f64 {
         self.max_speed_rad_s
@@ -180,6 +198,22 @@ mod tests {
             }
             assert!(worst < 0.002, "preload {preload}: worst midpoint error {worst}");
         }
+    }
+
+    #[test]
+    fn slope_matches_finite_differences_of_the_interpolant() {
+        let b = BallBearing::reference();
+        let t = StiffnessTable::build(&b, 1.1 * W40).unwrap();
+        for w in [100.0, 0.37 * W40, 0.9 * W40] {
+            let h = 1e-3;
+            let (rp, ap) = t.at(w + h);
+            let (rm, am) = t.at(w - h);
+            let (dr, da) = t.slope(w);
+            assert!((dr - (rp - rm) / (2.0 * h)).abs() < 1e-6 * dr.abs().max(1.0), "{dr}");
+            assert!((da - (ap - am) / (2.0 * h)).abs() < 1e-6 * da.abs().max(1.0), "{da}");
+            assert!(dr < 0.0 && da < 0.0);
+        }
+        assert_eq!(t.slope(1e9), (0.0, 0.0));
     }
 
     #[test]

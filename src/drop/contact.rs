@@ -10,10 +10,12 @@
 //!   reference-machine.md), accepted while `|F_t| <= mu_s F_n`. A contact whose required force
 //!   exceeds `mu_s F_n` slides with `mu_d F_n` in the direction of the required force, and the
 //!   others are re-solved.
-//! * Outside the band the contact slides: `F_t = mu_d F_n sat(v_rel / band)` where `v_rel` is
+//! * Outside the band the contact slides: `F_t = mu_d F_n sat(v_rel / v_s)` where `v_rel` is
 //!   the full slip velocity at the contact point (spin and whirl terms, from the PL_2
-//!   expression); the saturation only matters in the rare case where the whirl terms cancel
-//!   the spin slip.
+//!   expression) and `v_s` is `contact.sliding_band_m_per_s` (default 1e-3 m/s). The
+//!   saturation matters where the whirl terms cancel the spin slip: a rotor rolling around
+//!   the race in backward whirl. There an exact sign flips the force at every step, and a
+//!   tiny `v_s` is a stiff viscous law that forces steps of a few 1e-8 s.
 
 /// Contact and friction constants.
 #[derive(Debug, Clone, Copy)]
@@ -38,6 +40,8 @@ pub struct CbContact {
     pub mu_d: f64,
     /// Rolling band on u, m/s.
     pub band: f64,
+    /// Regularisation velocity of the sliding direction, m/s.
+    pub slide_band: f64,
 }
 
 /// Geometry of one contact: rotor relative to its inner race.
@@ -148,7 +152,7 @@ pub fn friction(
             roll[j] = true;
         } else {
             let vr = g[j].vrel(c, w, wi[j]);
-            ft[j] = c.mu_d * g[j].fn_ * (vr / c.band).clamp(-1.0, 1.0);
+            ft[j] = c.mu_d * g[j].fn_ * (vr / c.slide_band).clamp(-1.0, 1.0);
         }
     }
     if !(roll[0] || roll[1]) {
@@ -207,6 +211,7 @@ mod tests {
             mu_s: 0.3,
             mu_d: 0.1,
             band: 1e-4,
+            slide_band: 1e-3,
         }
     }
 

@@ -8,12 +8,27 @@
 
 use super::contact::{self, CbContact, Friction};
 use super::state::*;
-use crate::machine::{Machine, RPM};
+use crate::bearing::drag::PalmgrenDrag;
+use crate::bearing::stiffness_table::StiffnessTable;
+use crate::machine::Machine;
 
 /// Speed-dependent CB stiffness (radial K_b, axial K_ba, N/m) at an inner-race speed.
 pub trait CbStiffness: Send + Sync {
     /// Stiffness at `|speed|` (rad/s): (radial, axial).
     fn at(&self, speed_rad_s: f64) -> (f64, f64);
+    /// d(stiffness)/d|speed| (radial, axial), for the energy account.
+    fn slope(&self, speed_rad_s: f64) -> (f64, f64);
+}
+
+impl CbStiffness for StiffnessTable {
+    #[inline]
+    fn at(&self, speed_rad_s: f64) -> (f64, f64) {
+        StiffnessTable::at(self, speed_rad_s)
+    }
+    #[inline]
+    fn slope(&self, speed_rad_s: f64) -> (f64, f64) {
+        StiffnessTable::slope(self, speed_rad_s)
+    }
 }
 
 /// A speed-independent stiffness (for idealised checks).
@@ -24,59 +39,8 @@ impl CbStiffness for ConstantStiffness {
     fn at(&self, _: f64) -> (f64, f64) {
         (self.0, self.1)
     }
-}
-
-/// Palmgren's drag torque of one CB (Eqs. 14-16), as reference-machine.md fixes it.
-#[derive(Debug, Clone, Copy)]
-pub struct Drag {
-    /// Whether drag acts at all.
-    pub enabled: bool,
-    /// f1 d_m, m.
-    f1_dm: f64,
-    /// 0.9 cot(alpha0).
-    axial_factor: f64,
-    /// Viscous torque per (nu0 n)^(2/3) for all rows, N m.
-    visc_coeff: f64,
-    /// Viscous torque below nu0 n = 2000, all rows, N m.
-    visc_low: f64,
-    /// nu0 in cSt.
-    nu0: f64,
-}
-
-impl Drag {
-    /// From the machine's catcher bearing.
-    pub fn new(m: &Machine) -> Self {
-        let cb = &m.catcher_bearing;
-        let dm_mm = cb.pitch_diameter_m * 1e3;
-        let f0 = cb.lubricant.drag_viscous_factor;
-        let rows = cb.rows as f64;
-        Drag {
-            enabled: m.contact.drag,
-            f1_dm: cb.lubricant.drag_load_factor * cb.pitch_diameter_m,
-            axial_factor: 0.9 / cb.free_contact_angle_deg.to_radians().tan(),
-            // N mm -> N m: 1e-3.
-            visc_coeff: rows * 1e-7 * f0 * dm_mm.powi(3) * 1e-3,
-            visc_low: rows * 160e-7 * f0 * dm_mm.powi(3) * 1e-3,
-            nu0: cb.lubricant.viscosity_cst,
-        }
-    }
-
-    /// Drag torque magnitude, N m, at race speed `w` (rad/s) with radial load `fr` and axial
-    /// load `fa` (N): `f1 F_beta d_m + T_dv`, `F_beta = max(0.9 F_a cot(alpha0) - 0.1 F_r, F_r)`.
-    #[inline]
-    pub fn torque(&self, w: f64, fr: f64, fa: f64) -> f64 {
-        if !self.enabled {
-            return 0.0;
-        }
-        let fbeta = (self.axial_factor * fa - 0.1 * fr).max(fr);
-        let nun = self.nu0 * w.abs() / RPM;
-        let tv = if nun > 2000.0 {
-            let c = super::contact::cbrt_pos(nun);
-            self.visc_coeff * c * c
-        } else {
-            self.visc_low
-        };
-        self.f1_dm * fbeta + tv
+    fn slope(&self, _: f64) -> (f64, f64) {
+        (0.0, 0.0)
     }
 }
 
@@ -132,7 +96,8 @@ pub struct Model {
     kc: f64,
     delta_drop: f64,
     face_r: f64,
-    drag: Drag,
+    drag: PalmgrenDrag,
+    drag_on: bool,
     drag_rev: f64,
     /// Speed-dependent CB stiffness.
     pub stiffness: Box<dyn CbStiffness>,
@@ -278,11 +243,13 @@ impl Model {
                 mu_s: ct.static_friction,
                 mu_d: ct.dynamic_friction,
                 band: ct.rolling_band_m_per_s,
+                slide_band: ct.sliding_band_m_per_s,
             },
             kc: m.face_stiffness(),
             delta_drop: m.initial.axial_gap_m,
             face_r: m.face_friction_radius(),
-            drag: Drag::new(m),
+            drag: PalmgrenDrag::new(&m.ball_bearing()),
+            drag_on: ct.drag,
             drag_rev: ct.drag_reversal_rad_per_s,
             stiffness,
             clearance: cb.radial_clearance_m,
@@ -333,8 +300,14 @@ impl Model {
         let tza = c.mu_d * self.face_r * fcz * (dwz / self.drag_rev).tanh();
 
         // --- Drag (Eqs. 14-16), against each race's rotation.
-        let td1 = self.drag.torque(w1, g1.fn_, self.preload) * (w1 / self.drag_rev).tanh();
-        let td2 = self.drag.torque(w2, g2.fn_, self.preload + fcz) * (w2 / self.drag_rev).tanh();
+        let (td1, td2) = if self.drag_on {
+            (
+                self.drag.torque(self.preload, g1.fn_, w1) * (w1 / self.drag_rev).tanh(),
+                self.drag.torque(self.preload + fcz, g2.fn_, w2) * (w2 / self.drag_rev).tanh(),
+            )
+        } else {
+            (0.0, 0.0)
+        };
 
         // --- Friction: slip/roll (Eqs. 3, 7-12).
         let Friction { ft, rolling } =
@@ -399,7 +372,6 @@ impl Model {
         let (kb2, kba) = self.stiffness.at(w2);
         let mut d_cb = 0.0;
         let mut d_sup = 0.0;
-        let p_param;
         let races = [(XI1, YI1, XO1, YO1, kb1, g1, ft[0]), (XI2, YI2, XO2, YO2, kb2, g2, ft[1])];
         for (xi, yi, xo, yo, kb, g, f) in races {
             let dxb = y[xi] - y[xo];
@@ -429,22 +401,13 @@ impl Model {
         d_cb += self.cba * dvz * dvz;
         d_sup += self.csa * y[v(ZO2)].powi(2);
 
-        // Parametric stiffness power 1/2 dK/dw * dw/dt * d^2 (for the energy account only).
-        {
-            let h = 1e-3 * (1.0 + w1.abs());
-            let (kp, _) = self.stiffness.at(w1.abs() + h);
-            let (km, _) = self.stiffness.at((w1.abs() - h).max(0.0));
-            let dk1 = (kp - km) / ((w1.abs() + h) - (w1.abs() - h).max(0.0)) * w1.signum();
-            let h2 = 1e-3 * (1.0 + w2.abs());
-            let (kp2, kap) = self.stiffness.at(w2.abs() + h2);
-            let (km2, kam) = self.stiffness.at((w2.abs() - h2).max(0.0));
-            let den2 = (w2.abs() + h2) - (w2.abs() - h2).max(0.0);
-            let dk2 = (kp2 - km2) / den2 * w2.signum();
-            let dka = (kap - kam) / den2 * w2.signum();
-            let d1sq = (y[XI1] - y[XO1]).powi(2) + (y[YI1] - y[YO1]).powi(2);
-            let d2sq = (y[XI2] - y[XO2]).powi(2) + (y[YI2] - y[YO2]).powi(2);
-            p_param = 0.5 * (dk1 * dw1 * d1sq + dk2 * dw2 * d2sq + dka * dw2 * dz * dz);
-        }
+        // Parametric stiffness power 1/2 dK/dt d^2 (for the energy account only).
+        let (dk1, _) = self.stiffness.slope(w1);
+        let (dk2, dka) = self.stiffness.slope(w2);
+        let d1sq = (y[XI1] - y[XO1]).powi(2) + (y[YI1] - y[YO1]).powi(2);
+        let d2sq = (y[XI2] - y[XO2]).powi(2) + (y[YI2] - y[YO2]).powi(2);
+        let p_param = 0.5
+            * (dk1 * w1.signum() * dw1 * d1sq + (dk2 * d2sq + dka * dz * dz) * w2.signum() * dw2);
 
         // --- Power losses (PL1, PL2) and quadratures.
         let pl1 = [td1 * w1, td2 * w2];

@@ -11,6 +11,7 @@ use super::indices::Indices;
 use super::integrator::{Counters, Settings, StepFailure, Stepper, System};
 use super::model::{CbStiffness, EnergyTerms, Forces, Model};
 use super::state::*;
+use crate::bearing::stiffness_table::StiffnessTable;
 use crate::machine::{Machine, RPM};
 
 /// How a run ended.
@@ -535,8 +536,31 @@ pub fn simulate_with(
     }
 }
 
-/// Run a drop of `m` with the CB stiffness table built from its ball bearing model.
+/// Build the CB stiffness table of a machine: its ball bearing at its preload, from 0 to
+/// `simulation.stiffness_table_speed_factor` x the initial spin (at least 1000 rpm).
+pub fn stiffness_table(m: &Machine) -> Result<StiffnessTable, String> {
+    let max = (m.initial_spin() * m.simulation.stiffness_table_speed_factor).max(1000.0 * RPM);
+    StiffnessTable::build(&m.ball_bearing(), max).map_err(|e| format!("bearing model: {e}"))
+}
+
+/// Run a drop of `m` with the CB stiffness table built from its ball bearing model. A
+/// bearing model that cannot be solved gives a failed run at t = 0 with its message.
 pub fn simulate(m: &Machine, opts: &RunOptions) -> DropResult {
-    // Placeholder until the bearing model lands: a constant stiffness.
-    simulate_with(m, Box::new(super::model::ConstantStiffness(2.0e7, 1.0e7)), opts)
+    match stiffness_table(m) {
+        Ok(t) => simulate_with(m, Box::new(t), opts),
+        Err(reason) => failed_at_start(reason),
+    }
+}
+
+fn failed_at_start(reason: String) -> DropResult {
+    DropResult {
+        status: RunStatus::Failed { t: 0.0, reason },
+        indices: Indices::default(),
+        energy: EnergyAccount::default(),
+        solver: SolverStats::default(),
+        friction_law: String::new(),
+        events: Events::default(),
+        history: Vec::new(),
+        final_state: Vec::new(),
+    }
 }

@@ -242,6 +242,12 @@ pub struct ContactSpec {
     /// Rolling band on the spin slip u = R_r w_r - R_b w_i, m/s.
     #[serde(default = "default_band")]
     pub rolling_band_m_per_s: f64,
+    /// Regularisation of the sliding friction's direction: while sliding, `F_t = mu_d F_n
+    /// sat(v_rel / this)`, m/s. It only acts where the whirl terms of the slip cancel its spin
+    /// part (a rotor rolling around the race in backward whirl); smaller is closer to exact
+    /// Coulomb friction and needs smaller steps there.
+    #[serde(default = "default_slide_band")]
+    pub sliding_band_m_per_s: f64,
     /// Scale of the drag torque's reversal at zero race speed, rad/s (drag is
     /// `T_d tanh(w / scale)`).
     #[serde(default = "default_drag_reversal")]
@@ -253,6 +259,9 @@ pub struct ContactSpec {
 
 fn default_band() -> f64 {
     1e-4
+}
+fn default_slide_band() -> f64 {
+    1e-3
 }
 fn default_drag_reversal() -> f64 {
     1.0

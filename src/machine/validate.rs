@@ -219,6 +219,7 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
         )?;
     }
     c.positive("contact.rolling_band_m_per_s", ct.rolling_band_m_per_s)?;
+    c.positive("contact.sliding_band_m_per_s", ct.sliding_band_m_per_s)?;
     c.positive("contact.drag_reversal_rad_per_s", ct.drag_reversal_rad_per_s)?;
 
     c.non_negative("initial.spin_rpm", s.initial.spin_rpm)?;
