@@ -160,8 +160,8 @@ fn missing_field(msg: &str) -> Option<String> {
     Some(rest.split('`').next()?.to_string())
 }
 
-/// Look up a dotted key path.
-pub(crate) fn lookup<'a>(t: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+/// Look up a dotted key path in a TOML table.
+pub fn lookup<'a>(t: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
     let mut parts = key.split('.');
     let mut v = t.get(parts.next()?)?;
     for p in parts {

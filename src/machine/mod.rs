@@ -15,7 +15,7 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
-pub use load::{apply_override, load_table, Overrides};
+pub use load::{apply_override, load_table, lookup, Overrides};
 pub use spec::MachineSpec;
 
 use crate::bearing::{BallBearing, Material};

@@ -1,1 +1,688 @@
-//! objective (to be written).
+//! Objectives: a design problem over a bounded box whose evaluation runs the drop simulator
+//! (or an external program), with scenarios, constraints and a persistent cache.
+//!
+//! An objective file (TOML under `objectives/`) names a base machine or case file, the
+//! design variables (dotted machine keys with bounds and a linear or log scale), fixed
+//! overrides, uncertain parameters as scenarios with an aggregate (worst case or mean),
+//! objectives (output names, minimise or maximise, weights for a scalarised run) and
+//! constraints (`min_air_gap_mm >= 0.1`). See `objectives/peak-force.toml`.
+//!
+//! The optimiser sees the design in the **unit cube**: variable `i` is `u_i in [0, 1]`,
+//! mapped to `lower + u (upper - lower)` (linear) or `10^(log lower + u (log upper - log
+//! lower))` (log). Objectives are minimised (a maximised output is negated); constraints
+//! are `g <= 0` with `g = bound - value` for `>=` and `value - bound` for `<=`.
+//! **Scenarios:** objectives combine by the file's aggregate (worst: the largest minimised
+//! value; mean); constraints always take the worst scenario, so a feasible design holds
+//! over the whole range.
+
+pub mod cache;
+pub mod external;
+pub mod spec;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+use rayon::prelude::*;
+
+pub use cache::Cache;
+pub use spec::{Aggregate, ObjectiveSpec, Scale, Sense};
+
+use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
+use crate::machine::{apply_override, load_table, Machine, MachineError};
+use crate::optim::{Evaluation, Problem};
+
+/// Version tag mixed into cache keys: a change of the simulator's numbers must change it.
+pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r1");
+
+/// A problem with an objective file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ObjectiveError {
+    /// Reading or parsing.
+    #[error("{file}: {message}")]
+    File {
+        /// The file.
+        file: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A field's value.
+    #[error("{file}: {key} = {value}: {message}")]
+    Field {
+        /// The file.
+        file: PathBuf,
+        /// Key path in the objective file.
+        key: String,
+        /// The value.
+        value: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The base machine.
+    #[error("{0}")]
+    Machine(#[from] MachineError),
+}
+
+/// A design variable, resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Dotted key.
+    pub key: String,
+    /// Short name.
+    pub name: String,
+    /// Bounds in the key's own unit.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// Scale.
+    pub scale: Scale,
+    /// Display factor (e.g. 1e-3 for N s/m -> N s/mm).
+    pub display_factor: f64,
+    /// Display unit.
+    pub display_unit: String,
+}
+
+impl Variable {
+    /// Value at unit coordinate `u` (the bounds exactly at 0 and 1).
+    pub fn value(&self, u: f64) -> f64 {
+        if u <= 0.0 {
+            return self.lower;
+        }
+        if u >= 1.0 {
+            return self.upper;
+        }
+        match self.scale {
+            Scale::Linear => self.lower + u * (self.upper - self.lower),
+            Scale::Log => {
+                10f64.powf(self.lower.log10() + u * (self.upper.log10() - self.lower.log10()))
+            }
+        }
+    }
+    /// Unit coordinate of a value.
+    pub fn unit(&self, v: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => (v - self.lower) / (self.upper - self.lower),
+            Scale::Log => {
+                (v.log10() - self.lower.log10()) / (self.upper.log10() - self.lower.log10())
+            }
+        }
+    }
+}
+
+enum Kind {
+    Simulator { base: toml::Table },
+    External { command: Vec<String>, timeout: Duration },
+}
+
+/// The design problem of an objective file.
+pub struct DesignProblem {
+    /// The file as written.
+    pub spec: ObjectiveSpec,
+    /// Where it is.
+    pub path: PathBuf,
+    dir: PathBuf,
+    kind: Kind,
+    /// Resolved variables.
+    pub variables: Vec<Variable>,
+    scenarios: Vec<Vec<(String, f64)>>,
+    cache: Cache,
+    simulations: AtomicUsize,
+    cache_hits: AtomicUsize,
+}
+
+fn ferr(file: &Path, key: &str, value: impl ToString, msg: impl Into<String>) -> ObjectiveError {
+    ObjectiveError::Field {
+        file: file.to_path_buf(),
+        key: key.into(),
+        value: value.to_string(),
+        message: msg.into(),
+    }
+}
+
+impl DesignProblem {
+    /// Load and validate an objective file (without a persistent cache).
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ObjectiveError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ObjectiveError::File {
+            file: path.into(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let table: toml::Table = text.parse().map_err(|e| ObjectiveError::File {
+            file: path.into(),
+            message: format!("invalid TOML: {e}"),
+        })?;
+        let spec: ObjectiveSpec = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| {
+                let p = e.path().to_string();
+                ObjectiveError::Field {
+                    file: path.into(),
+                    key: p,
+                    value: String::new(),
+                    message: e.into_inner().to_string(),
+                }
+            })?;
+        Self::from_spec(spec, path)
+    }
+
+    /// Validate a spec read from `path`.
+    pub fn from_spec(spec: ObjectiveSpec, path: &Path) -> Result<Self, ObjectiveError> {
+        let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let kind = match (&spec.machine, &spec.external) {
+            (Some(m), None) => {
+                let mpath = dir.join(m);
+                let mut base = load_table(&mpath)?;
+                for (k, v) in flatten(&spec.fixed, "") {
+                    require_key(&base, path, &format!("fixed.\"{k}\""), &k)?;
+                    set_value(&mut base, &mpath, &k, v)?;
+                }
+                Kind::Simulator { base }
+            }
+            (None, Some(x)) => {
+                if x.command.is_empty() {
+                    return Err(ferr(path, "external.command", "[]", "needs the program to run"));
+                }
+                if !(x.timeout_s > 0.0) {
+                    return Err(ferr(path, "external.timeout_s", x.timeout_s, "must be positive"));
+                }
+                Kind::External {
+                    command: x.command.clone(),
+                    timeout: Duration::from_secs_f64(x.timeout_s),
+                }
+            }
+            (Some(_), Some(_)) => {
+                return Err(ferr(
+                    path,
+                    "machine",
+                    "",
+                    "give either `machine` or `[external]`, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(ferr(
+                    path,
+                    "machine",
+                    "(missing)",
+                    "give a base machine file or an `[external]` program",
+                ))
+            }
+        };
+        if spec.variables.is_empty() {
+            return Err(ferr(path, "variables", "[]", "at least one design variable is needed"));
+        }
+        let mut variables = Vec::new();
+        for (i, v) in spec.variables.iter().enumerate() {
+            let k = |f: &str| format!("variables[{i}].{f}");
+            if !(v.lower.is_finite() && v.upper.is_finite()) {
+                return Err(ferr(
+                    path,
+                    &k("lower"),
+                    format!("{} .. {}", v.lower, v.upper),
+                    "bounds must be finite",
+                ));
+            }
+            if v.lower >= v.upper {
+                return Err(ferr(
+                    path,
+                    &k("upper"),
+                    v.upper,
+                    format!("bounds reversed: upper must exceed lower = {}", v.lower),
+                ));
+            }
+            if v.scale == Scale::Log && v.lower <= 0.0 {
+                return Err(ferr(
+                    path,
+                    &k("lower"),
+                    v.lower,
+                    "a log-scale variable needs positive bounds",
+                ));
+            }
+            if let Kind::Simulator { base } = &kind {
+                require_key(base, path, &k("key"), &v.key)?;
+            }
+            if variables.iter().any(|w: &Variable| w.key == v.key) {
+                return Err(ferr(path, &k("key"), &v.key, "design variable given twice"));
+            }
+            variables.push(Variable {
+                key: v.key.clone(),
+                name: v
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| v.key.rsplit('.').next().unwrap_or(&v.key).to_string()),
+                lower: v.lower,
+                upper: v.upper,
+                scale: v.scale,
+                display_factor: v.display_factor.unwrap_or(1.0),
+                display_unit: v.display_unit.clone().unwrap_or_default(),
+            });
+        }
+        let mut scenarios = vec![Vec::new()];
+        if let Some(s) = &spec.scenarios {
+            if s.values.is_empty() {
+                return Err(ferr(
+                    path,
+                    "scenarios.values",
+                    "[]",
+                    "at least one scenario is needed",
+                ));
+            }
+            scenarios.clear();
+            for (j, row) in s.values.iter().enumerate() {
+                if row.len() != s.keys.len() {
+                    return Err(ferr(
+                        path,
+                        &format!("scenarios.values[{j}]"),
+                        format!("{row:?}"),
+                        format!("needs one value per key ({} keys)", s.keys.len()),
+                    ));
+                }
+                scenarios.push(s.keys.iter().cloned().zip(row.iter().copied()).collect());
+            }
+            if let Kind::Simulator { base } = &kind {
+                for (i, k) in s.keys.iter().enumerate() {
+                    require_key(base, path, &format!("scenarios.keys[{i}]"), k)?;
+                }
+            }
+        }
+        if spec.objectives.is_empty() {
+            return Err(ferr(path, "objectives", "[]", "at least one objective is needed"));
+        }
+        let known = |n: &str| OUTPUT_NAMES.contains(&n) && n != "wall_seconds";
+        for (i, g) in spec.objectives.iter().enumerate() {
+            if matches!(kind, Kind::Simulator { .. }) && !known(&g.output) {
+                return Err(ferr(
+                    path,
+                    &format!("objectives[{i}].output"),
+                    &g.output,
+                    format!("unknown output; known: {}", OUTPUT_NAMES[..18].join(", ")),
+                ));
+            }
+            if !(g.weight.is_finite() && g.weight >= 0.0 && g.scale.is_finite() && g.scale > 0.0) {
+                return Err(ferr(
+                    path,
+                    &format!("objectives[{i}].weight"),
+                    g.weight,
+                    "weight >= 0 and scale > 0 needed",
+                ));
+            }
+        }
+        for (i, c) in spec.constraints.iter().enumerate() {
+            if matches!(kind, Kind::Simulator { .. }) && !known(&c.output) {
+                return Err(ferr(
+                    path,
+                    &format!("constraints[{i}].output"),
+                    &c.output,
+                    "unknown output",
+                ));
+            }
+            if c.op != ">=" && c.op != "<=" {
+                return Err(ferr(
+                    path,
+                    &format!("constraints[{i}].op"),
+                    &c.op,
+                    "must be \">=\" or \"<=\"",
+                ));
+            }
+            if !c.value.is_finite() {
+                return Err(ferr(
+                    path,
+                    &format!("constraints[{i}].value"),
+                    c.value,
+                    "must be finite",
+                ));
+            }
+        }
+        if let Some(t) = spec.t_end {
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(ferr(path, "t_end", t, "must be a positive number of seconds"));
+            }
+        }
+        let p = DesignProblem {
+            spec,
+            path: path.to_path_buf(),
+            dir,
+            kind,
+            variables,
+            scenarios,
+            cache: Cache::memory(),
+            simulations: AtomicUsize::new(0),
+            cache_hits: AtomicUsize::new(0),
+        };
+        // Every design variable's bounds must give a valid machine (e.g. no negative mass).
+        if matches!(p.kind, Kind::Simulator { .. }) {
+            for i in 0..p.variables.len() {
+                for u in [0.0, 1.0] {
+                    let mut x = vec![0.5; p.variables.len()];
+                    x[i] = u;
+                    for s in &p.scenarios {
+                        p.machine_for(&p.physical(&x), s)?;
+                    }
+                }
+            }
+        }
+        Ok(p)
+    }
+
+    /// Use a persistent cache file (e.g. `DIR/cache.jsonl`).
+    pub fn with_cache_file(mut self, path: &Path) -> std::io::Result<Self> {
+        self.cache = Cache::open(path)?;
+        Ok(self)
+    }
+
+    /// Simulations (or external runs) actually performed.
+    pub fn simulations(&self) -> usize {
+        self.simulations.load(Ordering::SeqCst)
+    }
+
+    /// Evaluations answered by the cache.
+    pub fn cache_hits(&self) -> usize {
+        self.cache_hits.load(Ordering::SeqCst)
+    }
+
+    /// Number of scenarios.
+    pub fn n_scenarios(&self) -> usize {
+        self.scenarios.len()
+    }
+
+    /// Physical values of a unit-cube design.
+    pub fn physical(&self, u: &[f64]) -> Vec<f64> {
+        self.variables.iter().zip(u).map(|(v, u)| v.value(*u)).collect()
+    }
+
+    /// Unit-cube coordinates of physical values.
+    pub fn unit(&self, x: &[f64]) -> Vec<f64> {
+        self.variables.iter().zip(x).map(|(v, x)| v.unit(*x)).collect()
+    }
+
+    /// The resolved machine of a physical design in a scenario.
+    pub fn machine_for(
+        &self,
+        x: &[f64],
+        scenario: &[(String, f64)],
+    ) -> Result<Machine, ObjectiveError> {
+        let Kind::Simulator { base } = &self.kind else {
+            return Err(ferr(&self.path, "machine", "", "this objective runs an external program"));
+        };
+        let mut t = base.clone();
+        for (v, val) in self.variables.iter().zip(x) {
+            set_value(&mut t, &self.path, &v.key, toml::Value::Float(*val))?;
+        }
+        for (k, val) in scenario {
+            set_value(&mut t, &self.path, k, toml::Value::Float(*val))?;
+        }
+        Ok(Machine::from_table(t, &self.path)?)
+    }
+
+    fn run_one(
+        &self,
+        x: &[f64],
+        scenario: &[(String, f64)],
+    ) -> Result<BTreeMap<String, f64>, String> {
+        match &self.kind {
+            Kind::Simulator { .. } => {
+                let m = self.machine_for(x, scenario).map_err(|e| e.to_string())?;
+                let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
+                let key = format!(
+                    "{:016x}",
+                    crate::util::fnv1a64(
+                        format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
+                    )
+                );
+                if let Some(v) = self.cache.get(&key) {
+                    self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                    return v;
+                }
+                self.simulations.fetch_add(1, Ordering::SeqCst);
+                let r = simulate(&m, &RunOptions { t_end: Some(t_end), ..Default::default() });
+                let out = match r.status {
+                    RunStatus::Completed => {
+                        let mut o = BTreeMap::new();
+                        for n in OUTPUT_NAMES {
+                            if let Some(v) = r.indices.get(n) {
+                                o.insert(n.to_string(), v);
+                            }
+                        }
+                        o.insert("energy_residual_percent".into(), r.energy.residual_percent);
+                        Ok(o)
+                    }
+                    RunStatus::Failed { reason, .. } => Err(format!("simulation failed: {reason}")),
+                };
+                if let Err(e) = self.cache.put(&key, &out) {
+                    eprintln!("warning: cache not written: {e}");
+                }
+                out
+            }
+            Kind::External { command, timeout } => {
+                let xs: serde_json::Map<String, serde_json::Value> = self
+                    .variables
+                    .iter()
+                    .zip(x)
+                    .map(|(v, x)| (v.key.clone(), (*x).into()))
+                    .collect();
+                let sc: serde_json::Map<String, serde_json::Value> =
+                    scenario.iter().map(|(k, v)| (k.clone(), (*v).into())).collect();
+                let input = serde_json::json!({"x": xs, "scenario": sc});
+                let key = format!(
+                    "{:016x}",
+                    crate::util::fnv1a64(format!("{command:?}\n{input}").as_bytes())
+                );
+                if let Some(v) = self.cache.get(&key) {
+                    self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                    return v;
+                }
+                self.simulations.fetch_add(1, Ordering::SeqCst);
+                let out = external::run(command, &self.dir, &input, *timeout).and_then(|o| {
+                    let needed = self
+                        .spec
+                        .objectives
+                        .iter()
+                        .map(|g| &g.output)
+                        .chain(self.spec.constraints.iter().map(|c| &c.output));
+                    for n in needed {
+                        if !o.contains_key(n) {
+                            return Err(format!("external program gave no output `{n}`"));
+                        }
+                    }
+                    Ok(o)
+                });
+                if let Err(e) = self.cache.put(&key, &out) {
+                    eprintln!("warning: cache not written: {e}");
+                }
+                out
+            }
+        }
+    }
+
+    /// Evaluate a physical design: every scenario, then aggregate.
+    pub fn evaluate_physical(&self, x: &[f64]) -> Result<Evaluation, String> {
+        let per: Vec<Result<BTreeMap<String, f64>, String>> =
+            self.scenarios.par_iter().map(|s| self.run_one(x, s)).collect();
+        let mut ok = Vec::with_capacity(per.len());
+        for (i, r) in per.into_iter().enumerate() {
+            match r {
+                Ok(o) => ok.push(o),
+                Err(e) if self.scenarios.len() > 1 => {
+                    return Err(format!("scenario {}: {e}", i + 1))
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let agg = self.spec.scenarios.as_ref().map(|s| s.aggregate).unwrap_or_default();
+        let values = |n: &str| {
+            ok.iter().map(|o| o.get(n).copied().unwrap_or(f64::NAN)).collect::<Vec<f64>>()
+        };
+        let mut objectives = Vec::new();
+        let mut outputs = BTreeMap::new();
+        for g in &self.spec.objectives {
+            let v = values(&g.output);
+            let val = match (agg, g.sense) {
+                (Aggregate::Mean, _) => v.iter().sum::<f64>() / v.len() as f64,
+                (Aggregate::Worst, Sense::Minimize) => {
+                    v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                }
+                (Aggregate::Worst, Sense::Maximize) => {
+                    v.iter().cloned().fold(f64::INFINITY, f64::min)
+                }
+            };
+            outputs.insert(g.output.clone(), val);
+            objectives.push(if g.sense == Sense::Maximize { -val } else { val });
+        }
+        let mut constraints = Vec::new();
+        for c in &self.spec.constraints {
+            let v = values(&c.output);
+            let worst = if c.op == ">=" {
+                v.iter().cloned().fold(f64::INFINITY, f64::min)
+            } else {
+                v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            };
+            outputs.entry(c.output.clone()).or_insert(worst);
+            constraints.push(if c.op == ">=" { c.value - worst } else { worst - c.value });
+        }
+        // Every other output: the mean over scenarios; and each scenario's own values.
+        for n in ok[0].keys() {
+            if !outputs.contains_key(n) {
+                let v = values(n);
+                outputs.insert(n.clone(), v.iter().sum::<f64>() / v.len() as f64);
+            }
+        }
+        if ok.len() > 1 {
+            for (i, o) in ok.iter().enumerate() {
+                for (n, v) in o {
+                    outputs.insert(format!("s{}.{n}", i + 1), *v);
+                }
+            }
+        }
+        Ok(Evaluation { objectives, constraints, outputs })
+    }
+
+    /// A single-objective view: the weighted sum of `objective / scale`.
+    pub fn scalarized(&self) -> Scalarized<'_> {
+        Scalarized(self)
+    }
+}
+
+impl Problem for DesignProblem {
+    fn name(&self) -> String {
+        self.spec.name.clone()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(0.0, 1.0); self.variables.len()]
+    }
+    fn n_objectives(&self) -> usize {
+        self.spec.objectives.len()
+    }
+    fn n_constraints(&self) -> usize {
+        self.spec.constraints.len()
+    }
+    fn constraint_tolerance(&self) -> f64 {
+        0.0
+    }
+    fn variable_names(&self) -> Vec<String> {
+        self.variables.iter().map(|v| v.name.clone()).collect()
+    }
+    fn objective_names(&self) -> Vec<String> {
+        self.spec.objectives.iter().map(|g| g.output.clone()).collect()
+    }
+    fn constraint_names(&self) -> Vec<String> {
+        self.spec.constraints.iter().map(|c| format!("{} {} {}", c.output, c.op, c.value)).collect()
+    }
+    fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
+        self.evaluate_physical(&self.physical(u))
+    }
+}
+
+/// The weighted-sum single-objective view of a [`DesignProblem`].
+pub struct Scalarized<'a>(pub &'a DesignProblem);
+
+impl Problem for Scalarized<'_> {
+    fn name(&self) -> String {
+        self.0.name()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        self.0.bounds()
+    }
+    fn n_constraints(&self) -> usize {
+        self.0.n_constraints()
+    }
+    fn constraint_tolerance(&self) -> f64 {
+        0.0
+    }
+    fn variable_names(&self) -> Vec<String> {
+        self.0.variable_names()
+    }
+    fn objective_names(&self) -> Vec<String> {
+        if self.0.spec.objectives.len() == 1 {
+            self.0.objective_names()
+        } else {
+            vec!["weighted_sum".into()]
+        }
+    }
+    fn constraint_names(&self) -> Vec<String> {
+        self.0.constraint_names()
+    }
+    fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
+        let mut e = self.0.evaluate(u)?;
+        let s: f64 = e
+            .objectives
+            .iter()
+            .zip(&self.0.spec.objectives)
+            .map(|(v, g)| g.weight * v / g.scale)
+            .sum();
+        e.objectives = vec![s];
+        Ok(e)
+    }
+}
+
+fn flatten(t: &toml::Table, prefix: &str) -> Vec<(String, toml::Value)> {
+    let mut out = Vec::new();
+    for (k, v) in t {
+        let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+        match v {
+            toml::Value::Table(sub) => out.extend(flatten(sub, &key)),
+            v => out.push((key, v.clone())),
+        }
+    }
+    out
+}
+
+fn require_key(
+    base: &toml::Table,
+    file: &Path,
+    field: &str,
+    key: &str,
+) -> Result<(), ObjectiveError> {
+    // Optional keys of the machine (with defaults) may be absent from the file: accept them
+    // when the machine validates with the key set.
+    if crate::machine::lookup(base, key).is_some() {
+        return Ok(());
+    }
+    let mut t = base.clone();
+    let probe = crate::machine::apply_override(&mut t, file, key, "0.0")
+        .ok()
+        .and_then(|_| Machine::from_table(t, file).err());
+    match probe {
+        Some(MachineError::Field { message, .. }) if message.contains("unknown field") => {
+            Err(ferr(file, field, key, "is not a key of the machine"))
+        }
+        Some(MachineError::Field { message, .. }) if message.contains("invalid type") => {
+            Err(ferr(file, field, key, "is not a numeric key of the machine"))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn set_value(
+    t: &mut toml::Table,
+    file: &Path,
+    key: &str,
+    v: toml::Value,
+) -> Result<(), ObjectiveError> {
+    let text = match &v {
+        toml::Value::String(s) => format!("{s:?}"),
+        other => other.to_string(),
+    };
+    apply_override(t, file, key, &text).map_err(ObjectiveError::Machine)
+}
+
+#[cfg(test)]
+mod tests;

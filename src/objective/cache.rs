@@ -1,0 +1,142 @@
+//! The evaluation cache: an append-only JSON-lines file keyed by a hash of every input of a
+//! simulation (the resolved machine, the simulated time, the simulator's version).
+//!
+//! Crash safety: each entry is one line written with a single `write` and flushed; a torn
+//! last line (a crash mid-write) fails to parse and is ignored on the next load, so the cache
+//! never holds a wrong entry. Failures are cached too: the same inputs fail the same way.
+
+use std::collections::HashMap;
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+
+/// What one cached evaluation holds: named outputs, or the failure message.
+pub type Outcome = Result<std::collections::BTreeMap<String, f64>, String>;
+
+#[derive(Serialize, Deserialize)]
+struct Line {
+    key: String,
+    #[serde(default)]
+    outputs: Option<std::collections::BTreeMap<String, f64>>,
+    #[serde(default)]
+    error: Option<String>,
+}
+
+/// A persistent cache.
+pub struct Cache {
+    path: Option<PathBuf>,
+    map: Mutex<HashMap<String, Outcome>>,
+    file: Mutex<Option<File>>,
+}
+
+impl Cache {
+    /// An in-memory cache (nothing written).
+    pub fn memory() -> Self {
+        Cache { path: None, map: Mutex::new(HashMap::new()), file: Mutex::new(None) }
+    }
+
+    /// Open (or create) the cache file at `path`, loading every complete entry.
+    pub fn open(path: &Path) -> std::io::Result<Self> {
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d)?;
+        }
+        let mut map = HashMap::new();
+        if let Ok(f) = File::open(path) {
+            for line in BufReader::new(f).lines() {
+                let Ok(line) = line else { break };
+                if let Ok(l) = serde_json::from_str::<Line>(&line) {
+                    let v = match (l.outputs, l.error) {
+                        (Some(o), _) => Ok(o),
+                        (None, Some(e)) => Err(e),
+                        (None, None) => continue,
+                    };
+                    map.insert(l.key, v);
+                }
+            }
+        }
+        let mut file = OpenOptions::new().create(true).append(true).open(path)?;
+        // A torn last line would glue onto the next entry: start on a fresh line.
+        if std::fs::metadata(path)?.len() > 0 {
+            let text = std::fs::read(path)?;
+            if text.last() != Some(&b'\n') {
+                file.write_all(b"\n")?;
+            }
+        }
+        Ok(Cache {
+            path: Some(path.to_path_buf()),
+            map: Mutex::new(map),
+            file: Mutex::new(Some(file)),
+        })
+    }
+
+    /// The file, if any.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.map.lock().expect("cache lock").len()
+    }
+
+    /// Whether empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Look up a key.
+    pub fn get(&self, key: &str) -> Option<Outcome> {
+        self.map.lock().expect("cache lock").get(key).cloned()
+    }
+
+    /// Store an outcome (and append it to the file).
+    pub fn put(&self, key: &str, v: &Outcome) -> std::io::Result<()> {
+        let line = match v {
+            Ok(o) => Line { key: key.to_string(), outputs: Some(o.clone()), error: None },
+            Err(e) => Line { key: key.to_string(), outputs: None, error: Some(e.clone()) },
+        };
+        let mut text = serde_json::to_string(&line).map_err(std::io::Error::other)?;
+        text.push('\n');
+        if let Some(f) = self.file.lock().expect("cache file lock").as_mut() {
+            f.write_all(text.as_bytes())?;
+            f.flush()?;
+        }
+        self.map.lock().expect("cache lock").insert(key.to_string(), v.clone());
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn persists_and_survives_a_torn_line() {
+        let dir = std::env::temp_dir().join(format!("catcher-cache-{}", std::process::id()));
+        let p = dir.join("cache.jsonl");
+        let _ = std::fs::remove_file(&p);
+        {
+            let c = Cache::open(&p).unwrap();
+            let mut o = std::collections::BTreeMap::new();
+            o.insert("a".to_string(), 1.5);
+            c.put("k1", &Ok(o)).unwrap();
+            c.put("k2", &Err("diverged".into())).unwrap();
+        }
+        // A crash mid-write leaves half a line.
+        let mut f = OpenOptions::new().append(true).open(&p).unwrap();
+        f.write_all(b"{\"key\":\"k3\",\"outp").unwrap();
+        drop(f);
+        let c = Cache::open(&p).unwrap();
+        assert_eq!(c.len(), 2);
+        assert_eq!(c.get("k1").unwrap().unwrap()["a"], 1.5);
+        assert_eq!(c.get("k2").unwrap().unwrap_err(), "diverged");
+        assert!(c.get("k3").is_none());
+        c.put("k4", &Err("x".into())).unwrap();
+        let c = Cache::open(&p).unwrap();
+        assert_eq!(c.len(), 3);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -1,0 +1,222 @@
+use super::*;
+use std::io::Write;
+
+fn tmpdir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("catcher-obj-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn reference() -> String {
+    format!("{}/studies/reference-machine.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::File::create(&p).unwrap().write_all(text.as_bytes()).unwrap();
+    p
+}
+
+fn objective(extra_var: &str, output: &str) -> String {
+    format!(
+        r#"name = "t"
+machine = "{}"
+t_end = 0.012
+[[variables]]
+key = "support.radial_damping_n_s_per_m"
+lower = 500.0
+upper = 100000.0
+scale = "log"
+{extra_var}
+[[objectives]]
+output = "{output}"
+[[constraints]]
+output = "min_air_gap_mm"
+op = ">="
+value = 0.1
+"#,
+        reference()
+    )
+}
+
+fn field_error(text: &str) -> (String, String, String) {
+    let d = tmpdir("err");
+    let p = write(&d, "o.toml", text);
+    match DesignProblem::load(&p) {
+        Err(ObjectiveError::Field { key, value, message, .. }) => (key, value, message),
+        Err(e) => panic!("expected a field error, got {e}"),
+        Ok(_) => panic!("expected an error"),
+    }
+}
+
+#[test]
+fn unknown_output_name_is_an_error() {
+    let (key, value, msg) = field_error(&objective("", "peak_force"));
+    assert_eq!(key, "objectives[0].output");
+    assert_eq!(value, "peak_force");
+    assert!(msg.contains("unknown output") && msg.contains("peak_radial_force_n"), "{msg}");
+}
+
+#[test]
+fn design_key_must_be_a_machine_key() {
+    let t = objective("", "peak_radial_force_n")
+        .replace("support.radial_damping_n_s_per_m", "support.radial_dampng");
+    let (key, value, msg) = field_error(&t);
+    assert_eq!(key, "variables[0].key");
+    assert_eq!(value, "support.radial_dampng");
+    assert!(msg.contains("not a key of the machine"), "{msg}");
+}
+
+#[test]
+fn reversed_bounds_and_bad_log_bounds() {
+    let t = objective("", "peak_radial_force_n").replace("upper = 100000.0", "upper = 100.0");
+    let (key, _, msg) = field_error(&t);
+    assert_eq!(key, "variables[0].upper");
+    assert!(msg.contains("reversed"), "{msg}");
+    let t = objective("", "peak_radial_force_n").replace("lower = 500.0", "lower = -1.0");
+    let (key, value, msg) = field_error(&t);
+    assert_eq!((key.as_str(), value.as_str()), ("variables[0].lower", "-1"));
+    assert!(msg.contains("log-scale"), "{msg}");
+}
+
+#[test]
+fn a_bound_that_breaks_the_machine_is_reported_at_load() {
+    let t = objective("", "peak_radial_force_n")
+        .replace("scale = \"log\"", "scale = \"linear\"")
+        .replace("lower = 500.0", "lower = -500.0");
+    let d = tmpdir("mach");
+    let p = write(&d, "o.toml", &t);
+    let e = DesignProblem::load(&p).err().expect("negative damping must be rejected").to_string();
+    assert!(e.contains("support.radial_damping_n_s_per_m") && e.contains("-500"), "{e}");
+}
+
+#[test]
+fn unit_cube_mapping_roundtrips_on_log_scale() {
+    let d = tmpdir("map");
+    let p = write(&d, "o.toml", &objective("", "peak_radial_force_n"));
+    let o = DesignProblem::load(&p).unwrap();
+    let x = o.physical(&[0.5]);
+    assert!((x[0] - (500.0f64 * 100000.0).sqrt()).abs() < 1e-6);
+    assert!((o.unit(&x)[0] - 0.5).abs() < 1e-12);
+    assert_eq!(o.physical(&[0.0])[0], 500.0);
+}
+
+#[test]
+fn cache_second_identical_run_simulates_nothing() {
+    let d = tmpdir("cache");
+    let p = write(&d, "o.toml", &objective("", "peak_radial_force_n"));
+    let cache = d.join("out/cache.jsonl");
+    let _ = std::fs::remove_file(&cache);
+    let xs = vec![vec![0.2], vec![0.7]];
+    let first = {
+        let o = DesignProblem::load(&p).unwrap().with_cache_file(&cache).unwrap();
+        let r = o.evaluate_batch(&xs);
+        assert_eq!(o.simulations(), 2);
+        r
+    };
+    let o = DesignProblem::load(&p).unwrap().with_cache_file(&cache).unwrap();
+    let second = o.evaluate_batch(&xs);
+    assert_eq!(o.simulations(), 0);
+    assert_eq!(o.cache_hits(), 2);
+    assert_eq!(first, second);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+fn python_objective(dir: &Path, script: &str, extra: &str) -> PathBuf {
+    write(dir, "sim.py", script);
+    write(
+        dir,
+        "ext.toml",
+        &format!(
+            r#"name = "ext"
+{extra}
+[external]
+command = ["python3", "sim.py"]
+timeout_s = 5.0
+[[variables]]
+key = "a"
+lower = 0.0
+upper = 2.0
+[[variables]]
+key = "b"
+lower = 1.0
+upper = 100.0
+scale = "log"
+[scenarios]
+keys = ["k"]
+values = [[1.0], [3.0]]
+aggregate = "worst"
+[[objectives]]
+output = "f"
+[[constraints]]
+output = "g"
+op = "<="
+value = 5.0
+"#
+        ),
+    )
+}
+
+const SCRIPT: &str = r#"
+import json, sys
+d = json.load(sys.stdin)
+a, b, k = d["x"]["a"], d["x"]["b"], d["scenario"]["k"]
+if a > 1.9:
+    print(json.dumps({"error": "a too large"}))
+else:
+    print(json.dumps({"outputs": {"f": k * (a - 1.0) ** 2 + b, "g": a * k}}))
+"#;
+
+#[test]
+fn external_program_objective_with_scenarios() {
+    let d = tmpdir("ext");
+    let p = python_objective(&d, SCRIPT, "");
+    let o = DesignProblem::load(&p).unwrap();
+    // a = 1.5, b = 10: f = k * 0.25 + 10 (worst k = 3: 10.75), g = 1.5 k (worst 4.5).
+    let e = o.evaluate_physical(&[1.5, 10.0]).unwrap();
+    assert!((e.objectives[0] - 10.75).abs() < 1e-12, "{e:?}");
+    assert!((e.constraints[0] - (4.5 - 5.0)).abs() < 1e-12);
+    assert!((e.outputs["s1.f"] - 10.25).abs() < 1e-12);
+    assert_eq!(o.simulations(), 2);
+    let err = o.evaluate_physical(&[1.95, 10.0]).unwrap_err();
+    assert!(err.contains("a too large"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn external_program_mean_aggregate_failures_and_timeout() {
+    let d = tmpdir("ext2");
+    let p = python_objective(&d, SCRIPT, "");
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace("aggregate = \"worst\"", "aggregate = \"mean\"");
+    std::fs::write(&p, text).unwrap();
+    let o = DesignProblem::load(&p).unwrap();
+    let e = o.evaluate_physical(&[1.5, 10.0]).unwrap();
+    assert!((e.objectives[0] - 10.5).abs() < 1e-12);
+    assert!((e.constraints[0] - (4.5 - 5.0)).abs() < 1e-12, "constraints take the worst");
+    // A crashing program and a hanging one are failed evaluations with messages.
+    write(&d, "sim.py", "import sys\nsys.stderr.write('boom\\n')\nsys.exit(3)\n");
+    let o = DesignProblem::load(&p).unwrap();
+    let err = o.evaluate_physical(&[0.5, 2.0]).unwrap_err();
+    assert!(err.contains("exited") && err.contains("boom"), "{err}");
+    write(&d, "sim.py", "import time\ntime.sleep(30)\n");
+    let text = std::fs::read_to_string(&p).unwrap().replace("timeout_s = 5.0", "timeout_s = 0.3");
+    std::fs::write(&p, text).unwrap();
+    let o = DesignProblem::load(&p).unwrap();
+    let t0 = std::time::Instant::now();
+    let err = o.evaluate_physical(&[0.5, 2.0]).unwrap_err();
+    assert!(err.contains("timed out"), "{err}");
+    assert!(t0.elapsed().as_secs_f64() < 10.0);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn shipped_objective_files_load() {
+    for f in ["peak-force.toml", "drop-design.toml"] {
+        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("objectives").join(f);
+        let o = DesignProblem::load(&p).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(o.n_scenarios(), 4);
+        assert!(o.n_constraints() == 1);
+    }
+}
