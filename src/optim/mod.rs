@@ -19,7 +19,14 @@
 //! * Bounds are always respected: the driver rejects (clamps, and records that it clamped)
 //!   a point outside the bounds, so an optimiser bug never evaluates outside them.
 
+pub mod benchmark;
+pub mod brent;
+pub mod cmaes;
 pub mod doe;
+pub mod nelder_mead;
+pub mod problems;
+pub mod pso;
+pub mod random;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;
@@ -282,6 +289,7 @@ struct DriverState {
     objective_seconds: f64,
     replay_pos: usize,
     stopped: Option<Status>,
+    clamped: usize,
 }
 
 /// Owns the loop's bookkeeping; optimisers ask it to evaluate points.
@@ -307,6 +315,7 @@ impl<'a> Driver<'a> {
                 objective_seconds: 0.0,
                 replay_pos: 0,
                 stopped: None,
+                clamped: 0,
             }),
             observers: Mutex::new(Vec::new()),
         }
@@ -370,6 +379,24 @@ impl<'a> Driver<'a> {
             .collect()
     }
 
+    /// How many proposed points lay outside the bounds (or held a NaN) and were clamped:
+    /// zero for an optimiser that respects the bounds itself.
+    pub fn clamped_points(&self) -> usize {
+        self.state.lock().expect("driver lock").clamped
+    }
+
+    /// The scalar merit of `rec` ([`Record::merit`]) with the penalty base taken from the
+    /// history so far (the worst feasible objective seen).
+    pub fn merit(&self, rec: &Record) -> f64 {
+        rec.merit(self.with_history(|h| h.worst_feasible()))
+    }
+
+    /// [`Driver::merit`] of each record of a batch (one look at the history).
+    pub fn merits(&self, recs: &[Record]) -> Vec<f64> {
+        let base = self.with_history(|h| h.worst_feasible());
+        recs.iter().map(|r| r.merit(base)).collect()
+    }
+
     /// Evaluate one point.
     pub fn evaluate(&self, x: &[f64]) -> Result<Record, Stop> {
         let mut v = self.evaluate_batch(&[x.to_vec()])?;
@@ -392,10 +419,12 @@ impl<'a> Driver<'a> {
             rem.min(xs.len())
         };
         let pts: Vec<Vec<f64>> = xs[..n].iter().map(|x| self.clamp(x)).collect();
+        let clamped = xs[..n].iter().zip(&pts).filter(|(x, p)| *x != *p).count();
         // Replay what an earlier run already evaluated, in order.
         let mut results: Vec<Option<(Result<Evaluation, String>, f64)>> = vec![None; n];
         {
             let mut st = self.state.lock().expect("driver lock");
+            st.clamped += clamped;
             for (i, p) in pts.iter().enumerate() {
                 if let Some(r) = self.replay.get(st.replay_pos) {
                     if r.x == *p {

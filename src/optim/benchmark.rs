@@ -1,0 +1,361 @@
+//! The optimiser benchmark behind `catcher benchmark optimisers`: every optimiser on every
+//! test problem with known optimum, seeds 1-5, measured as in the project's peer table
+//! (`shared/peers.md`): evaluations until the first feasible record reaches
+//! `f* + 1e-3 max(1, |f*|)`, the best value after 50 and 100 evaluations, and the optimiser's
+//! own time per evaluation (wall time outside the objective).
+//!
+//! Both lists are open: [`derivative_free_optimizers`] and [`standard_problems`] return
+//! vectors the caller may extend (the surrogate methods append their own [`BenchEntry`]s).
+//! The runs of a configuration are independent and run in parallel on rayon; each run is
+//! seeded, so every number except the overhead is independent of the thread count.
+//!
+//! ## References
+//! * N. Hansen, A. Auger, R. Ros, O. Mersmann, T. Tušar and D. Brockhoff (2021), "COCO: a
+//!   platform for comparing continuous optimizers in a black-box setting", Optimization
+//!   Methods and Software 36(1) (runtime to a target as the performance measure).
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::brent::Brent;
+use super::cmaes::CmaEs;
+use super::nelder_mead::NelderMead;
+use super::problems::{Branin, Forrester, Gramacy, Hartmann6, Rosenbrock2, TestProblem};
+use super::pso::ParticleSwarm;
+use super::random::{LatinHypercubeSearch, RandomSearch};
+use super::{optimize, Optimizer, RunResult, RunSettings};
+
+/// An optimiser of the benchmark: a name, a budget and a factory from the seed.
+pub struct BenchEntry {
+    /// Name in the table (usually the optimiser's own name).
+    pub name: String,
+    /// Evaluation budget of one run (before the problem's `budget_scale`).
+    pub budget: usize,
+    /// Builds the optimiser for one seed.
+    pub make: Box<dyn Fn(u64) -> Box<dyn Optimizer> + Sync + Send>,
+    /// Run only on problems of this dimension (Brent: 1); `None` runs on all.
+    pub only_dim: Option<usize>,
+    /// The peer method of [`peers`] to compare with, if any.
+    pub peer: Option<String>,
+}
+
+impl BenchEntry {
+    /// An entry with no dimension restriction and no peer.
+    pub fn new(
+        name: &str,
+        budget: usize,
+        make: impl Fn(u64) -> Box<dyn Optimizer> + Sync + Send + 'static,
+    ) -> Self {
+        BenchEntry { name: name.into(), budget, make: Box::new(make), only_dim: None, peer: None }
+    }
+
+    /// Compare with the peer method named `peer` (a `method` of [`peers`]).
+    pub fn with_peer(mut self, peer: &str) -> Self {
+        self.peer = Some(peer.into());
+        self
+    }
+
+    /// Run only on problems of dimension `d`.
+    pub fn only_dim(mut self, d: usize) -> Self {
+        self.only_dim = Some(d);
+        self
+    }
+}
+
+/// A problem of the benchmark.
+pub struct BenchProblem {
+    /// The problem, with its known optimum.
+    pub problem: Box<dyn TestProblem>,
+    /// Multiplier of every optimiser's budget on this problem (harder problems get more).
+    pub budget_scale: f64,
+}
+
+/// What to run.
+pub struct BenchmarkConfig {
+    /// Seeds, one run per seed (default 1-5).
+    pub seeds: Vec<u64>,
+    /// The optimisers (default [`derivative_free_optimizers`]).
+    pub optimizers: Vec<BenchEntry>,
+    /// The problems (default [`standard_problems`]).
+    pub problems: Vec<BenchProblem>,
+    /// Replace every budget by this one (before scaling) when set.
+    pub budget_override: Option<usize>,
+}
+
+impl Default for BenchmarkConfig {
+    fn default() -> Self {
+        BenchmarkConfig {
+            seeds: (1..=5).collect(),
+            optimizers: derivative_free_optimizers(),
+            problems: standard_problems(),
+            budget_override: None,
+        }
+    }
+}
+
+/// One (problem, optimiser) line of the benchmark. Serialises with exactly the keys of the
+/// CLI's `--json` output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BenchmarkRow {
+    /// Problem name.
+    pub problem: String,
+    /// Optimiser name.
+    pub optimizer: String,
+    /// Number of seeds run.
+    pub seeds: usize,
+    /// Number of seeds that reached the target.
+    pub reached: usize,
+    /// Median over all seeds of the evaluations to the target, a seed that did not reach it
+    /// counting as infinite; `None` when fewer than 3 seeds (or not more than half) reached.
+    pub median_evals_to_target: Option<f64>,
+    /// Evaluations to the target of each seed (`None`: not reached within the budget).
+    pub per_seed_evals_to_target: Vec<Option<usize>>,
+    /// Median best feasible value after 50 evaluations (`None` when no seed has one).
+    pub median_best_at_50: Option<f64>,
+    /// Median best feasible value after 100 evaluations.
+    pub median_best_at_100: Option<f64>,
+    /// Median over seeds of the optimiser's own wall time per evaluation, milliseconds.
+    pub overhead_ms_per_eval: f64,
+    /// The evaluation budget of each run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<usize>,
+    /// Median hypervolume ratio (multi-objective rows only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub median_hv_ratio: Option<f64>,
+}
+
+/// The derivative-free optimisers of this module with their benchmark budgets and peers.
+pub fn derivative_free_optimizers() -> Vec<BenchEntry> {
+    vec![
+        BenchEntry::new("nelder-mead", 500, |_| Box::new(NelderMead::default()))
+            .with_peer("scipy Nelder-Mead"),
+        BenchEntry::new("cma-es", 1000, |_| Box::new(CmaEs::default())).with_peer("pycma CMA-ES"),
+        BenchEntry::new("particle-swarm", 1000, |_| Box::new(ParticleSwarm::default()))
+            .with_peer("scipy differential evolution"),
+        BenchEntry::new("brent", 100, |_| Box::new(Brent::default())).only_dim(1),
+        BenchEntry::new("random", 2000, |_| Box::new(RandomSearch)).with_peer("random search"),
+        BenchEntry::new("lhs", 2000, |_| Box::new(LatinHypercubeSearch)).with_peer("random search"),
+    ]
+}
+
+/// Branin, Hartmann-6, Gramacy, Rosenbrock-2 and the 1-D Forrester function.
+pub fn standard_problems() -> Vec<BenchProblem> {
+    vec![
+        BenchProblem { problem: Box::new(Branin), budget_scale: 1.0 },
+        BenchProblem { problem: Box::new(Hartmann6), budget_scale: 1.0 },
+        BenchProblem { problem: Box::new(Gramacy), budget_scale: 1.0 },
+        BenchProblem { problem: Box::new(Rosenbrock2), budget_scale: 1.0 },
+        BenchProblem { problem: Box::new(Forrester), budget_scale: 0.5 },
+    ]
+}
+
+/// Evaluations until the first feasible record reaches `target` (1-based).
+pub fn evals_to_target(run: &RunResult, target: f64) -> Option<usize> {
+    run.history.records.iter().position(|r| r.feasible && r.f() <= target).map(|i| i + 1)
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    v.retain(|x| !x.is_nan());
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let m = v.len() / 2;
+    let med = if v.len() % 2 == 1 { v[m] } else { 0.5 * (v[m - 1] + v[m]) };
+    med.is_finite().then_some(med)
+}
+
+fn best_at(run: &RunResult, n: usize) -> f64 {
+    let b = run.history.best_so_far();
+    b.get(n - 1).or(b.last()).copied().unwrap_or(f64::INFINITY)
+}
+
+/// Run the benchmark: one row per (problem, optimiser) pair that applies.
+pub fn run_benchmarks(cfg: &BenchmarkConfig) -> Vec<BenchmarkRow> {
+    let mut jobs = Vec::new();
+    for (pi, p) in cfg.problems.iter().enumerate() {
+        for (oi, o) in cfg.optimizers.iter().enumerate() {
+            if o.only_dim.is_some_and(|d| d != p.problem.bounds().len()) {
+                continue;
+            }
+            jobs.push((pi, oi));
+        }
+    }
+    let budget_of = |pi: usize, oi: usize| {
+        let b = cfg.budget_override.unwrap_or(cfg.optimizers[oi].budget);
+        ((b as f64 * cfg.problems[pi].budget_scale).round() as usize).max(1)
+    };
+    let runs: Vec<Vec<RunResult>> = jobs
+        .par_iter()
+        .map(|&(pi, oi)| {
+            cfg.seeds
+                .par_iter()
+                .map(|&seed| {
+                    let opt = (cfg.optimizers[oi].make)(seed);
+                    let settings =
+                        RunSettings { budget: budget_of(pi, oi), seed, ..Default::default() };
+                    optimize(cfg.problems[pi].problem.as_ref(), opt.as_ref(), settings)
+                })
+                .collect()
+        })
+        .collect();
+    jobs.iter()
+        .zip(runs)
+        .map(|(&(pi, oi), runs)| {
+            let p = cfg.problems[pi].problem.as_ref();
+            let target = p.target();
+            let per: Vec<Option<usize>> = runs.iter().map(|r| evals_to_target(r, target)).collect();
+            let reached = per.iter().filter(|e| e.is_some()).count();
+            let med = median(per.iter().map(|e| e.map_or(f64::INFINITY, |v| v as f64)).collect())
+                .filter(|_| reached >= 3);
+            let overhead = median(
+                runs.iter()
+                    .map(|r| 1e3 * r.overhead_seconds / r.history.records.len().max(1) as f64)
+                    .collect(),
+            )
+            .unwrap_or(0.0);
+            BenchmarkRow {
+                problem: p.name(),
+                optimizer: cfg.optimizers[oi].name.clone(),
+                seeds: runs.len(),
+                reached,
+                median_evals_to_target: med,
+                per_seed_evals_to_target: per,
+                median_best_at_50: median(runs.iter().map(|r| best_at(r, 50)).collect()),
+                median_best_at_100: median(runs.iter().map(|r| best_at(r, 100)).collect()),
+                overhead_ms_per_eval: overhead,
+                budget: Some(budget_of(pi, oi)),
+                median_hv_ratio: None,
+            }
+        })
+        .collect()
+}
+
+/// A measured peer result from `shared/peers.md`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeerResult {
+    /// Problem name, as [`Problem::name`](super::Problem::name) gives it.
+    pub problem: &'static str,
+    /// The peer method.
+    pub method: &'static str,
+    /// Median evaluations to the target (`None`: not reached by a majority).
+    pub median_evals: Option<f64>,
+    /// What the table says, verbatim in short.
+    pub note: &'static str,
+}
+
+/// The single-objective peer numbers of `shared/peers.md` (seeds 1-5, medians).
+pub fn peers() -> Vec<PeerResult> {
+    let rows: [(&str, [(Option<f64>, &str); 3]); 9] = [
+        (
+            "egobox Egor",
+            [(Some(25.0), "25"), (None, "not reached (2/5)"), (Some(20.0), "20 (4/5)")],
+        ),
+        (
+            "egobox Egor + TREGO",
+            [(Some(15.0), "15"), (None, "not reached (1/5)"), (Some(17.0), "17")],
+        ),
+        ("scipy Nelder-Mead", [(Some(39.0), "39"), (Some(274.0), "274"), (Some(48.0), "48")]),
+        (
+            "scipy differential evolution",
+            [(Some(350.0), "350"), (None, "not reached in 2000 (2/5)"), (Some(485.0), "485")],
+        ),
+        (
+            "optuna TPE",
+            [(Some(291.0), "291 (4/5)"), (None, "not reached (0/5)"), (Some(1491.0), "1491 (4/5)")],
+        ),
+        ("pycma CMA-ES", [(Some(150.0), "150"), (Some(353.0), "353 (4/5)"), (None, "1 of 5")]),
+        ("nlopt BOBYQA", [(Some(20.0), "20"), (Some(58.0), "58"), (None, "-")]),
+        ("nlopt COBYLA", [(Some(30.0), "30"), (Some(49.0), "49"), (None, "stuck at 0.75")]),
+        (
+            "random search",
+            [(None, "not reached in 2000"), (None, "not reached"), (None, "not reached")],
+        ),
+    ];
+    let problems = ["branin", "hartmann6", "gramacy"];
+    rows.iter()
+        .flat_map(|(m, vals)| {
+            problems.iter().zip(vals).map(move |(p, (v, note))| PeerResult {
+                problem: p,
+                method: m,
+                median_evals: *v,
+                note,
+            })
+        })
+        .collect()
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+/// A markdown table of `rows` with the corresponding peer beside each (the peer named by
+/// the optimiser's default [`BenchEntry::peer`]) and whether ours needs fewer evaluations.
+pub fn format_table(rows: &[BenchmarkRow]) -> String {
+    let entries = derivative_free_optimizers();
+    let peer_of = |opt: &str| entries.iter().find(|e| e.name == opt).and_then(|e| e.peer.clone());
+    format_table_with(rows, &peer_of)
+}
+
+/// [`format_table`] with a caller-supplied map from optimiser name to peer method.
+pub fn format_table_with(
+    rows: &[BenchmarkRow],
+    peer_of: &dyn Fn(&str) -> Option<String>,
+) -> String {
+    let peers = peers();
+    let mut s = String::from(
+        "| problem | optimizer | reached | median evals | best@50 | best@100 | ms/eval | peer | peer evals | beats peer |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let peer = peer_of(&r.optimizer)
+            .and_then(|m| peers.iter().find(|p| p.method == m && p.problem == r.problem).cloned());
+        let (pname, pnote, beats) = match &peer {
+            None => ("-".to_string(), "-".to_string(), "n/a".to_string()),
+            Some(p) => {
+                let beats = match (r.median_evals_to_target, p.median_evals) {
+                    (Some(a), Some(b)) => {
+                        if a <= b {
+                            "yes"
+                        } else {
+                            "no"
+                        }
+                    }
+                    (Some(_), None) => "yes",
+                    (None, Some(_)) => "no",
+                    (None, None) => "neither",
+                };
+                (p.method.to_string(), p.note.to_string(), beats.to_string())
+            }
+        };
+        s.push_str(&format!(
+            "| {} | {} | {}/{} | {} | {} | {} | {:.3} | {} | {} | {} |\n",
+            r.problem,
+            r.optimizer,
+            r.reached,
+            r.seeds,
+            fmt_opt(r.median_evals_to_target, 0),
+            fmt_opt(r.median_best_at_50, 5),
+            fmt_opt(r.median_best_at_100, 5),
+            r.overhead_ms_per_eval,
+            pname,
+            pnote,
+            beats
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The full benchmark, printed (run with `--ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn print_full_benchmark() {
+        let t0 = std::time::Instant::now();
+        let rows = run_benchmarks(&BenchmarkConfig::default());
+        println!("{}", format_table(&rows));
+        println!("{} s", t0.elapsed().as_secs_f64());
+    }
+}

@@ -1,0 +1,230 @@
+//! CMA-ES: the (mu/mu_w, lambda) covariance matrix adaptation evolution strategy with
+//! cumulative step-size adaptation and IPOP restarts, implemented after Hansen's tutorial.
+//!
+//! The strategy works in the unit box `[0, 1]^d` (mapped linearly to the problem's box) with
+//! the initial step `sigma0 = 0.3`. Boundary handling is *repair and penalty*: a sampled
+//! point outside the box is projected onto it, the projection is evaluated, and its fitness
+//! is the merit of the projection plus `range * |x - proj(x)|^2 / (sigma^2 d)` (`range` the
+//! spread of this generation's finite merits), so the distribution is pushed back inside
+//! while every evaluated point lies in the box. The strategy updates with the unrepaired
+//! samples. Constraints and failures enter through
+//! [`Record::merit`](super::Record::merit) (failures `+inf`, ranked last).
+//!
+//! Every generation's lambda points go to [`Driver::evaluate_batch`] at once (parallel for a
+//! parallel problem); sampling is on one thread from a seeded ChaCha8 stream, so the history
+//! depends on the seed only. When a start stops (TolX, TolFun, TolFunHist, condition of `C`
+//! above 1e14, no effect of a coordinate, generation cap) and budget remains, the strategy
+//! restarts from a uniform random mean with the population doubled (IPOP).
+//! The eigendecomposition of `C` uses nalgebra's `SymmetricEigen`.
+//!
+//! ## References
+//! * N. Hansen (2016), "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772
+//!   (parameters of Table 1, the algorithm of Fig. 7 / Appendix A, the stopping criteria of
+//!   Appendix B.3, boundary handling of Appendix B.3 "repair and penalisation").
+//! * A. Auger and N. Hansen (2005), "A restart CMA evolution strategy with increasing
+//!   population size", Proc. IEEE CEC 2005 (IPOP).
+
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use rand::Rng as _;
+
+use super::doe::{to_bounds, to_unit};
+use super::{Driver, Optimizer, Status, Stop};
+use crate::util::{rng, Rng};
+
+/// Settings of CMA-ES.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CmaEs {
+    /// Initial step size in unit-box units (default 0.3).
+    pub sigma0: f64,
+    /// Population size of the first start; `None` gives `4 + floor(3 ln d)`.
+    pub lambda: Option<usize>,
+    /// Stop a start when `sigma * max sqrt(C_ii)` falls below this (default 1e-11).
+    pub tol_x: f64,
+    /// Stop a start when the generation's and the recent best values span less than this
+    /// (default 1e-12).
+    pub tol_fun: f64,
+    /// Restart with a doubled population while budget remains (default true).
+    pub ipop: bool,
+}
+
+impl Default for CmaEs {
+    fn default() -> Self {
+        CmaEs { sigma0: 0.3, lambda: None, tol_x: 1e-11, tol_fun: 1e-12, ipop: true }
+    }
+}
+
+/// A standard normal deviate by the Box-Muller transform.
+fn normal(r: &mut Rng) -> f64 {
+    let u1: f64 = 1.0 - r.random::<f64>(); // (0, 1]
+    let u2: f64 = r.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// Why one start ended.
+enum StartEnd {
+    /// A stopping criterion of Hansen (2016), Appendix B.3.
+    Converged,
+}
+
+impl CmaEs {
+    /// One start from `mean` with population `lambda`.
+    fn start(
+        &self,
+        driver: &Driver,
+        r: &mut Rng,
+        mean: Vec<f64>,
+        lambda: usize,
+    ) -> Result<StartEnd, Stop> {
+        let n = mean.len();
+        let nf = n as f64;
+        // Selection and recombination (Table 1 of the tutorial, positive weights).
+        let mu = lambda / 2;
+        let raw: Vec<f64> =
+            (1..=mu).map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln()).collect();
+        let sw: f64 = raw.iter().sum();
+        let w: Vec<f64> = raw.iter().map(|v| v / sw).collect();
+        let mueff = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
+        // Adaptation.
+        let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
+        let cs = (mueff + 2.0) / (nf + mueff + 5.0);
+        let c1 = 2.0 / ((nf + 1.3).powi(2) + mueff);
+        let cmu = (1.0 - c1).min(2.0 * (mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
+        let damps = 1.0 + 2.0 * (((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + cs;
+        let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
+
+        let mut m = DVector::from_vec(mean);
+        let mut sigma = self.sigma0;
+        let mut c = DMatrix::<f64>::identity(n, n);
+        let mut b = DMatrix::<f64>::identity(n, n);
+        let mut dd = DVector::<f64>::from_element(n, 1.0); // sqrt of eigenvalues
+        let mut pc = DVector::<f64>::zeros(n);
+        let mut ps = DVector::<f64>::zeros(n);
+        let hist_len = 10 + (30.0 * nf / lambda as f64).ceil() as usize;
+        let mut best_hist: Vec<f64> = Vec::new();
+        let max_gen = 100 + (50.0 * (nf + 3.0).powi(2) / (lambda as f64).sqrt()) as usize;
+
+        for g in 0..max_gen {
+            // Sample.
+            let ys: Vec<DVector<f64>> = (0..lambda)
+                .map(|_| {
+                    let z = DVector::from_fn(n, |_, _| normal(r));
+                    &b * dd.component_mul(&z)
+                })
+                .collect();
+            let xs: Vec<DVector<f64>> = ys.iter().map(|y| &m + y * sigma).collect();
+            let repaired: Vec<Vec<f64>> =
+                xs.iter().map(|x| x.iter().map(|v| v.clamp(0.0, 1.0)).collect()).collect();
+            let pts: Vec<Vec<f64>> =
+                repaired.iter().map(|u| to_bounds(u, driver.bounds())).collect();
+            let recs = driver.evaluate_batch(&pts)?;
+            if recs.len() < pts.len() {
+                return Err(Stop(Status::BudgetExhausted));
+            }
+            let merits = driver.merits(&recs);
+            let finite: Vec<f64> = merits.iter().copied().filter(|v| v.is_finite()).collect();
+            let range = if finite.is_empty() {
+                1.0
+            } else {
+                let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                if hi > lo {
+                    hi - lo
+                } else {
+                    lo.abs().max(1.0)
+                }
+            };
+            let fit: Vec<f64> = (0..lambda)
+                .map(|k| {
+                    let d2: f64 =
+                        xs[k].iter().zip(&repaired[k]).map(|(x, u)| (x - u) * (x - u)).sum();
+                    merits[k] + range * d2 / (sigma * sigma * nf)
+                })
+                .collect();
+            let mut order: Vec<usize> = (0..lambda).collect();
+            order.sort_by(|i, j| fit[*i].total_cmp(&fit[*j]));
+
+            // Mean.
+            let mut yw = DVector::<f64>::zeros(n);
+            for (i, k) in order.iter().take(mu).enumerate() {
+                yw += &ys[*k] * w[i];
+            }
+            m += &yw * sigma;
+            // C^{-1/2} y_w = B D^{-1} B^T y_w.
+            let bty = b.transpose() * &yw;
+            let cinv_y = &b * bty.component_div(&dd);
+            ps = &ps * (1.0 - cs) + cinv_y * (cs * (2.0 - cs) * mueff).sqrt();
+            let ps_norm = ps.norm();
+            let hsig = ps_norm / (1.0 - (1.0 - cs).powi(2 * (g as i32 + 1))).sqrt()
+                < (1.4 + 2.0 / (nf + 1.0)) * chi_n;
+            let hs = if hsig { 1.0 } else { 0.0 };
+            pc = &pc * (1.0 - cc) + &yw * (hs * (cc * (2.0 - cc) * mueff).sqrt());
+            let mut rank_mu = DMatrix::<f64>::zeros(n, n);
+            for (i, k) in order.iter().take(mu).enumerate() {
+                rank_mu += &ys[*k] * ys[*k].transpose() * w[i];
+            }
+            c = &c * (1.0 - c1 - cmu)
+                + (&pc * pc.transpose() + &c * ((1.0 - hs) * cc * (2.0 - cc))) * c1
+                + rank_mu * cmu;
+            sigma *= ((cs / damps) * (ps_norm / chi_n - 1.0)).exp();
+            // Decompose C (symmetrised).
+            c = (&c + c.transpose()) * 0.5;
+            let eig = SymmetricEigen::new(c.clone());
+            b = eig.eigenvectors;
+            dd = eig.eigenvalues.map(|v| v.max(1e-300).sqrt());
+
+            // Stopping criteria (Appendix B.3).
+            best_hist.push(fit[order[0]]);
+            if best_hist.len() > hist_len {
+                best_hist.remove(0);
+            }
+            let gen_range = fit[order[lambda - 1]] - fit[order[0]];
+            let hist_range = best_hist.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - best_hist.iter().copied().fold(f64::INFINITY, f64::min);
+            let max_sd = (0..n).map(|i| c[(i, i)].sqrt()).fold(0.0, f64::max);
+            let cond = {
+                let mx = dd.max();
+                let mn = dd.min();
+                (mx / mn).powi(2)
+            };
+            let no_effect_coord = (0..n).any(|i| m[i] == m[i] + 0.2 * sigma * c[(i, i)].sqrt());
+            if sigma * max_sd < self.tol_x
+                || (gen_range.is_finite()
+                    && gen_range < self.tol_fun
+                    && best_hist.len() == hist_len
+                    && hist_range < self.tol_fun)
+                || !(cond < 1e14)
+                || no_effect_coord
+                || !sigma.is_finite()
+            {
+                return Ok(StartEnd::Converged);
+            }
+        }
+        Ok(StartEnd::Converged)
+    }
+}
+
+impl Optimizer for CmaEs {
+    fn name(&self) -> String {
+        "cma-es".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let n = driver.dim();
+        let mut r = rng(driver.settings().seed, 0x434d);
+        let mut lambda = self.lambda.unwrap_or(4 + (3.0 * (n as f64).ln()).floor() as usize).max(2);
+        let mut mean: Vec<f64> = match driver.settings().initial_points.first() {
+            Some(x0) => {
+                to_unit(x0, driver.bounds()).into_iter().map(|u| u.clamp(0.0, 1.0)).collect()
+            }
+            None => vec![0.5; n],
+        };
+        loop {
+            let StartEnd::Converged = self.start(driver, &mut r, mean, lambda)?;
+            if !self.ipop {
+                return Ok(());
+            }
+            lambda *= 2;
+            mean = (0..n).map(|_| r.random::<f64>()).collect();
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! Nelder-Mead simplex search with restarts, wrapping argmin's
+//! [`argmin::solver::neldermead::NelderMead`].
+//!
+//! argmin's Nelder-Mead is unconstrained, so the search runs in an unbounded coordinate `y`
+//! that is folded into the unit box by reflection ([`fold_unit`]: a triangle wave, so the
+//! map is continuous and every evaluated point lies inside the bounds), then mapped to the
+//! problem's box. Constraints and failures enter through the scalar merit
+//! [`Record::merit`](super::Record::merit) (objective when feasible, worst feasible objective
+//! plus a weighted violation otherwise, `+inf` for a failure).
+//!
+//! The simplex starts at the settings' first initial point, or the centre of the box, with
+//! edges of `initial_step` (unit-box units). When argmin stops (standard deviation of the
+//! simplex values below `sd_tolerance`, or `max_iters_per_start`) and budget remains, the
+//! search restarts: around the best point when the last start improved on the previous one
+//! (the collapsed simplex is rebuilt full size), otherwise from a seeded random point.
+//!
+//! ## References
+//! * J. A. Nelder and R. Mead (1965), "A simplex method for function minimization",
+//!   The Computer Journal 7(4), 308-313.
+//! * F. Gao and L. Han (2012), "Implementing the Nelder-Mead simplex algorithm with adaptive
+//!   parameters", Computational Optimization and Applications 51, 259-277.
+
+use std::collections::VecDeque;
+use std::sync::Mutex;
+
+use argmin::core::{CostFunction, Error, Executor, State};
+use rand::Rng as _;
+
+use super::doe::{to_bounds, to_unit};
+use super::{Driver, Optimizer, Status, Stop};
+use crate::util::rng;
+
+/// Fold a real number into `[0, 1]` by repeated reflection at 0 and 1 (a triangle wave of
+/// period 2): the identity on `[0, 1]`, continuous everywhere.
+pub fn fold_unit(y: f64) -> f64 {
+    if !y.is_finite() {
+        return 0.5;
+    }
+    let t = y.rem_euclid(2.0);
+    if t <= 1.0 {
+        t
+    } else {
+        2.0 - t
+    }
+}
+
+/// Settings of the Nelder-Mead search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NelderMead {
+    /// Edge length of the initial simplex in unit-box units (default 0.1).
+    pub initial_step: f64,
+    /// argmin's convergence test: standard deviation of the simplex values (default 1e-9).
+    pub sd_tolerance: f64,
+    /// Iteration cap of one start (default 400 times the dimension).
+    pub max_iters_per_start: Option<u64>,
+    /// Use the dimension-adaptive coefficients of Gao and Han (2012) instead of the
+    /// standard (1, 2, 0.5, 0.5) (default false).
+    pub adaptive: bool,
+    /// Number of restarts after the first start; `None` restarts until the budget is used.
+    pub max_restarts: Option<usize>,
+}
+
+impl Default for NelderMead {
+    fn default() -> Self {
+        NelderMead {
+            initial_step: 0.1,
+            sd_tolerance: 1e-9,
+            max_iters_per_start: None,
+            adaptive: false,
+            max_restarts: None,
+        }
+    }
+}
+
+/// The argmin cost function: folds `y` into the box and asks the driver. The first
+/// `pre.len()` calls (argmin's evaluation of the initial simplex) are answered from values
+/// the driver already computed in one batch.
+struct NmCost<'a, 'p> {
+    driver: &'a Driver<'p>,
+    pre: Mutex<VecDeque<f64>>,
+    stop: &'a Mutex<Option<Stop>>,
+}
+
+impl NmCost<'_, '_> {
+    fn to_x(&self, y: &[f64]) -> Vec<f64> {
+        let u: Vec<f64> = y.iter().map(|v| fold_unit(*v)).collect();
+        to_bounds(&u, self.driver.bounds())
+    }
+}
+
+impl CostFunction for NmCost<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, y: &Vec<f64>) -> Result<f64, Error> {
+        if let Some(v) = self.pre.lock().expect("pre lock").pop_front() {
+            return Ok(v);
+        }
+        match self.driver.evaluate(&self.to_x(y)) {
+            Ok(rec) => Ok(self.driver.merit(&rec)),
+            Err(s) => {
+                *self.stop.lock().expect("stop lock") = Some(s);
+                Err(argmin::core::ArgminError::NotInitialized { text: "stopped".into() }.into())
+            }
+        }
+    }
+}
+
+impl Optimizer for NelderMead {
+    fn name(&self) -> String {
+        "nelder-mead".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let n = driver.dim();
+        let bounds = driver.bounds().to_vec();
+        let mut rng = rng(driver.settings().seed, 0x4e4d);
+        let mut start: Vec<f64> = match driver.settings().initial_points.first() {
+            Some(x0) => to_unit(x0, &bounds).into_iter().map(|u| u.clamp(0.0, 1.0)).collect(),
+            None => vec![0.5; n],
+        };
+        let mut previous_best = f64::INFINITY;
+        let mut restarts = 0usize;
+        let stop = Mutex::new(None);
+        loop {
+            // Initial simplex: edges of `initial_step` along the axes, pointing inwards
+            // where the start is near the upper bound.
+            let h = self.initial_step;
+            let mut simplex = vec![start.clone()];
+            for i in 0..n {
+                let mut v = start.clone();
+                v[i] += if start[i] + h <= 1.0 { h } else { -h };
+                simplex.push(v);
+            }
+            let cost = NmCost { driver, pre: Mutex::new(VecDeque::new()), stop: &stop };
+            let xs: Vec<Vec<f64>> = simplex.iter().map(|y| cost.to_x(y)).collect();
+            let recs = driver.evaluate_batch(&xs)?;
+            if recs.len() < xs.len() {
+                return Err(Stop(Status::BudgetExhausted));
+            }
+            *cost.pre.lock().expect("pre lock") = driver.merits(&recs).into();
+            let mut solver = argmin::solver::neldermead::NelderMead::new(simplex)
+                .with_sd_tolerance(self.sd_tolerance)
+                .expect("sd tolerance is non-negative");
+            if self.adaptive {
+                let nf = n as f64;
+                solver = solver
+                    .with_gamma(1.0 + 2.0 / nf)
+                    .and_then(|s| s.with_rho(0.75 - 0.5 / nf))
+                    .and_then(|s| s.with_sigma(1.0 - 1.0 / nf))
+                    .expect("adaptive coefficients are valid");
+            }
+            let max_iters = self.max_iters_per_start.unwrap_or(400 * n as u64);
+            let res = Executor::new(cost, solver).configure(|s| s.max_iters(max_iters)).run();
+            if let Some(s) = *stop.lock().expect("stop lock") {
+                return Err(s);
+            }
+            let (best_y, best_cost) = match res {
+                Ok(r) => (
+                    r.state.get_best_param().cloned().unwrap_or_else(|| start.clone()),
+                    r.state.get_best_cost(),
+                ),
+                // argmin failed for another reason: start afresh from a random point.
+                Err(_) => (start.clone(), f64::INFINITY),
+            };
+            restarts += 1;
+            if self.max_restarts.is_some_and(|m| restarts > m) {
+                return Ok(());
+            }
+            let improved = best_cost < previous_best - 1e-9 * previous_best.abs().max(1e-9);
+            previous_best = previous_best.min(best_cost);
+            start = if improved && best_cost.is_finite() {
+                best_y.iter().map(|v| fold_unit(*v)).collect()
+            } else {
+                (0..n).map(|_| rng.random::<f64>()).collect()
+            };
+        }
+    }
+}

@@ -1,0 +1,292 @@
+//! Single-objective test problems with known optima, for tests and the optimiser benchmark.
+//!
+//! Every problem implements [`Problem`] and [`TestProblem`] (its known minimum `f*` and a
+//! minimiser). Definitions follow the Virtual Library of Simulation Experiments (Surjanovic
+//! and Bingham, <https://www.sfu.ca/~ssurjano/optimization.html>) and the peer definitions in
+//! the project's `shared/peers.md`.
+//!
+//! ## References
+//! * F. H. Branin (1972), "Widely convergent method for finding multiple solutions of
+//!   simultaneous nonlinear equations", IBM J. Res. Dev. 16(5).
+//! * L. C. W. Dixon and G. P. Szegö (1978), "The global optimisation problem: an
+//!   introduction", in *Towards Global Optimisation 2* (Hartmann-6).
+//! * R. B. Gramacy et al. (2016), "Modeling an augmented Lagrangian for blackbox constrained
+//!   optimization", Technometrics 58(1) (the constrained toy problem).
+//! * A. Forrester, A. Sóbester and A. Keane (2008), *Engineering Design via Surrogate
+//!   Modelling*, Wiley (the 1-D Forrester function).
+
+use std::f64::consts::PI;
+
+use super::{Evaluation, Problem};
+
+/// A problem with a known global minimum, for measuring optimisers.
+pub trait TestProblem: Problem {
+    /// The known global minimum of the first objective.
+    fn f_star(&self) -> f64;
+    /// One global minimiser.
+    fn optimum(&self) -> Vec<f64>;
+    /// The benchmark's target: `f* + 1e-3 max(1, |f*|)`.
+    fn target(&self) -> f64 {
+        let f = self.f_star();
+        f + 1e-3 * f.abs().max(1.0)
+    }
+}
+
+fn single(f: f64) -> Result<Evaluation, String> {
+    Ok(Evaluation { objectives: vec![f], ..Default::default() })
+}
+
+/// Branin-Hoo on `[-5, 10] x [0, 15]`; three global minima, `f* = 0.397887`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Branin;
+
+impl Branin {
+    /// The function value.
+    pub fn value(x: &[f64]) -> f64 {
+        let b = 5.1 / (4.0 * PI * PI);
+        let c = 5.0 / PI;
+        let t = 1.0 / (8.0 * PI);
+        let u = x[1] - b * x[0] * x[0] + c * x[0] - 6.0;
+        u * u + 10.0 * (1.0 - t) * x[0].cos() + 10.0
+    }
+}
+
+impl Problem for Branin {
+    fn name(&self) -> String {
+        "branin".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(-5.0, 10.0), (0.0, 15.0)]
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        single(Self::value(x))
+    }
+}
+
+impl TestProblem for Branin {
+    fn f_star(&self) -> f64 {
+        0.397_887_357_729_738
+    }
+    fn optimum(&self) -> Vec<f64> {
+        vec![PI, 2.275]
+    }
+}
+
+const H6_ALPHA: [f64; 4] = [1.0, 1.2, 3.0, 3.2];
+const H6_A: [[f64; 6]; 4] = [
+    [10.0, 3.0, 17.0, 3.5, 1.7, 8.0],
+    [0.05, 10.0, 17.0, 0.1, 8.0, 14.0],
+    [3.0, 3.5, 1.7, 10.0, 17.0, 8.0],
+    [17.0, 8.0, 0.05, 10.0, 0.1, 14.0],
+];
+const H6_P: [[f64; 6]; 4] = [
+    [0.1312, 0.1696, 0.5569, 0.0124, 0.8283, 0.5886],
+    [0.2329, 0.4135, 0.8307, 0.3736, 0.1004, 0.9991],
+    [0.2348, 0.1451, 0.3522, 0.2883, 0.3047, 0.6650],
+    [0.4047, 0.8828, 0.8732, 0.5743, 0.1091, 0.0381],
+];
+
+/// Hartmann-6 on `[0, 1]^6` with the standard `alpha`, `A`, `P`; `f* = -3.32237` (a local
+/// minimum at -3.2032 traps many runs).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Hartmann6;
+
+impl Hartmann6 {
+    /// The function value.
+    pub fn value(x: &[f64]) -> f64 {
+        -(0..4)
+            .map(|i| {
+                let s: f64 = (0..6).map(|j| H6_A[i][j] * (x[j] - H6_P[i][j]).powi(2)).sum();
+                H6_ALPHA[i] * (-s).exp()
+            })
+            .sum::<f64>()
+    }
+}
+
+impl Problem for Hartmann6 {
+    fn name(&self) -> String {
+        "hartmann6".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(0.0, 1.0); 6]
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        single(Self::value(x))
+    }
+}
+
+impl TestProblem for Hartmann6 {
+    fn f_star(&self) -> f64 {
+        -3.322_368_011_415_51
+    }
+    fn optimum(&self) -> Vec<f64> {
+        vec![0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573]
+    }
+}
+
+/// Gramacy et al. (2016): minimise `x1 + x2` on `[0, 1]^2` subject to
+/// `c1 = 1.5 - x1 - 2 x2 - 0.5 sin(2 pi (x1^2 - 2 x2)) <= 0` and
+/// `c2 = x1^2 + x2^2 - 1.5 <= 0`; `f* = 0.5997881` at `(0.1951227, 0.4046654)`.
+/// Feasible means every constraint `<= 1e-4` (the problem's constraint tolerance).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Gramacy;
+
+impl Problem for Gramacy {
+    fn name(&self) -> String {
+        "gramacy".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(0.0, 1.0); 2]
+    }
+    fn n_constraints(&self) -> usize {
+        2
+    }
+    fn constraint_tolerance(&self) -> f64 {
+        1e-4
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        let (a, b) = (x[0], x[1]);
+        let c1 = 1.5 - a - 2.0 * b - 0.5 * (2.0 * PI * (a * a - 2.0 * b)).sin();
+        let c2 = a * a + b * b - 1.5;
+        Ok(Evaluation { objectives: vec![a + b], constraints: vec![c1, c2], ..Default::default() })
+    }
+}
+
+impl TestProblem for Gramacy {
+    fn f_star(&self) -> f64 {
+        0.599_788_1
+    }
+    fn optimum(&self) -> Vec<f64> {
+        vec![0.195_122_7, 0.404_665_4]
+    }
+}
+
+/// Rosenbrock's banana in 2-D on `[-2, 2]^2`; `f* = 0` at `(1, 1)`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Rosenbrock2;
+
+impl Problem for Rosenbrock2 {
+    fn name(&self) -> String {
+        "rosenbrock2".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(-2.0, 2.0); 2]
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        single((1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2))
+    }
+}
+
+impl TestProblem for Rosenbrock2 {
+    fn f_star(&self) -> f64 {
+        0.0
+    }
+    fn optimum(&self) -> Vec<f64> {
+        vec![1.0, 1.0]
+    }
+}
+
+/// A bounded quadratic `sum (x_i - c_i)^2` on a box containing `c`; `f* = 0` at `c`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quadratic {
+    /// The minimiser (inside the bounds).
+    pub centre: Vec<f64>,
+    /// The box.
+    pub bounds: Vec<(f64, f64)>,
+}
+
+impl Default for Quadratic {
+    /// Three variables on `[-1, 2]^3` with the minimiser at `(0.3, -0.5, 1.2)`.
+    fn default() -> Self {
+        Quadratic { centre: vec![0.3, -0.5, 1.2], bounds: vec![(-1.0, 2.0); 3] }
+    }
+}
+
+impl Problem for Quadratic {
+    fn name(&self) -> String {
+        "quadratic".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        self.bounds.clone()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        single(x.iter().zip(&self.centre).map(|(x, c)| (x - c).powi(2)).sum())
+    }
+}
+
+impl TestProblem for Quadratic {
+    fn f_star(&self) -> f64 {
+        0.0
+    }
+    fn optimum(&self) -> Vec<f64> {
+        self.centre.clone()
+    }
+}
+
+/// Forrester et al. (2008) 1-D function `(6x - 2)^2 sin(12x - 4)` on `[0, 1]`: a local
+/// minimum near 0.14 and the global one `f* = -6.020740` at `x = 0.757249`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Forrester;
+
+impl Problem for Forrester {
+    fn name(&self) -> String {
+        "forrester1d".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(0.0, 1.0)]
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        single((6.0 * x[0] - 2.0).powi(2) * (12.0 * x[0] - 4.0).sin())
+    }
+}
+
+impl TestProblem for Forrester {
+    fn f_star(&self) -> f64 {
+        -6.020_740_055_766_075
+    }
+    fn optimum(&self) -> Vec<f64> {
+        vec![0.757_248_757_841_856]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f(p: &dyn TestProblem, x: &[f64]) -> f64 {
+        p.evaluate(x).unwrap().objectives[0]
+    }
+
+    #[test]
+    fn known_optima() {
+        let probs: Vec<Box<dyn TestProblem>> = vec![
+            Box::new(Branin),
+            Box::new(Hartmann6),
+            Box::new(Gramacy),
+            Box::new(Rosenbrock2),
+            Box::new(Quadratic::default()),
+            Box::new(Forrester),
+        ];
+        for p in &probs {
+            let v = f(p.as_ref(), &p.optimum());
+            assert!((v - p.f_star()).abs() < 1e-5, "{}: {v} vs {}", p.name(), p.f_star());
+            assert!(p.target() > p.f_star());
+        }
+        // The other two Branin minima.
+        assert!((Branin::value(&[-PI, 12.275]) - 0.397887).abs() < 1e-5);
+        assert!((Branin::value(&[9.42478, 2.475]) - 0.397887).abs() < 1e-5);
+        // Hartmann-6 local minimum that traps many runs.
+        let local = [0.40465, 0.88244, 0.84610, 0.57399, 0.13893, 0.0385];
+        assert!((Hartmann6::value(&local) + 3.2032).abs() < 1e-3);
+    }
+
+    #[test]
+    fn gramacy_optimum_is_feasible_and_tight() {
+        let e = Gramacy.evaluate(&Gramacy.optimum()).unwrap();
+        assert!(e.constraints.iter().all(|c| *c <= 1e-4), "{:?}", e.constraints);
+        assert!(e.constraints[0].abs() < 1e-4); // c1 active
+                                                // The unconstrained minimum (0, 0) is infeasible.
+        let e0 = Gramacy.evaluate(&[0.0, 0.0]).unwrap();
+        assert!(e0.constraints[0] > 0.1);
+    }
+}

@@ -1,0 +1,96 @@
+//! Particle swarm optimisation, wrapping argmin's
+//! [`argmin::solver::particleswarm::ParticleSwarm`].
+//!
+//! The swarm flies in the unit box (argmin clamps every new position into its bounds, so
+//! every evaluated point lies inside the problem's box). Each iteration's particles go to
+//! [`Driver::evaluate_batch`] in one batch (the cost function overrides argmin's
+//! `bulk_cost`), so a parallel problem evaluates the swarm in parallel, and the random
+//! numbers are drawn by argmin from a seeded ChaCha8 generator on one thread: histories do
+//! not depend on the thread count. Constraints and failures enter through
+//! [`Record::merit`](super::Record::merit). argmin's coefficients are those of SPSO 2011
+//! (inertia `1 / (2 ln 2)`, cognitive and social `0.5 + ln 2`).
+//!
+//! ## References
+//! * J. Kennedy and R. Eberhart (1995), "Particle swarm optimization", Proc. ICNN'95.
+//! * M. Clerc (2012), "Standard Particle Swarm Optimisation" (SPSO 2011), HAL hal-00764996.
+
+use std::sync::Mutex;
+
+use argmin::core::{CostFunction, Error, Executor, SyncAlias};
+
+use super::doe::to_bounds;
+use super::{Driver, Optimizer, Status, Stop};
+use crate::util::rng;
+
+/// Settings of the particle swarm.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ParticleSwarm {
+    /// Swarm size; `None` gives `10 + 2 sqrt(d)` rounded (Clerc's SPSO 2006 rule).
+    pub particles: Option<usize>,
+}
+
+struct PsoCost<'a, 'p> {
+    driver: &'a Driver<'p>,
+    stop: &'a Mutex<Option<Stop>>,
+}
+
+impl PsoCost<'_, '_> {
+    fn stopped(&self, s: Stop) -> Error {
+        *self.stop.lock().expect("stop lock") = Some(s);
+        argmin::core::ArgminError::NotInitialized { text: "stopped".into() }.into()
+    }
+}
+
+impl CostFunction for PsoCost<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, u: &Vec<f64>) -> Result<f64, Error> {
+        match self.driver.evaluate(&to_bounds(u, self.driver.bounds())) {
+            Ok(r) => Ok(self.driver.merit(&r)),
+            Err(s) => Err(self.stopped(s)),
+        }
+    }
+
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, Error>
+    where
+        P: std::borrow::Borrow<Vec<f64>> + SyncAlias,
+        f64: argmin::core::SendAlias,
+        Self: SyncAlias,
+    {
+        let xs: Vec<Vec<f64>> =
+            params.iter().map(|u| to_bounds(u.borrow(), self.driver.bounds())).collect();
+        match self.driver.evaluate_batch(&xs) {
+            Ok(recs) if recs.len() == xs.len() => Ok(self.driver.merits(&recs)),
+            Ok(_) => Err(self.stopped(Stop(Status::BudgetExhausted))),
+            Err(s) => Err(self.stopped(s)),
+        }
+    }
+}
+
+impl Optimizer for ParticleSwarm {
+    fn name(&self) -> String {
+        "particle-swarm".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let n = driver.dim();
+        let np = self.particles.unwrap_or(10 + (2.0 * (n as f64).sqrt()).round() as usize);
+        let stop = Mutex::new(None);
+        // Restart with a fresh stream if argmin ever ends before the budget does.
+        for restart in 0u64.. {
+            let solver =
+                argmin::solver::particleswarm::ParticleSwarm::new((vec![0.0; n], vec![1.0; n]), np)
+                    .with_rng_generator(rng(driver.settings().seed, 0x5053_0000 + restart));
+            let cost = PsoCost { driver, stop: &stop };
+            let res = Executor::new(cost, solver).configure(|s| s.max_iters(u64::MAX)).run();
+            if let Some(s) = *stop.lock().expect("stop lock") {
+                return Err(s);
+            }
+            if res.is_err() {
+                break;
+            }
+        }
+        Ok(())
+    }
+}

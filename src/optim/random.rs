@@ -1,0 +1,66 @@
+//! The floor every optimiser must beat: uniform random search and Latin-hypercube search.
+//!
+//! Both draw from the seeded ChaCha8 generator ([`crate::util::rng`]) on one thread and
+//! send their points to [`Driver::evaluate_batch`] in batches of `batch_size`, so the
+//! history depends only on the seed. Constraints are handled by the driver's feasibility
+//! rule when it picks the best record (the methods themselves do not look at values).
+//!
+//! ## References
+//! * J. Bergstra and Y. Bengio (2012), "Random search for hyper-parameter optimization",
+//!   JMLR 13, 281-305.
+//! * M. D. McKay, R. J. Beckman and W. J. Conover (1979), "A comparison of three methods for
+//!   selecting values of input variables in the analysis of output from a computer code",
+//!   Technometrics 21(2), 239-245.
+
+use rand::Rng as _;
+
+use super::doe::{latin_hypercube, to_bounds};
+use super::{Driver, Optimizer, Stop};
+use crate::util::rng;
+
+/// Uniform random search: independent uniform points in the box until the budget is used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RandomSearch;
+
+impl Optimizer for RandomSearch {
+    fn name(&self) -> String {
+        "random".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let mut r = rng(driver.settings().seed, 0x5241);
+        let b = driver.settings().batch_size.max(1);
+        loop {
+            let xs: Vec<Vec<f64>> = (0..b)
+                .map(|_| {
+                    let u: Vec<f64> = (0..driver.dim()).map(|_| r.random::<f64>()).collect();
+                    to_bounds(&u, driver.bounds())
+                })
+                .collect();
+            driver.evaluate_batch(&xs)?;
+        }
+    }
+}
+
+/// Latin-hypercube search: one Latin hypercube of the whole budget (so every variable's
+/// range is stratified over the run), evaluated in a random order in batches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LatinHypercubeSearch;
+
+impl Optimizer for LatinHypercubeSearch {
+    fn name(&self) -> String {
+        "lhs".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let mut r = rng(driver.settings().seed, 0x4c48);
+        let n = driver.remaining();
+        let pts = latin_hypercube(n, driver.dim(), &mut r);
+        let b = driver.settings().batch_size.max(1);
+        for chunk in pts.chunks(b) {
+            let xs: Vec<Vec<f64>> = chunk.iter().map(|u| to_bounds(u, driver.bounds())).collect();
+            driver.evaluate_batch(&xs)?;
+        }
+        Ok(())
+    }
+}
