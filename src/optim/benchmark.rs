@@ -246,7 +246,8 @@ pub struct PeerResult {
 
 /// The single-objective peer numbers of `shared/peers.md` (seeds 1-5, medians).
 pub fn peers() -> Vec<PeerResult> {
-    let rows: [(&str, [(Option<f64>, &str); 3]); 9] = [
+    type PerProblem = [(Option<f64>, &'static str); 3];
+    let rows: [(&str, PerProblem); 9] = [
         (
             "egobox Egor",
             [(Some(25.0), "25"), (None, "not reached (2/5)"), (Some(20.0), "20 (4/5)")],
@@ -357,5 +358,42 @@ mod tests {
         let rows = run_benchmarks(&BenchmarkConfig::default());
         println!("{}", format_table(&rows));
         println!("{} s", t0.elapsed().as_secs_f64());
+    }
+}
+
+#[cfg(test)]
+mod scratch {
+    use super::*;
+    use crate::optim::problems::*;
+    #[test]
+    #[ignore]
+    fn tune() {
+        for (tf, tx, rs) in [(1e-12, 1e-11, false), (1e-12, 1e-11, true), (1e-8, 1e-8, true)] {
+            let cfg = BenchmarkConfig {
+                optimizers: vec![BenchEntry::new("cma", 2000, move |_| {
+                    Box::new(CmaEs {
+                        tol_fun: tf,
+                        tol_x: tx,
+                        random_start: rs,
+                        ..Default::default()
+                    })
+                })],
+                ..Default::default()
+            };
+            for r in run_benchmarks(&cfg) {
+                print!(
+                    "{} {:?} {:?} | ",
+                    r.problem, r.median_evals_to_target, r.per_seed_evals_to_target
+                );
+            }
+            println!(" <- {tf} {tx} {rs}");
+        }
+        let q = Quadratic { centre: vec![0.3; 10], bounds: vec![(-5.0, 5.0); 10] };
+        let r = crate::optim::optimize(
+            &q,
+            &CmaEs::default(),
+            RunSettings { budget: 5000, seed: 1, target: Some(1e-10), ..Default::default() },
+        );
+        println!("cma sphere10 {} {:?}", r.history.records.len(), r.best_record().map(|r| r.f()));
     }
 }

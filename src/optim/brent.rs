@@ -193,3 +193,80 @@ impl Optimizer for Brent {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::problems::testkit::{best_on, check_common};
+    use crate::optim::problems::{Branin, Forrester, Quadratic, TestProblem};
+    use crate::optim::{optimize, Evaluation, Problem, RunSettings};
+
+    struct OneD(fn(f64) -> Option<f64>, (f64, f64));
+    impl Problem for OneD {
+        fn name(&self) -> String {
+            "1d".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![self.1]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            (self.0)(x[0])
+                .map(|f| Evaluation { objectives: vec![f], ..Default::default() })
+                .ok_or_else(|| "failed".to_string())
+        }
+    }
+
+    fn run(p: &dyn Problem, b: &Brent, budget: usize) -> (f64, f64, usize) {
+        let r = optimize(p, b, RunSettings { budget, ..Default::default() });
+        let best = r.best_record().unwrap();
+        (best.x[0], best.f(), r.history.records.len())
+    }
+
+    #[test]
+    fn interior_minimiser() {
+        let (x, _, n) =
+            run(&OneD(|x| Some((x - 0.3).powi(2) + 1.0), (0.0, 1.0)), &Brent::default(), 100);
+        assert!((x - 0.3).abs() < 1e-5, "{x}");
+        assert!(n < 20, "parabolic steps should converge fast: {n}");
+        // A non-smooth one: golden section still converges.
+        let (x, _, _) = run(&OneD(|x| Some((x - 2.7).abs()), (-1.0, 5.0)), &Brent::default(), 200);
+        assert!((x - 2.7).abs() < 1e-4, "{x}");
+    }
+
+    #[test]
+    fn minimiser_at_a_bound_is_found_exactly() {
+        let (x, f, _) = run(&OneD(|x| Some((x + 0.5).powi(2)), (0.0, 2.0)), &Brent::default(), 100);
+        assert_eq!(x, 0.0);
+        assert_eq!(f, 0.25);
+        let (x, _, _) = run(&OneD(|x| Some(-x), (0.0, 2.0)), &Brent::default(), 100);
+        assert_eq!(x, 2.0);
+    }
+
+    #[test]
+    fn failures_are_stepped_around() {
+        // Fails right of 0.8; minimiser 0.5.
+        let p = OneD(|x| if x > 0.8 { None } else { Some((x - 0.5).powi(2)) }, (0.0, 1.0));
+        let (x, _, _) = run(&p, &Brent::default(), 100);
+        assert!((x - 0.5).abs() < 1e-5, "{x}");
+    }
+
+    #[test]
+    fn restarts_find_forrester_global_minimum() {
+        let b = Brent { restarts: 2, ..Default::default() };
+        let (x, f, _) = run(&Forrester, &b, 300);
+        assert!((x - 0.757249).abs() < 1e-4 && f < Forrester.target(), "{x} {f}");
+    }
+
+    #[test]
+    fn coordinate_search_on_branin_and_quadratic() {
+        let r = best_on(&Branin, &Brent::default(), 3000, 1);
+        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
+        let r = best_on(&Quadratic::default(), &Brent::default(), 500, 1);
+        assert!(r.best_record().unwrap().f() < 1e-9);
+    }
+
+    #[test]
+    fn common_checks() {
+        check_common(&Brent::default(), 120);
+    }
+}

@@ -45,11 +45,21 @@ pub struct CmaEs {
     pub tol_fun: f64,
     /// Restart with a doubled population while budget remains (default true).
     pub ipop: bool,
+    /// Without an initial point in the settings, start from a seeded uniform random mean
+    /// instead of the centre of the box (default false).
+    pub random_start: bool,
 }
 
 impl Default for CmaEs {
     fn default() -> Self {
-        CmaEs { sigma0: 0.3, lambda: None, tol_x: 1e-11, tol_fun: 1e-12, ipop: true }
+        CmaEs {
+            sigma0: 0.3,
+            lambda: None,
+            tol_x: 1e-11,
+            tol_fun: 1e-12,
+            ipop: true,
+            random_start: false,
+        }
     }
 }
 
@@ -192,7 +202,8 @@ impl CmaEs {
                     && gen_range < self.tol_fun
                     && best_hist.len() == hist_len
                     && hist_range < self.tol_fun)
-                || !(cond < 1e14)
+                || cond.is_nan()
+                || cond >= 1e14
                 || no_effect_coord
                 || !sigma.is_finite()
             {
@@ -216,6 +227,7 @@ impl Optimizer for CmaEs {
             Some(x0) => {
                 to_unit(x0, driver.bounds()).into_iter().map(|u| u.clamp(0.0, 1.0)).collect()
             }
+            None if self.random_start => (0..n).map(|_| r.random::<f64>()).collect(),
             None => vec![0.5; n],
         };
         loop {
@@ -226,5 +238,76 @@ impl Optimizer for CmaEs {
             lambda *= 2;
             mean = (0..n).map(|_| r.random::<f64>()).collect();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::problems::testkit::{best_on, check_common};
+    use crate::optim::problems::{Branin, Quadratic, TestProblem};
+
+    #[test]
+    fn reaches_branin_and_quadratic() {
+        let cma = CmaEs::default();
+        let r = best_on(&Branin, &cma, 500, 1);
+        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
+        let r = best_on(&Quadratic::default(), &cma, 1000, 1);
+        assert!(r.best_record().unwrap().f() < 1e-10, "{:?}", r.best_record());
+    }
+
+    #[test]
+    fn normal_deviates_have_unit_variance() {
+        let mut r = rng(1, 0);
+        let v: Vec<f64> = (0..20000).map(|_| normal(&mut r)).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64;
+        assert!(m.abs() < 0.03 && (var - 1.0).abs() < 0.03, "{m} {var}");
+    }
+
+    #[test]
+    fn generations_are_batches_and_ipop_doubles() {
+        // 2-D: lambda = 4 + floor(3 ln 2) = 6; after a restart 12.
+        use std::sync::Mutex;
+        struct Sizes(Mutex<Vec<usize>>);
+        impl crate::optim::Problem for Sizes {
+            fn name(&self) -> String {
+                "sizes".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                vec![(-1.0, 1.0); 2]
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<crate::optim::Evaluation, String> {
+                Ok(crate::optim::Evaluation {
+                    objectives: vec![x[0] * x[0] + x[1] * x[1]],
+                    ..Default::default()
+                })
+            }
+            fn evaluate_batch(
+                &self,
+                xs: &[Vec<f64>],
+            ) -> Vec<Result<crate::optim::Evaluation, String>> {
+                self.0.lock().unwrap().push(xs.len());
+                xs.iter().map(|x| self.evaluate(x)).collect()
+            }
+        }
+        let p = Sizes(Mutex::new(Vec::new()));
+        crate::optim::optimize(
+            &p,
+            &CmaEs::default(),
+            crate::optim::RunSettings { budget: 3000, ..Default::default() },
+        );
+        let sizes = p.0.lock().unwrap();
+        assert_eq!(sizes[0], 6);
+        assert!(sizes.contains(&12), "no IPOP restart within the budget");
+        // Every generation is one batch; only the last may be cut short by the budget.
+        let full = &sizes[..sizes.len() - 1];
+        assert!(full.iter().all(|s| [6, 12, 24, 48, 96, 192].contains(s)), "{sizes:?}");
+        assert_eq!(sizes.iter().sum::<usize>(), 3000);
+    }
+
+    #[test]
+    fn common_checks() {
+        check_common(&CmaEs::default(), 120);
     }
 }

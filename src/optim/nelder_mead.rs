@@ -14,11 +14,13 @@
 //! search restarts: around the best point when the last start improved on the previous one
 //! (the collapsed simplex is rebuilt full size), otherwise from a seeded random point.
 //!
+//! The coefficients are the standard ones (reflection 1, expansion 2, contraction 0.5,
+//! shrink 0.5): argmin accepts only contraction <= 0.5, which rules out the
+//! dimension-adaptive set of Gao and Han (2012).
+//!
 //! ## References
 //! * J. A. Nelder and R. Mead (1965), "A simplex method for function minimization",
 //!   The Computer Journal 7(4), 308-313.
-//! * F. Gao and L. Han (2012), "Implementing the Nelder-Mead simplex algorithm with adaptive
-//!   parameters", Computational Optimization and Applications 51, 259-277.
 
 use std::collections::VecDeque;
 use std::sync::Mutex;
@@ -47,15 +49,12 @@ pub fn fold_unit(y: f64) -> f64 {
 /// Settings of the Nelder-Mead search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NelderMead {
-    /// Edge length of the initial simplex in unit-box units (default 0.1).
+    /// Edge length of the initial simplex in unit-box units (default 0.05, the analogue of scipy's 5 % perturbation).
     pub initial_step: f64,
     /// argmin's convergence test: standard deviation of the simplex values (default 1e-9).
     pub sd_tolerance: f64,
     /// Iteration cap of one start (default 400 times the dimension).
     pub max_iters_per_start: Option<u64>,
-    /// Use the dimension-adaptive coefficients of Gao and Han (2012) instead of the
-    /// standard (1, 2, 0.5, 0.5) (default false).
-    pub adaptive: bool,
     /// Number of restarts after the first start; `None` restarts until the budget is used.
     pub max_restarts: Option<usize>,
 }
@@ -63,10 +62,9 @@ pub struct NelderMead {
 impl Default for NelderMead {
     fn default() -> Self {
         NelderMead {
-            initial_step: 0.1,
+            initial_step: 0.05,
             sd_tolerance: 1e-9,
             max_iters_per_start: None,
-            adaptive: false,
             max_restarts: None,
         }
     }
@@ -139,17 +137,9 @@ impl Optimizer for NelderMead {
                 return Err(Stop(Status::BudgetExhausted));
             }
             *cost.pre.lock().expect("pre lock") = driver.merits(&recs).into();
-            let mut solver = argmin::solver::neldermead::NelderMead::new(simplex)
+            let solver = argmin::solver::neldermead::NelderMead::new(simplex)
                 .with_sd_tolerance(self.sd_tolerance)
                 .expect("sd tolerance is non-negative");
-            if self.adaptive {
-                let nf = n as f64;
-                solver = solver
-                    .with_gamma(1.0 + 2.0 / nf)
-                    .and_then(|s| s.with_rho(0.75 - 0.5 / nf))
-                    .and_then(|s| s.with_sigma(1.0 - 1.0 / nf))
-                    .expect("adaptive coefficients are valid");
-            }
             let max_iters = self.max_iters_per_start.unwrap_or(400 * n as u64);
             let res = Executor::new(cost, solver).configure(|s| s.max_iters(max_iters)).run();
             if let Some(s) = *stop.lock().expect("stop lock") {
@@ -175,5 +165,61 @@ impl Optimizer for NelderMead {
                 (0..n).map(|_| rng.random::<f64>()).collect()
             };
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::problems::testkit::{best_on, check_common};
+    use crate::optim::problems::{Branin, Gramacy, Quadratic, TestProblem};
+    use crate::optim::{optimize, RunSettings};
+
+    #[test]
+    fn fold_is_identity_inside_and_reflects_outside() {
+        assert_eq!(fold_unit(0.25), 0.25);
+        assert_eq!(fold_unit(1.0), 1.0);
+        assert!((fold_unit(1.25) - 0.75).abs() < 1e-15);
+        assert!((fold_unit(-0.25) - 0.25).abs() < 1e-15);
+        assert!((fold_unit(2.5) - 0.5).abs() < 1e-15);
+        assert_eq!(fold_unit(f64::NAN), 0.5);
+    }
+
+    #[test]
+    fn reaches_branin_quadratic_and_gramacy() {
+        let nm = NelderMead::default();
+        let r = best_on(&Branin, &nm, 100, 1);
+        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
+        let q = Quadratic::default();
+        let r = best_on(&q, &nm, 400, 1);
+        assert!(r.best_record().unwrap().f() < 1e-8);
+        let r = best_on(&Gramacy, &nm, 150, 1);
+        let b = r.best_record().unwrap();
+        assert!(b.feasible && b.f() < Gramacy.target(), "{b:?}");
+    }
+
+    #[test]
+    fn tiny_budget_stops_cleanly() {
+        // Fewer evaluations than simplex vertices: no panic inside argmin.
+        let r = optimize(
+            &Branin,
+            &NelderMead::default(),
+            RunSettings { budget: 2, ..Default::default() },
+        );
+        assert_eq!(r.history.records.len(), 2);
+        assert_eq!(r.status, Status::BudgetExhausted);
+    }
+
+    #[test]
+    fn starts_from_the_initial_point() {
+        let s =
+            RunSettings { budget: 5, initial_points: vec![vec![9.0, 1.0]], ..Default::default() };
+        let r = optimize(&Branin, &NelderMead::default(), s);
+        assert_eq!(r.history.records[0].x, vec![9.0, 1.0]);
+    }
+
+    #[test]
+    fn common_checks() {
+        check_common(&NelderMead::default(), 120);
     }
 }

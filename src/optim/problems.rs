@@ -290,3 +290,137 @@ mod tests {
         assert!(e0.constraints[0] > 0.1);
     }
 }
+
+/// Shared checks that every optimiser of this module must pass (used by each method's
+/// unit tests).
+#[cfg(test)]
+pub(crate) mod testkit {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use super::*;
+    use crate::optim::{optimize, optimize_with, Driver, Optimizer, RunResult, RunSettings};
+
+    /// Wraps a problem: counts evaluations and every call outside the bounds.
+    pub struct Strict<P: Problem> {
+        pub inner: P,
+        pub outside: AtomicUsize,
+        pub calls: AtomicUsize,
+    }
+
+    impl<P: Problem> Strict<P> {
+        pub fn new(inner: P) -> Self {
+            Strict { inner, outside: AtomicUsize::new(0), calls: AtomicUsize::new(0) }
+        }
+    }
+
+    impl<P: Problem> Problem for Strict<P> {
+        fn name(&self) -> String {
+            self.inner.name()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            self.inner.bounds()
+        }
+        fn n_constraints(&self) -> usize {
+            self.inner.n_constraints()
+        }
+        fn constraint_tolerance(&self) -> f64 {
+            self.inner.constraint_tolerance()
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            self.calls.fetch_add(1, Ordering::SeqCst);
+            let b = self.inner.bounds();
+            if x.len() != b.len() || x.iter().zip(&b).any(|(v, (lo, hi))| !(*lo <= *v && *v <= *hi))
+            {
+                self.outside.fetch_add(1, Ordering::SeqCst);
+            }
+            self.inner.evaluate(x)
+        }
+    }
+
+    /// `(x1 - 0.3)^2 + (x2 - 0.3)^2` on `[-1, 1]^2` whose best region (within 0.4 of the
+    /// minimiser) fails to evaluate.
+    pub struct FailingBest;
+
+    impl FailingBest {
+        pub fn fails(x: &[f64]) -> bool {
+            (x[0] - 0.3).hypot(x[1] - 0.3) < 0.4
+        }
+    }
+
+    impl Problem for FailingBest {
+        fn name(&self) -> String {
+            "failing-best".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(-1.0, 1.0); 2]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            if Self::fails(x) {
+                return Err("diverged".into());
+            }
+            Ok(Evaluation {
+                objectives: vec![(x[0] - 0.3).powi(2) + (x[1] - 0.3).powi(2)],
+                ..Default::default()
+            })
+        }
+    }
+
+    fn settings(budget: usize, seed: u64) -> RunSettings {
+        RunSettings { budget, seed, ..Default::default() }
+    }
+
+    fn trace(r: &RunResult) -> Vec<(Vec<f64>, Result<Evaluation, String>)> {
+        r.history.records.iter().map(|r| (r.x.clone(), r.result.clone())).collect()
+    }
+
+    /// Best value `opt` reaches on `p` with `budget` evaluations, after checking that it
+    /// never proposed a point outside the bounds.
+    pub fn best_on(p: &dyn Problem, opt: &dyn Optimizer, budget: usize, seed: u64) -> RunResult {
+        let d = Driver::new(p, settings(budget, seed));
+        let _ = opt.run(&d);
+        assert_eq!(d.clamped_points(), 0, "{} proposed points outside the bounds", opt.name());
+        optimize(p, opt, settings(budget, seed))
+    }
+
+    /// Bounds, failures, determinism across seeds and thread pools, and resume.
+    pub fn check_common(opt: &dyn Optimizer, budget: usize) {
+        // Bounds are never left, on a box problem and a constrained one.
+        for p in [&Strict::new(Branin) as &dyn Problem, &Strict::new(Gramacy)] {
+            let d = Driver::new(p, settings(budget, 3));
+            let _ = opt.run(&d);
+            assert_eq!(d.clamped_points(), 0, "{}: clamped points", opt.name());
+            assert!(!d.history().records.is_empty());
+        }
+        let s = Strict::new(Hartmann6);
+        let r = optimize(&s, opt, settings(budget, 3));
+        assert_eq!(s.outside.load(Ordering::SeqCst), 0);
+        assert_eq!(s.calls.load(Ordering::SeqCst), r.history.records.len());
+
+        // A failed design is never the best one.
+        let r = optimize(&FailingBest, opt, settings(budget, 2));
+        let failures = r.history.records.iter().filter(|r| r.result.is_err()).count();
+        assert!(failures > 0, "{}: the test needs failures", opt.name());
+        let best = r.best_record().expect("a successful record");
+        assert!(best.result.is_ok() && !FailingBest::fails(&best.x));
+
+        // Same seed, same history; 1 and 2 threads give the same history.
+        let run = |threads: usize, seed: u64| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| optimize(&Hartmann6, opt, settings(budget, seed)))
+        };
+        let a = run(1, 5);
+        let b = run(2, 5);
+        assert_eq!(trace(&a), trace(&b), "{}: thread count changed the history", opt.name());
+        assert_eq!(trace(&a), trace(&run(2, 5)));
+
+        // Resume from a truncated history: retrace it, evaluate only the rest.
+        let mut part = a.history.clone();
+        let keep = budget / 3;
+        part.records.truncate(keep);
+        let counted = Strict::new(Hartmann6);
+        let d = Driver::new(&counted, settings(budget, 5)).with_replay(part);
+        let resumed = optimize_with(d, opt);
+        assert_eq!(trace(&resumed), trace(&a), "{}: resume did not retrace", opt.name());
+        assert_eq!(counted.calls.load(Ordering::SeqCst), budget - keep);
+    }
+}

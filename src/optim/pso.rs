@@ -94,3 +94,56 @@ impl Optimizer for ParticleSwarm {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::problems::testkit::{best_on, check_common};
+    use crate::optim::problems::{Branin, Quadratic, TestProblem};
+
+    #[test]
+    fn reaches_branin_and_quadratic() {
+        let pso = ParticleSwarm::default();
+        let r = best_on(&Branin, &pso, 1000, 1);
+        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
+        let r = best_on(&Quadratic::default(), &pso, 1000, 1);
+        assert!(r.best_record().unwrap().f() < 1e-4, "{:?}", r.best_record());
+    }
+
+    #[test]
+    fn swarm_is_evaluated_in_batches() {
+        // The first batch is the whole swarm: 10 + 2 sqrt(2) -> 13 particles.
+        use std::sync::Mutex;
+        struct Sizes(Mutex<Vec<usize>>);
+        impl crate::optim::Problem for Sizes {
+            fn name(&self) -> String {
+                "sizes".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                vec![(0.0, 1.0); 2]
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<crate::optim::Evaluation, String> {
+                Ok(crate::optim::Evaluation { objectives: vec![x[0] + x[1]], ..Default::default() })
+            }
+            fn evaluate_batch(
+                &self,
+                xs: &[Vec<f64>],
+            ) -> Vec<Result<crate::optim::Evaluation, String>> {
+                self.0.lock().unwrap().push(xs.len());
+                xs.iter().map(|x| self.evaluate(x)).collect()
+            }
+        }
+        let p = Sizes(Mutex::new(Vec::new()));
+        crate::optim::optimize(
+            &p,
+            &ParticleSwarm::default(),
+            crate::optim::RunSettings { budget: 39, ..Default::default() },
+        );
+        assert_eq!(*p.0.lock().unwrap(), vec![13, 13, 13]);
+    }
+
+    #[test]
+    fn common_checks() {
+        check_common(&ParticleSwarm::default(), 120);
+    }
+}

@@ -64,3 +64,40 @@ impl Optimizer for LatinHypercubeSearch {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::problems::testkit::{best_on, check_common};
+    use crate::optim::problems::{Branin, Quadratic};
+
+    #[test]
+    fn get_close_on_branin_and_quadratic() {
+        // The floor: near, not at, the optimum (f* = 0.398).
+        for opt in [&RandomSearch as &dyn Optimizer, &LatinHypercubeSearch] {
+            let r = best_on(&Branin, opt, 2000, 1);
+            assert!(r.best_record().unwrap().f() < 0.45, "{}", opt.name());
+            let r = best_on(&Quadratic::default(), opt, 2000, 1);
+            assert!(r.best_record().unwrap().f() < 0.1, "{}", opt.name());
+        }
+    }
+
+    #[test]
+    fn lhs_stratifies_the_whole_budget() {
+        let r = crate::optim::optimize(
+            &Branin,
+            &LatinHypercubeSearch,
+            crate::optim::RunSettings { budget: 20, ..Default::default() },
+        );
+        let mut strata: Vec<usize> =
+            r.history.records.iter().map(|r| ((r.x[0] + 5.0) / 15.0 * 20.0) as usize).collect();
+        strata.sort();
+        assert_eq!(strata, (0..20).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn common_checks() {
+        check_common(&RandomSearch, 120);
+        check_common(&LatinHypercubeSearch, 120);
+    }
+}
