@@ -138,11 +138,12 @@ pub fn derivative_free_optimizers() -> Vec<BenchEntry> {
     ]
 }
 
-/// Branin, Hartmann-6, Gramacy, Rosenbrock-2 and the 1-D Forrester function.
+/// Branin, Hartmann-6 (budgets doubled, as its local minimum traps many starts), Gramacy,
+/// Rosenbrock-2 and the 1-D Forrester function (budgets halved).
 pub fn standard_problems() -> Vec<BenchProblem> {
     vec![
         BenchProblem { problem: Box::new(Branin), budget_scale: 1.0 },
-        BenchProblem { problem: Box::new(Hartmann6), budget_scale: 1.0 },
+        BenchProblem { problem: Box::new(Hartmann6), budget_scale: 2.0 },
         BenchProblem { problem: Box::new(Gramacy), budget_scale: 1.0 },
         BenchProblem { problem: Box::new(Rosenbrock2), budget_scale: 1.0 },
         BenchProblem { problem: Box::new(Forrester), budget_scale: 0.5 },
@@ -350,6 +351,122 @@ pub fn format_table_with(
 mod tests {
     use super::*;
 
+    fn small_config() -> BenchmarkConfig {
+        BenchmarkConfig {
+            seeds: vec![1, 2, 3],
+            optimizers: vec![
+                BenchEntry::new("nelder-mead", 200, |_| Box::new(NelderMead::default()))
+                    .with_peer("scipy Nelder-Mead"),
+                BenchEntry::new("random", 100, |_| Box::new(RandomSearch))
+                    .with_peer("random search"),
+                BenchEntry::new("brent", 50, |_| Box::new(Brent::default())).only_dim(1),
+            ],
+            problems: vec![
+                BenchProblem { problem: Box::new(Branin), budget_scale: 1.0 },
+                BenchProblem { problem: Box::new(Forrester), budget_scale: 1.0 },
+            ],
+            budget_override: None,
+        }
+    }
+
+    #[test]
+    fn rows_measure_reach_and_respect_dimension_filters() {
+        let rows = run_benchmarks(&small_config());
+        // Brent runs only on the 1-D problem: 2 + 3 rows.
+        assert_eq!(rows.len(), 5);
+        assert!(!rows.iter().any(|r| r.problem == "branin" && r.optimizer == "brent"));
+        let nm =
+            rows.iter().find(|r| r.problem == "branin" && r.optimizer == "nelder-mead").unwrap();
+        assert_eq!(nm.seeds, 3);
+        assert_eq!(nm.reached, 3);
+        assert_eq!(nm.per_seed_evals_to_target.len(), 3);
+        assert!(nm.median_evals_to_target.unwrap() < 100.0);
+        assert!(nm.median_best_at_100.unwrap() <= nm.median_best_at_50.unwrap());
+        assert!(nm.median_best_at_100.unwrap() < Branin.target());
+        assert_eq!(nm.budget, Some(200));
+        // Random search does not reach Branin's target in 100: no median.
+        let rs = rows.iter().find(|r| r.problem == "branin" && r.optimizer == "random").unwrap();
+        assert!(rs.reached < 3 && rs.median_evals_to_target.is_none());
+        // The same configuration gives the same numbers (overhead aside).
+        let again = run_benchmarks(&small_config());
+        for (a, b) in rows.iter().zip(&again) {
+            assert_eq!(a.per_seed_evals_to_target, b.per_seed_evals_to_target);
+            assert_eq!(a.median_best_at_50, b.median_best_at_50);
+        }
+    }
+
+    #[test]
+    fn json_keys_are_exact() {
+        let rows = run_benchmarks(&BenchmarkConfig {
+            problems: vec![BenchProblem { problem: Box::new(Branin), budget_scale: 1.0 }],
+            optimizers: vec![BenchEntry::new("random", 60, |_| Box::new(RandomSearch))],
+            ..Default::default()
+        });
+        let v = serde_json::to_value(&rows[0]).unwrap();
+        let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        keys.sort();
+        let mut want = vec![
+            "problem",
+            "optimizer",
+            "seeds",
+            "reached",
+            "median_evals_to_target",
+            "per_seed_evals_to_target",
+            "median_best_at_50",
+            "median_best_at_100",
+            "overhead_ms_per_eval",
+            "budget",
+        ];
+        want.sort();
+        assert_eq!(keys, want);
+        assert!(v["median_evals_to_target"].is_null());
+        assert!(v["per_seed_evals_to_target"].as_array().unwrap().iter().all(|e| e.is_null()));
+        // Without a budget the key disappears; a hypervolume ratio appears when set.
+        let mut r = rows[0].clone();
+        r.budget = None;
+        r.median_hv_ratio = Some(0.9);
+        let v = serde_json::to_value(&r).unwrap();
+        assert!(v.get("budget").is_none());
+        assert_eq!(v["median_hv_ratio"], 0.9);
+        let back: BenchmarkRow = serde_json::from_value(v).unwrap();
+        assert_eq!(back, r);
+    }
+
+    #[test]
+    fn peers_and_table() {
+        let p = peers();
+        assert_eq!(p.len(), 27);
+        let nm = p.iter().find(|p| p.method == "scipy Nelder-Mead" && p.problem == "hartmann6");
+        assert_eq!(nm.unwrap().median_evals, Some(274.0));
+        let row = |opt: &str, med: Option<f64>| BenchmarkRow {
+            problem: "branin".into(),
+            optimizer: opt.into(),
+            seeds: 5,
+            reached: if med.is_some() { 5 } else { 0 },
+            median_evals_to_target: med,
+            per_seed_evals_to_target: vec![None; 5],
+            median_best_at_50: None,
+            median_best_at_100: None,
+            overhead_ms_per_eval: 0.01,
+            budget: None,
+            median_hv_ratio: None,
+        };
+        let t = format_table(&[
+            row("nelder-mead", Some(30.0)),
+            row("cma-es", Some(200.0)),
+            row("other", None),
+        ]);
+        let lines: Vec<&str> = t.lines().collect();
+        assert!(lines[0].contains("beats peer"));
+        assert!(
+            lines[2].contains("scipy Nelder-Mead") && lines[2].ends_with("| yes |"),
+            "{}",
+            lines[2]
+        );
+        assert!(lines[3].contains("pycma CMA-ES") && lines[3].ends_with("| no |"));
+        assert!(lines[4].ends_with("| n/a |"));
+    }
+
     /// The full benchmark, printed (run with `--ignored --nocapture`).
     #[test]
     #[ignore]
@@ -358,42 +475,5 @@ mod tests {
         let rows = run_benchmarks(&BenchmarkConfig::default());
         println!("{}", format_table(&rows));
         println!("{} s", t0.elapsed().as_secs_f64());
-    }
-}
-
-#[cfg(test)]
-mod scratch {
-    use super::*;
-    use crate::optim::problems::*;
-    #[test]
-    #[ignore]
-    fn tune() {
-        for (tf, tx, rs) in [(1e-12, 1e-11, false), (1e-12, 1e-11, true), (1e-8, 1e-8, true)] {
-            let cfg = BenchmarkConfig {
-                optimizers: vec![BenchEntry::new("cma", 2000, move |_| {
-                    Box::new(CmaEs {
-                        tol_fun: tf,
-                        tol_x: tx,
-                        random_start: rs,
-                        ..Default::default()
-                    })
-                })],
-                ..Default::default()
-            };
-            for r in run_benchmarks(&cfg) {
-                print!(
-                    "{} {:?} {:?} | ",
-                    r.problem, r.median_evals_to_target, r.per_seed_evals_to_target
-                );
-            }
-            println!(" <- {tf} {tx} {rs}");
-        }
-        let q = Quadratic { centre: vec![0.3; 10], bounds: vec![(-5.0, 5.0); 10] };
-        let r = crate::optim::optimize(
-            &q,
-            &CmaEs::default(),
-            RunSettings { budget: 5000, seed: 1, target: Some(1e-10), ..Default::default() },
-        );
-        println!("cma sphere10 {} {:?}", r.history.records.len(), r.best_record().map(|r| r.f()));
     }
 }

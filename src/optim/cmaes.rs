@@ -45,6 +45,12 @@ pub struct CmaEs {
     pub tol_fun: f64,
     /// Restart with a doubled population while budget remains (default true).
     pub ipop: bool,
+    /// Weight of the boundary penalty (default 1): a sample one `sigma` outside the box
+    /// per coordinate pays this times the spread of the generation's merits.
+    pub penalty_weight: f64,
+    /// Active covariance update with negative weights for the worst half (Hansen 2016,
+    /// Eqs. 46 and 53; pycma's default) (default true).
+    pub active: bool,
     /// Without an initial point in the settings, start from a seeded uniform random mean
     /// instead of the centre of the box (default false).
     pub random_start: bool,
@@ -58,6 +64,8 @@ impl Default for CmaEs {
             tol_x: 1e-11,
             tol_fun: 1e-12,
             ipop: true,
+            active: true,
+            penalty_weight: 1.0,
             random_start: false,
         }
     }
@@ -87,18 +95,39 @@ impl CmaEs {
     ) -> Result<StartEnd, Stop> {
         let n = mean.len();
         let nf = n as f64;
-        // Selection and recombination (Table 1 of the tutorial, positive weights).
+        // Selection and recombination (Table 1 of the tutorial, Eqs. 49-53).
         let mu = lambda / 2;
         let raw: Vec<f64> =
-            (1..=mu).map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln()).collect();
-        let sw: f64 = raw.iter().sum();
-        let w: Vec<f64> = raw.iter().map(|v| v / sw).collect();
-        let mueff = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
+            (1..=lambda).map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln()).collect();
+        let pos_sum: f64 = raw[..mu].iter().sum();
+        let neg_sum: f64 = raw[mu..].iter().filter(|v| **v < 0.0).map(|v| -v).sum();
+        let mueff = pos_sum * pos_sum / raw[..mu].iter().map(|v| v * v).sum::<f64>();
+        let neg_sq: f64 = raw[mu..].iter().filter(|v| **v < 0.0).map(|v| v * v).sum();
+        let mueff_neg = if neg_sq > 0.0 { neg_sum * neg_sum / neg_sq } else { 0.0 };
         // Adaptation.
         let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
         let cs = (mueff + 2.0) / (nf + mueff + 5.0);
         let c1 = 2.0 / ((nf + 1.3).powi(2) + mueff);
         let cmu = (1.0 - c1).min(2.0 * (mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
+        // Positive weights sum to one; negative ones (active CMA) are scaled by the minimum of
+        // alpha_mu^-, alpha_mueff^- and alpha_posdef^- (Eq. 53); without `active` they are 0.
+        let alpha_neg = (1.0 + c1 / cmu)
+            .min(1.0 + 2.0 * mueff_neg / (mueff + 2.0))
+            .min((1.0 - c1 - cmu) / (nf * cmu));
+        let w: Vec<f64> = raw
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if i < mu {
+                    v / pos_sum
+                } else if self.active && *v < 0.0 && neg_sum > 0.0 {
+                    alpha_neg * v / neg_sum
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let w_sum: f64 = w.iter().sum();
         let damps = 1.0 + 2.0 * (((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + cs;
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
 
@@ -147,7 +176,7 @@ impl CmaEs {
                 .map(|k| {
                     let d2: f64 =
                         xs[k].iter().zip(&repaired[k]).map(|(x, u)| (x - u) * (x - u)).sum();
-                    merits[k] + range * d2 / (sigma * sigma * nf)
+                    merits[k] + self.penalty_weight * range * d2 / (sigma * sigma * nf)
                 })
                 .collect();
             let mut order: Vec<usize> = (0..lambda).collect();
@@ -168,12 +197,23 @@ impl CmaEs {
                 < (1.4 + 2.0 / (nf + 1.0)) * chi_n;
             let hs = if hsig { 1.0 } else { 0.0 };
             pc = &pc * (1.0 - cc) + &yw * (hs * (cc * (2.0 - cc) * mueff).sqrt());
+            // Rank-mu update with the negative weights rescaled by n / |C^{-1/2} y|^2
+            // (Eq. 46), computed with the B and D the samples were drawn with.
             let mut rank_mu = DMatrix::<f64>::zeros(n, n);
-            for (i, k) in order.iter().take(mu).enumerate() {
-                rank_mu += &ys[*k] * ys[*k].transpose() * w[i];
+            for (i, k) in order.iter().enumerate() {
+                let wi = if w[i] >= 0.0 {
+                    w[i]
+                } else {
+                    let z = (b.transpose() * &ys[*k]).component_div(&dd);
+                    w[i] * nf / z.norm_squared().max(1e-300)
+                };
+                if wi != 0.0 {
+                    rank_mu += &ys[*k] * ys[*k].transpose() * wi;
+                }
             }
-            c = &c * (1.0 - c1 - cmu)
-                + (&pc * pc.transpose() + &c * ((1.0 - hs) * cc * (2.0 - cc))) * c1
+            let delta_h = (1.0 - hs) * cc * (2.0 - cc);
+            c = &c * (1.0 + c1 * delta_h - c1 - cmu * w_sum)
+                + &pc * pc.transpose() * c1
                 + rank_mu * cmu;
             sigma *= ((cs / damps) * (ps_norm / chi_n - 1.0)).exp();
             // Decompose C (symmetrised).
