@@ -93,6 +93,19 @@ impl Default for BenchmarkConfig {
     }
 }
 
+impl BenchmarkConfig {
+    /// The peer method named by the entry called `optimizer`, if any.
+    pub fn peer_of(&self, optimizer: &str) -> Option<String> {
+        self.optimizers.iter().find(|e| e.name == optimizer).and_then(|e| e.peer.clone())
+    }
+
+    /// [`format_table_with`] using the peers named by this configuration's entries (so
+    /// entries appended by other modules are compared with their own peers).
+    pub fn format_table(&self, rows: &[BenchmarkRow]) -> String {
+        format_table_with(rows, &|o| self.peer_of(o))
+    }
+}
+
 /// One (problem, optimiser) line of the benchmark. Serialises with exactly the keys of the
 /// CLI's `--json` output.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
