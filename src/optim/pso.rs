@@ -8,7 +8,9 @@
 //! numbers are drawn by argmin from a seeded ChaCha8 generator on one thread: histories do
 //! not depend on the thread count. Constraints and failures enter through
 //! [`Record::merit`](super::Record::merit). argmin's coefficients are those of SPSO 2011
-//! (inertia `1 / (2 ln 2)`, cognitive and social `0.5 + ln 2`).
+//! (inertia `1 / (2 ln 2)`, cognitive and social `0.5 + ln 2`). The first swarm is built
+//! here (so it can hold the settings' initial points) and handed to argmin as its
+//! population.
 //!
 //! ## References
 //! * J. Kennedy and R. Eberhart (1995), "Particle swarm optimization", Proc. ICNN'95.
@@ -18,7 +20,10 @@ use std::sync::Mutex;
 
 use argmin::core::{CostFunction, Error, Executor, SyncAlias};
 
-use super::doe::to_bounds;
+use argmin::solver::particleswarm::Particle;
+use rand::Rng as _;
+
+use super::doe::{to_bounds, to_unit};
 use super::{Driver, Optimizer, Status, Stop};
 use crate::util::rng;
 
@@ -79,11 +84,46 @@ impl Optimizer for ParticleSwarm {
         let stop = Mutex::new(None);
         // Restart with a fresh stream if argmin ever ends before the budget does.
         for restart in 0u64.. {
+            let mut r = rng(driver.settings().seed, 0x5053_0000 + restart);
+            // The first swarm holds the settings' initial points, the rest is uniform;
+            // velocities uniform in [-1, 1]^d (argmin's own rule for a unit box).
+            let mut positions: Vec<Vec<f64>> = if restart == 0 {
+                driver
+                    .settings()
+                    .initial_points
+                    .iter()
+                    .take(np)
+                    .map(|x| {
+                        to_unit(x, driver.bounds()).iter().map(|u| u.clamp(0.0, 1.0)).collect()
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            while positions.len() < np {
+                positions.push((0..n).map(|_| r.random::<f64>()).collect());
+            }
+            let velocities: Vec<Vec<f64>> =
+                (0..np).map(|_| (0..n).map(|_| r.random_range(-1.0..1.0)).collect()).collect();
+            let xs: Vec<Vec<f64>> =
+                positions.iter().map(|u| to_bounds(u, driver.bounds())).collect();
+            let recs = driver.evaluate_batch(&xs)?;
+            if recs.len() < np {
+                return Err(Stop(Status::BudgetExhausted));
+            }
+            let particles: Vec<Particle<Vec<f64>, f64>> = positions
+                .into_iter()
+                .zip(velocities)
+                .zip(driver.merits(&recs))
+                .map(|((p, v), c)| Particle::new(p, c, v))
+                .collect();
             let solver =
                 argmin::solver::particleswarm::ParticleSwarm::new((vec![0.0; n], vec![1.0; n]), np)
-                    .with_rng_generator(rng(driver.settings().seed, 0x5053_0000 + restart));
+                    .with_rng_generator(r);
             let cost = PsoCost { driver, stop: &stop };
-            let res = Executor::new(cost, solver).configure(|s| s.max_iters(u64::MAX)).run();
+            let res = Executor::new(cost, solver)
+                .configure(|s| s.population(particles).max_iters(u64::MAX))
+                .run();
             if let Some(s) = *stop.lock().expect("stop lock") {
                 return Err(s);
             }
@@ -140,6 +180,18 @@ mod tests {
             crate::optim::RunSettings { budget: 39, ..Default::default() },
         );
         assert_eq!(*p.0.lock().unwrap(), vec![13, 13, 13]);
+    }
+
+    #[test]
+    fn first_swarm_holds_the_initial_point() {
+        let s = crate::optim::RunSettings {
+            budget: 30,
+            initial_points: vec![vec![9.0, 1.0]],
+            ..Default::default()
+        };
+        let r = crate::optim::optimize(&Branin, &ParticleSwarm::default(), s);
+        assert_eq!(r.history.records[0].x, vec![9.0, 1.0]);
+        assert_ne!(r.history.records[1].x, vec![9.0, 1.0]);
     }
 
     #[test]

@@ -18,7 +18,16 @@ use super::doe::{latin_hypercube, to_bounds};
 use super::{Driver, Optimizer, Stop};
 use crate::util::rng;
 
-/// Uniform random search: independent uniform points in the box until the budget is used.
+/// The settings' initial points, evaluated first (a user's known designs).
+fn evaluate_initial_points(driver: &Driver) -> Result<(), Stop> {
+    let x0 = &driver.settings().initial_points;
+    if !x0.is_empty() {
+        driver.evaluate_batch(x0)?;
+    }
+    Ok(())
+}
+
+/// Uniform random search (after the settings' initial points): independent uniform points in the box until the budget is used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RandomSearch;
 
@@ -30,6 +39,7 @@ impl Optimizer for RandomSearch {
     fn run(&self, driver: &Driver) -> Result<(), Stop> {
         let mut r = rng(driver.settings().seed, 0x5241);
         let b = driver.settings().batch_size.max(1);
+        evaluate_initial_points(driver)?;
         loop {
             let xs: Vec<Vec<f64>> = (0..b)
                 .map(|_| {
@@ -42,7 +52,8 @@ impl Optimizer for RandomSearch {
     }
 }
 
-/// Latin-hypercube search: one Latin hypercube of the whole budget (so every variable's
+/// Latin-hypercube search (after the settings' initial points): one Latin hypercube of the
+/// rest of the budget (so every variable's
 /// range is stratified over the run), evaluated in a random order in batches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct LatinHypercubeSearch;
@@ -54,6 +65,7 @@ impl Optimizer for LatinHypercubeSearch {
 
     fn run(&self, driver: &Driver) -> Result<(), Stop> {
         let mut r = rng(driver.settings().seed, 0x4c48);
+        evaluate_initial_points(driver)?;
         let n = driver.remaining();
         let pts = latin_hypercube(n, driver.dim(), &mut r);
         let b = driver.settings().batch_size.max(1);
@@ -93,6 +105,21 @@ mod tests {
             r.history.records.iter().map(|r| ((r.x[0] + 5.0) / 15.0 * 20.0) as usize).collect();
         strata.sort();
         assert_eq!(strata, (0..20).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn initial_points_come_first() {
+        for opt in [&RandomSearch as &dyn Optimizer, &LatinHypercubeSearch] {
+            let s = crate::optim::RunSettings {
+                budget: 10,
+                initial_points: vec![vec![1.0, 2.0], vec![3.0, 4.0]],
+                ..Default::default()
+            };
+            let r = crate::optim::optimize(&Branin, opt, s);
+            assert_eq!(r.history.records[0].x, vec![1.0, 2.0]);
+            assert_eq!(r.history.records[1].x, vec![3.0, 4.0]);
+            assert_eq!(r.history.records.len(), 10);
+        }
     }
 
     #[test]
