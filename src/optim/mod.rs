@@ -575,6 +575,21 @@ mod tests {
     }
 
     #[test]
+    fn clamped_points_are_counted_and_merit_ranks_infeasible_last() {
+        let d = Driver::new(&Sphere, RunSettings { budget: 10, ..Default::default() });
+        let recs = d
+            .evaluate_batch(&[vec![0.6, 0.0], vec![2.0, 0.0], vec![0.6, f64::NAN], vec![0.0, 0.0]])
+            .unwrap();
+        assert_eq!(d.clamped_points(), 2);
+        assert!(recs[1].result.is_err()); // clamped to x1 = 1 > 0.9: a failure
+        let m = d.merits(&recs);
+        assert_eq!(m[0], 0.36); // feasible: the objective
+        assert_eq!(m[1], f64::INFINITY); // failure
+        assert!(m[3] > m[0] && m[3].is_finite()); // infeasible behind every feasible record
+        assert_eq!(d.merit(&recs[3]), m[3]);
+    }
+
+    #[test]
     fn replay_answers_from_history() {
         struct Counting(std::sync::atomic::AtomicUsize);
         impl Problem for Counting {
