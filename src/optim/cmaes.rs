@@ -78,21 +78,16 @@ fn normal(r: &mut Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
-/// Why one start ended.
-enum StartEnd {
-    /// A stopping criterion of Hansen (2016), Appendix B.3.
-    Converged,
-}
-
 impl CmaEs {
-    /// One start from `mean` with population `lambda`.
+    /// One start from `mean` with population `lambda`, until a stopping criterion of the
+    /// tutorial's Appendix B.3 holds (`Ok`) or the driver stops the run (`Err`).
     fn start(
         &self,
         driver: &Driver,
         r: &mut Rng,
         mean: Vec<f64>,
         lambda: usize,
-    ) -> Result<StartEnd, Stop> {
+    ) -> Result<(), Stop> {
         let n = mean.len();
         let nf = n as f64;
         // Selection and recombination (Table 1 of the tutorial, Eqs. 49-53).
@@ -247,10 +242,10 @@ impl CmaEs {
                 || no_effect_coord
                 || !sigma.is_finite()
             {
-                return Ok(StartEnd::Converged);
+                return Ok(());
             }
         }
-        Ok(StartEnd::Converged)
+        Ok(())
     }
 }
 
@@ -271,7 +266,7 @@ impl Optimizer for CmaEs {
             None => vec![0.5; n],
         };
         loop {
-            let StartEnd::Converged = self.start(driver, &mut r, mean, lambda)?;
+            self.start(driver, &mut r, mean, lambda)?;
             if !self.ipop {
                 return Ok(());
             }

@@ -16,11 +16,17 @@
 //!
 //! The coefficients are the standard ones (reflection 1, expansion 2, contraction 0.5,
 //! shrink 0.5): argmin accepts only contraction <= 0.5, which rules out the
-//! dimension-adaptive set of Gao and Han (2012).
+//! dimension-adaptive set of Gao and Han (2012). argmin's `init` unwraps the cost of the
+//! initial simplex (a stopped budget there would panic), so the wrapper evaluates the
+//! initial simplex itself, in one parallel batch, and answers argmin's first `n + 1` cost
+//! calls from those values. When the driver stops the run, the cost function returns an
+//! error that ends argmin's executor, and the wrapper returns the driver's `Stop`.
 //!
 //! ## References
 //! * J. A. Nelder and R. Mead (1965), "A simplex method for function minimization",
 //!   The Computer Journal 7(4), 308-313.
+//! * F. Gao and L. Han (2012), "Implementing the Nelder-Mead simplex algorithm with adaptive
+//!   parameters", Computational Optimization and Applications 51, 259-277.
 
 use std::collections::VecDeque;
 use std::sync::Mutex;
