@@ -137,13 +137,15 @@ pub struct BenchmarkRow {
     pub median_hv_ratio: Option<f64>,
 }
 
-/// The derivative-free optimisers of this module with their benchmark budgets and peers.
+/// The derivative-free optimisers of this module with their benchmark budgets and peers:
+/// 500 evaluations for Nelder-Mead, 2000 for the population methods and the random floor
+/// (the budget of the peer table's differential evolution and random search).
 pub fn derivative_free_optimizers() -> Vec<BenchEntry> {
     vec![
         BenchEntry::new("nelder-mead", 500, |_| Box::new(NelderMead::default()))
             .with_peer("scipy Nelder-Mead"),
-        BenchEntry::new("cma-es", 1000, |_| Box::new(CmaEs::default())).with_peer("pycma CMA-ES"),
-        BenchEntry::new("particle-swarm", 1000, |_| Box::new(ParticleSwarm::default()))
+        BenchEntry::new("cma-es", 2000, |_| Box::new(CmaEs::default())).with_peer("pycma CMA-ES"),
+        BenchEntry::new("particle-swarm", 2000, |_| Box::new(ParticleSwarm::default()))
             .with_peer("scipy differential evolution"),
         BenchEntry::new("brent", 100, |_| Box::new(Brent::default())).only_dim(1),
         BenchEntry::new("random", 2000, |_| Box::new(RandomSearch)).with_peer("random search"),
@@ -151,12 +153,12 @@ pub fn derivative_free_optimizers() -> Vec<BenchEntry> {
     ]
 }
 
-/// Branin, Hartmann-6 (budgets doubled, as its local minimum traps many starts), Gramacy,
-/// Rosenbrock-2 and the 1-D Forrester function (budgets halved).
+/// Branin, Hartmann-6, Gramacy, Rosenbrock-2 and the 1-D Forrester function (budgets
+/// halved).
 pub fn standard_problems() -> Vec<BenchProblem> {
     vec![
         BenchProblem { problem: Box::new(Branin), budget_scale: 1.0 },
-        BenchProblem { problem: Box::new(Hartmann6), budget_scale: 2.0 },
+        BenchProblem { problem: Box::new(Hartmann6), budget_scale: 1.0 },
         BenchProblem { problem: Box::new(Gramacy), budget_scale: 1.0 },
         BenchProblem { problem: Box::new(Rosenbrock2), budget_scale: 1.0 },
         BenchProblem { problem: Box::new(Forrester), budget_scale: 0.5 },
