@@ -186,7 +186,25 @@ fn best_at(run: &RunResult, n: usize) -> f64 {
     b.get(n - 1).or(b.last()).copied().unwrap_or(f64::INFINITY)
 }
 
-/// Run the benchmark: one row per (problem, optimiser) pair that applies.
+/// Run the benchmark: one row per (problem, optimiser) pair that applies. All runs go in
+/// parallel on rayon; every number but the overhead depends only on the configuration.
+///
+/// ```
+/// use catcher::optim::benchmark::{run_benchmarks, BenchEntry, BenchProblem, BenchmarkConfig};
+/// use catcher::optim::problems::Branin;
+/// use catcher::optim::random::RandomSearch;
+///
+/// let mut cfg = BenchmarkConfig {
+///     problems: vec![BenchProblem { problem: Box::new(Branin), budget_scale: 1.0 }],
+///     seeds: vec![1, 2, 3],
+///     ..Default::default()
+/// };
+/// // Other modules append their own methods.
+/// cfg.optimizers.push(BenchEntry::new("my-random", 50, |_| Box::new(RandomSearch)));
+/// let rows = run_benchmarks(&cfg);
+/// assert!(rows.iter().any(|r| r.optimizer == "my-random" && r.seeds == 3));
+/// println!("{}", cfg.format_table(&rows));
+/// ```
 pub fn run_benchmarks(cfg: &BenchmarkConfig) -> Vec<BenchmarkRow> {
     let mut jobs = Vec::new();
     for (pi, p) in cfg.problems.iter().enumerate() {

@@ -23,6 +23,17 @@
 use super::{Driver, Optimizer, Stop};
 
 /// Settings of Brent's method.
+///
+/// ```
+/// use catcher::optim::brent::Brent;
+/// use catcher::optim::problems::{Forrester, TestProblem};
+/// use catcher::optim::{optimize, RunSettings};
+///
+/// // Two rounds of restarts on sub-intervals find the global minimum of a bimodal function.
+/// let brent = Brent { restarts: 2, ..Default::default() };
+/// let run = optimize(&Forrester, &brent, RunSettings { budget: 300, ..Default::default() });
+/// assert!(run.best_record().unwrap().f() < Forrester.target());
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Brent {
     /// Absolute tolerance on the minimiser, as a fraction of the interval width

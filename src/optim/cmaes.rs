@@ -32,6 +32,16 @@ use super::{Driver, Optimizer, Status, Stop};
 use crate::util::{rng, Rng};
 
 /// Settings of CMA-ES.
+///
+/// ```
+/// use catcher::optim::cmaes::CmaEs;
+/// use catcher::optim::problems::Quadratic;
+/// use catcher::optim::{optimize, RunSettings};
+///
+/// let cma = CmaEs { sigma0: 0.2, ..Default::default() };
+/// let run = optimize(&Quadratic::default(), &cma, RunSettings { budget: 600, seed: 7, ..Default::default() });
+/// assert!(run.best_record().unwrap().f() < 1e-8);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct CmaEs {
     /// Initial step size in unit-box units (default 0.3).

@@ -53,6 +53,15 @@ pub fn fold_unit(y: f64) -> f64 {
 }
 
 /// Settings of the Nelder-Mead search.
+///
+/// ```
+/// use catcher::optim::nelder_mead::NelderMead;
+/// use catcher::optim::problems::{Branin, TestProblem};
+/// use catcher::optim::{optimize, RunSettings};
+///
+/// let run = optimize(&Branin, &NelderMead::default(), RunSettings { budget: 100, ..Default::default() });
+/// assert!(run.best_record().unwrap().f() < Branin.target());
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct NelderMead {
     /// Edge length of the initial simplex in unit-box units (default 0.05, the analogue of scipy's 5 % perturbation).
