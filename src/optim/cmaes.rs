@@ -48,10 +48,12 @@ pub struct CmaEs {
     pub sigma0: f64,
     /// Population size of the first start; `None` gives `4 + floor(3 ln d)`.
     pub lambda: Option<usize>,
-    /// Stop a start when `sigma * max sqrt(C_ii)` falls below this (default 1e-11).
+    /// Stop a start when `sigma * max sqrt(C_ii)` (unit-box units) falls below this
+    /// (default 1e-6: a millionth of each range, ample for design work and it leaves budget
+    /// for restarts; the tutorial's 1e-11 spends it polishing the first local minimum).
     pub tol_x: f64,
-    /// Stop a start when the generation's and the recent best values span less than this
-    /// (default 1e-12).
+    /// Stop a start when the generation's and the recent best merits span less than this,
+    /// in the objective's own units (default 1e-7).
     pub tol_fun: f64,
     /// Restart with a doubled population while budget remains (default true).
     pub ipop: bool,
@@ -71,8 +73,8 @@ impl Default for CmaEs {
         CmaEs {
             sigma0: 0.3,
             lambda: None,
-            tol_x: 1e-11,
-            tol_fun: 1e-12,
+            tol_x: 1e-6,
+            tol_fun: 1e-7,
             ipop: true,
             active: true,
             penalty_weight: 1.0,
