@@ -1,0 +1,360 @@
+//! CMA-ES: the (mu/mu_w, lambda) covariance matrix adaptation evolution strategy with
+//! cumulative step-size adaptation and IPOP restarts, implemented after Hansen's tutorial.
+//!
+//! The strategy works in the unit box `[0, 1]^d` (mapped linearly to the problem's box) with
+//! the initial step `sigma0 = 0.3`. Boundary handling is *repair and penalty*: a sampled
+//! point outside the box is projected onto it, the projection is evaluated, and its fitness
+//! is the merit of the projection plus `range * |x - proj(x)|^2 / (sigma^2 d)` (`range` the
+//! spread of this generation's finite merits), so the distribution is pushed back inside
+//! while every evaluated point lies in the box. The strategy updates with the unrepaired
+//! samples. Constraints and failures enter through
+//! [`Record::merit`](super::Record::merit) (failures `+inf`, ranked last).
+//!
+//! Every generation's lambda points go to [`Driver::evaluate_batch`] at once (parallel for a
+//! parallel problem); sampling is on one thread from a seeded ChaCha8 stream, so the history
+//! depends on the seed only. When a start stops (TolX, TolFun, TolFunHist, condition of `C`
+//! above 1e14, no effect of a coordinate, generation cap) and budget remains, the strategy
+//! restarts from a uniform random mean with the population doubled (IPOP).
+//! The eigendecomposition of `C` uses nalgebra's `SymmetricEigen`.
+//!
+//! ## References
+//! * N. Hansen (2016), "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772
+//!   (parameters of Table 1, the algorithm of Fig. 7 / Appendix A, the stopping criteria of
+//!   Appendix B.3, boundary handling of Appendix B.3 "repair and penalisation").
+//! * A. Auger and N. Hansen (2005), "A restart CMA evolution strategy with increasing
+//!   population size", Proc. IEEE CEC 2005 (IPOP).
+
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use rand::Rng as _;
+
+use super::doe::{to_bounds, to_unit};
+use super::{Driver, Optimizer, Status, Stop};
+use crate::util::{rng, Rng};
+
+/// Settings of CMA-ES.
+///
+/// ```
+/// use catcher::optim::cmaes::CmaEs;
+/// use catcher::optim::problems::Quadratic;
+/// use catcher::optim::{optimize, RunSettings};
+///
+/// let cma = CmaEs { sigma0: 0.2, ..Default::default() };
+/// let run = optimize(&Quadratic::default(), &cma, RunSettings { budget: 600, seed: 7, ..Default::default() });
+/// assert!(run.best_record().unwrap().f() < 1e-8);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct CmaEs {
+    /// Initial step size in unit-box units (default 0.3).
+    pub sigma0: f64,
+    /// Population size of the first start; `None` gives `4 + floor(3 ln d)`.
+    pub lambda: Option<usize>,
+    /// Stop a start when `sigma * max sqrt(C_ii)` (unit-box units) falls below this
+    /// (default 1e-6: a millionth of each range, ample for design work and it leaves budget
+    /// for restarts; the tutorial's 1e-11 spends it polishing the first local minimum).
+    pub tol_x: f64,
+    /// Stop a start when the generation's and the recent best merits span less than this,
+    /// in the objective's own units (default 1e-7).
+    pub tol_fun: f64,
+    /// Restart with a doubled population while budget remains (default true).
+    pub ipop: bool,
+    /// Weight of the boundary penalty (default 1): a sample one `sigma` outside the box
+    /// per coordinate pays this times the spread of the generation's merits.
+    pub penalty_weight: f64,
+    /// Active covariance update with negative weights for the worst half (Hansen 2016,
+    /// Eqs. 46 and 53; pycma's default) (default true).
+    pub active: bool,
+    /// Without an initial point in the settings, start from a seeded uniform random mean
+    /// instead of the centre of the box (default false).
+    pub random_start: bool,
+}
+
+impl Default for CmaEs {
+    fn default() -> Self {
+        CmaEs {
+            sigma0: 0.3,
+            lambda: None,
+            tol_x: 1e-6,
+            tol_fun: 1e-7,
+            ipop: true,
+            active: true,
+            penalty_weight: 1.0,
+            random_start: false,
+        }
+    }
+}
+
+/// A standard normal deviate by the Box-Muller transform.
+fn normal(r: &mut Rng) -> f64 {
+    let u1: f64 = 1.0 - r.random::<f64>(); // (0, 1]
+    let u2: f64 = r.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+impl CmaEs {
+    /// One start from `mean` with population `lambda`, until a stopping criterion of the
+    /// tutorial's Appendix B.3 holds (`Ok`) or the driver stops the run (`Err`).
+    fn start(
+        &self,
+        driver: &Driver,
+        r: &mut Rng,
+        mean: Vec<f64>,
+        lambda: usize,
+    ) -> Result<(), Stop> {
+        let n = mean.len();
+        let nf = n as f64;
+        // Selection and recombination (Table 1 of the tutorial, Eqs. 49-53).
+        let mu = lambda / 2;
+        let raw: Vec<f64> =
+            (1..=lambda).map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln()).collect();
+        let pos_sum: f64 = raw[..mu].iter().sum();
+        let neg_sum: f64 = raw[mu..].iter().filter(|v| **v < 0.0).map(|v| -v).sum();
+        let mueff = pos_sum * pos_sum / raw[..mu].iter().map(|v| v * v).sum::<f64>();
+        let neg_sq: f64 = raw[mu..].iter().filter(|v| **v < 0.0).map(|v| v * v).sum();
+        let mueff_neg = if neg_sq > 0.0 { neg_sum * neg_sum / neg_sq } else { 0.0 };
+        // Adaptation.
+        let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
+        let cs = (mueff + 2.0) / (nf + mueff + 5.0);
+        let c1 = 2.0 / ((nf + 1.3).powi(2) + mueff);
+        let cmu = (1.0 - c1).min(2.0 * (mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
+        // Positive weights sum to one; negative ones (active CMA) are scaled by the minimum of
+        // alpha_mu^-, alpha_mueff^- and alpha_posdef^- (Eq. 53); without `active` they are 0.
+        let alpha_neg = (1.0 + c1 / cmu)
+            .min(1.0 + 2.0 * mueff_neg / (mueff + 2.0))
+            .min((1.0 - c1 - cmu) / (nf * cmu));
+        let w: Vec<f64> = raw
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if i < mu {
+                    v / pos_sum
+                } else if self.active && *v < 0.0 && neg_sum > 0.0 {
+                    alpha_neg * v / neg_sum
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let w_sum: f64 = w.iter().sum();
+        let damps = 1.0 + 2.0 * (((mueff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + cs;
+        let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
+
+        let mut m = DVector::from_vec(mean);
+        let mut sigma = self.sigma0;
+        let mut c = DMatrix::<f64>::identity(n, n);
+        let mut b = DMatrix::<f64>::identity(n, n);
+        let mut dd = DVector::<f64>::from_element(n, 1.0); // sqrt of eigenvalues
+        let mut pc = DVector::<f64>::zeros(n);
+        let mut ps = DVector::<f64>::zeros(n);
+        let hist_len = 10 + (30.0 * nf / lambda as f64).ceil() as usize;
+        let mut best_hist: Vec<f64> = Vec::new();
+        let max_gen = 100 + (50.0 * (nf + 3.0).powi(2) / (lambda as f64).sqrt()) as usize;
+
+        for g in 0..max_gen {
+            // Sample.
+            let ys: Vec<DVector<f64>> = (0..lambda)
+                .map(|_| {
+                    let z = DVector::from_fn(n, |_, _| normal(r));
+                    &b * dd.component_mul(&z)
+                })
+                .collect();
+            let xs: Vec<DVector<f64>> = ys.iter().map(|y| &m + y * sigma).collect();
+            let repaired: Vec<Vec<f64>> =
+                xs.iter().map(|x| x.iter().map(|v| v.clamp(0.0, 1.0)).collect()).collect();
+            let pts: Vec<Vec<f64>> =
+                repaired.iter().map(|u| to_bounds(u, driver.bounds())).collect();
+            let recs = driver.evaluate_batch(&pts)?;
+            if recs.len() < pts.len() {
+                return Err(Stop(Status::BudgetExhausted));
+            }
+            let merits = driver.merits(&recs);
+            let finite: Vec<f64> = merits.iter().copied().filter(|v| v.is_finite()).collect();
+            let range = if finite.is_empty() {
+                1.0
+            } else {
+                let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                if hi > lo {
+                    hi - lo
+                } else {
+                    lo.abs().max(1.0)
+                }
+            };
+            let fit: Vec<f64> = (0..lambda)
+                .map(|k| {
+                    let d2: f64 =
+                        xs[k].iter().zip(&repaired[k]).map(|(x, u)| (x - u) * (x - u)).sum();
+                    merits[k] + self.penalty_weight * range * d2 / (sigma * sigma * nf)
+                })
+                .collect();
+            let mut order: Vec<usize> = (0..lambda).collect();
+            order.sort_by(|i, j| fit[*i].total_cmp(&fit[*j]));
+
+            // Mean.
+            let mut yw = DVector::<f64>::zeros(n);
+            for (i, k) in order.iter().take(mu).enumerate() {
+                yw += &ys[*k] * w[i];
+            }
+            m += &yw * sigma;
+            // C^{-1/2} y_w = B D^{-1} B^T y_w.
+            let bty = b.transpose() * &yw;
+            let cinv_y = &b * bty.component_div(&dd);
+            ps = &ps * (1.0 - cs) + cinv_y * (cs * (2.0 - cs) * mueff).sqrt();
+            let ps_norm = ps.norm();
+            let hsig = ps_norm / (1.0 - (1.0 - cs).powi(2 * (g as i32 + 1))).sqrt()
+                < (1.4 + 2.0 / (nf + 1.0)) * chi_n;
+            let hs = if hsig { 1.0 } else { 0.0 };
+            pc = &pc * (1.0 - cc) + &yw * (hs * (cc * (2.0 - cc) * mueff).sqrt());
+            // Rank-mu update with the negative weights rescaled by n / |C^{-1/2} y|^2
+            // (Eq. 46), computed with the B and D the samples were drawn with.
+            let mut rank_mu = DMatrix::<f64>::zeros(n, n);
+            for (i, k) in order.iter().enumerate() {
+                let wi = if w[i] >= 0.0 {
+                    w[i]
+                } else {
+                    let z = (b.transpose() * &ys[*k]).component_div(&dd);
+                    w[i] * nf / z.norm_squared().max(1e-300)
+                };
+                if wi != 0.0 {
+                    rank_mu += &ys[*k] * ys[*k].transpose() * wi;
+                }
+            }
+            let delta_h = (1.0 - hs) * cc * (2.0 - cc);
+            c = &c * (1.0 + c1 * delta_h - c1 - cmu * w_sum)
+                + &pc * pc.transpose() * c1
+                + rank_mu * cmu;
+            sigma *= ((cs / damps) * (ps_norm / chi_n - 1.0)).exp();
+            // Decompose C (symmetrised).
+            c = (&c + c.transpose()) * 0.5;
+            let eig = SymmetricEigen::new(c.clone());
+            b = eig.eigenvectors;
+            dd = eig.eigenvalues.map(|v| v.max(1e-300).sqrt());
+
+            // Stopping criteria (Appendix B.3).
+            best_hist.push(fit[order[0]]);
+            if best_hist.len() > hist_len {
+                best_hist.remove(0);
+            }
+            let gen_range = fit[order[lambda - 1]] - fit[order[0]];
+            let hist_range = best_hist.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - best_hist.iter().copied().fold(f64::INFINITY, f64::min);
+            let max_sd = (0..n).map(|i| c[(i, i)].sqrt()).fold(0.0, f64::max);
+            let cond = {
+                let mx = dd.max();
+                let mn = dd.min();
+                (mx / mn).powi(2)
+            };
+            let no_effect_coord = (0..n).any(|i| m[i] == m[i] + 0.2 * sigma * c[(i, i)].sqrt());
+            if sigma * max_sd < self.tol_x
+                || (gen_range.is_finite()
+                    && gen_range < self.tol_fun
+                    && best_hist.len() == hist_len
+                    && hist_range < self.tol_fun)
+                || cond.is_nan()
+                || cond >= 1e14
+                || no_effect_coord
+                || !sigma.is_finite()
+            {
+                return Ok(());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Optimizer for CmaEs {
+    fn name(&self) -> String {
+        "cma-es".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let n = driver.dim();
+        let mut r = rng(driver.settings().seed, 0x434d);
+        let mut lambda = self.lambda.unwrap_or(4 + (3.0 * (n as f64).ln()).floor() as usize).max(2);
+        let mut mean: Vec<f64> = match driver.settings().initial_points.first() {
+            Some(x0) => {
+                to_unit(x0, driver.bounds()).into_iter().map(|u| u.clamp(0.0, 1.0)).collect()
+            }
+            None if self.random_start => (0..n).map(|_| r.random::<f64>()).collect(),
+            None => vec![0.5; n],
+        };
+        loop {
+            self.start(driver, &mut r, mean, lambda)?;
+            if !self.ipop {
+                return Ok(());
+            }
+            lambda *= 2;
+            mean = (0..n).map(|_| r.random::<f64>()).collect();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::problems::testkit::{best_on, check_common};
+    use crate::optim::problems::{Branin, Quadratic, TestProblem};
+
+    #[test]
+    fn reaches_branin_and_quadratic() {
+        let cma = CmaEs::default();
+        let r = best_on(&Branin, &cma, 500, 1);
+        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
+        let r = best_on(&Quadratic::default(), &cma, 1000, 1);
+        assert!(r.best_record().unwrap().f() < 1e-10, "{:?}", r.best_record());
+    }
+
+    #[test]
+    fn normal_deviates_have_unit_variance() {
+        let mut r = rng(1, 0);
+        let v: Vec<f64> = (0..20000).map(|_| normal(&mut r)).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64;
+        assert!(m.abs() < 0.03 && (var - 1.0).abs() < 0.03, "{m} {var}");
+    }
+
+    #[test]
+    fn generations_are_batches_and_ipop_doubles() {
+        // 2-D: lambda = 4 + floor(3 ln 2) = 6; after a restart 12.
+        use std::sync::Mutex;
+        struct Sizes(Mutex<Vec<usize>>);
+        impl crate::optim::Problem for Sizes {
+            fn name(&self) -> String {
+                "sizes".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                vec![(-1.0, 1.0); 2]
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<crate::optim::Evaluation, String> {
+                Ok(crate::optim::Evaluation {
+                    objectives: vec![x[0] * x[0] + x[1] * x[1]],
+                    ..Default::default()
+                })
+            }
+            fn evaluate_batch(
+                &self,
+                xs: &[Vec<f64>],
+            ) -> Vec<Result<crate::optim::Evaluation, String>> {
+                self.0.lock().unwrap().push(xs.len());
+                xs.iter().map(|x| self.evaluate(x)).collect()
+            }
+        }
+        let p = Sizes(Mutex::new(Vec::new()));
+        crate::optim::optimize(
+            &p,
+            &CmaEs::default(),
+            crate::optim::RunSettings { budget: 3000, ..Default::default() },
+        );
+        let sizes = p.0.lock().unwrap();
+        assert_eq!(sizes[0], 6);
+        assert!(sizes.contains(&12), "no IPOP restart within the budget");
+        // Every generation is one batch; only the last may be cut short by the budget.
+        let full = &sizes[..sizes.len() - 1];
+        assert!(full.iter().all(|s| [6, 12, 24, 48, 96, 192].contains(s)), "{sizes:?}");
+        assert_eq!(sizes.iter().sum::<usize>(), 3000);
+    }
+
+    #[test]
+    fn common_checks() {
+        check_common(&CmaEs::default(), 120);
+    }
+}
