@@ -77,7 +77,7 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             "events": r.events,
             "friction_law": r.friction_law,
         });
-        println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+        super::print_json(&v)?;
     } else {
         println!(
             "case {} ({}), {} s simulated",

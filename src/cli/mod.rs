@@ -5,7 +5,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bearing;
+mod bench;
+mod benchmark;
 mod drop;
+mod evaluate;
 
 /// catcher: design the catcher bearings of machines on active magnetic bearings.
 ///
@@ -28,16 +32,46 @@ enum Command {
     /// reports/<case name>/) the time-history CSV and SVG plots like the paper's Figs. 9-22.
     /// With --json: one JSON object {indices, energy, solver} on stdout.
     Drop(drop::DropArgs),
+    /// The catcher bearing's stiffness vs inner race speed for each preload (paper Fig. 8).
+    ///
+    /// From the quasi-static ball bearing model (Eqs. 19-25). Prints an aligned table and
+    /// writes stiffness.csv and stiffness.svg under --out (default reports/bearing/); with
+    /// --json prints one JSON array, one object per (speed, preload).
+    Bearing(bearing::BearingArgs),
+    /// Evaluate one design of an objective file (for scripting).
+    ///
+    /// Runs the drop simulator (every scenario) or the external program once per design,
+    /// through the evaluation cache under --out (default reports/<objective name>/).
+    Evaluate(evaluate::EvaluateArgs),
+    /// Run the optimiser benchmark suite beside the peers' results.
+    Benchmark(benchmark::BenchmarkArgs),
+    /// Speed figures: the bearing model and a full 1-second drop (medians).
+    Bench(bench::BenchArgs),
 }
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode, String> {
     match cli.command {
         Command::Drop(a) => drop::run(a),
+        Command::Bearing(a) => bearing::run(a),
+        Command::Evaluate(a) => evaluate::run(a),
+        Command::Benchmark(a) => benchmark::run(a),
+        Command::Bench(a) => bench::run(a),
     }
 }
 
 /// Default output folder for a case.
 pub fn default_out(name: &str) -> PathBuf {
     PathBuf::from("reports").join(name)
+}
+
+/// Print a value as pretty JSON on stdout; a closed pipe is not an error.
+pub fn print_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<(), String> {
+    use std::io::Write;
+    let text = serde_json::to_string_pretty(v).map_err(|e| e.to_string())?;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}") {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r.map_err(|e| e.to_string()),
+    }
 }

@@ -332,7 +332,9 @@ fn d_rtol() -> f64 {
     1e-6
 }
 fn d_atol() -> f64 {
-    1e-6
+    // 1e-5: Case I-2's PIs agree with 1e-6 to 4 digits (peak force within 0.1%) at 0.64x the
+    // RHS evaluations; below this the step is set by the stability cap anyway.
+    1e-5
 }
 fn d_hmax() -> f64 {
     1e-4

@@ -1,0 +1,63 @@
+use std::process::ExitCode;
+
+use clap::Args;
+
+use catcher::drop::{simulate, RunOptions};
+use catcher::machine::{Machine, Overrides};
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Repeats of the 1-second drop (the median is printed).
+    #[arg(long, default_value_t = 5)]
+    repeats: usize,
+    /// Case file of the drop benchmark.
+    #[arg(long, default_value = "studies/paper/case-I-2.toml")]
+    case: std::path::PathBuf,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
+    println!("catcher bench (medians; this machine is shared and noisy)");
+    let b = catcher::bearing::bench::bench();
+    println!(
+        "bearing: default table (3 preloads x 9 speeds) {:.3} ms (target < 20 ms); stiffness table build {:.3} ms (target < 5 ms)",
+        b.table_s * 1e3,
+        b.stiffness_table_s * 1e3
+    );
+    let m = Machine::load(&a.case, &Overrides::none()).map_err(|e| e.to_string())?;
+    let mut walls = Vec::new();
+    let mut last = None;
+    for _ in 0..a.repeats.max(1) {
+        let r = simulate(&m, &RunOptions::default());
+        if !r.completed() {
+            return Err(format!("benchmark drop failed: {:?}", r.status));
+        }
+        walls.push(r.solver.wall_seconds);
+        last = Some(r);
+    }
+    let r = last.expect("at least one run");
+    let w = median(walls.clone());
+    let sim = r.solver.simulated_seconds;
+    println!(
+        "drop {} ({} s simulated, {} runs): median {:.3} s wall per simulated second (must < 0.3, aim 0.1); min {:.3}, max {:.3}",
+        m.name,
+        sim,
+        walls.len(),
+        w / sim,
+        walls.iter().cloned().fold(f64::INFINITY, f64::min) / sim,
+        walls.iter().cloned().fold(0.0, f64::max) / sim
+    );
+    println!(
+        "     {} steps, {} rejected, {} RHS evaluations, {:.0} ns per RHS evaluation (incl. integrator), energy residual {:.2e} %",
+        r.solver.steps,
+        r.solver.rejected_steps,
+        r.solver.rhs_evaluations,
+        w / r.solver.rhs_evaluations as f64 * 1e9,
+        r.energy.residual_percent
+    );
+    Ok(ExitCode::SUCCESS)
+}
