@@ -20,6 +20,9 @@
 //!   a point outside the bounds, so an optimiser bug never evaluates outside them.
 
 pub mod doe;
+pub mod ego;
+pub mod rbf_opt;
+pub mod trust_region;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;
