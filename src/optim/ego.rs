@@ -1,1 +1,990 @@
-//! placeholder
+//! Efficient global optimisation (EGO): Kriging surrogates and expected improvement.
+//!
+//! ## Method (Jones, Schonlau & Welch 1998)
+//! 1. Evaluate an initial design: the run's `initial_points`, then a Latin hypercube up to
+//!    `n_init` points (default `max(5, 2d + 1)`), in one parallel batch.
+//! 2. Fit a Kriging model of the objective on the successful evaluations and one per
+//!    constraint (all in the unit box, see [`crate::surrogate::kriging`]).
+//! 3. Maximise the acquisition and evaluate its maximiser; repeat until the budget is used
+//!    or the best expected improvement falls below `ei_tolerance` times the observed
+//!    objective range (a relative test).
+//!
+//! With `y_min` the best feasible value, `z = (y_min - mu(x)) / s(x)`,
+//! `EI(x) = s (z Phi(z) + phi(z))`. Constraints `g_i <= tol` have their own Kriging models and
+//! `PoF_i(x) = Phi((tol - mu_i) / s_i)`; the constrained criterion is
+//! `EI(x) prod_i PoF_i(x)` (Schonlau 1997), and before any feasible point exists the search
+//! maximises `prod_i PoF_i(x)` alone. Everything is computed in logarithms, with asymptotic
+//! expansions of `ln(z Phi(z) + phi(z))` and `ln Phi(z)` for `z < -10`, so the criterion keeps
+//! a useful gradient where the plain EI underflows (the log-EI idea).
+//!
+//! **Failed evaluations** never enter the constraint models. By default ([`FailureHandling`])
+//! they enter the objective model with the worst successful value observed (which removes
+//! the EI near them), and a failure model is fitted as well: a Kriging regression of the
+//! label `+1` (failed) / `-1` (succeeded) over all points, used as one more constraint
+//! (`PoF_fail = Phi(-mu / s)`, the probability that the latent label is negative).
+//!
+//! **Infill search**: uniform random candidates plus Gaussian perturbations of the best
+//! points are scored, and the best few start a projected gradient ascent on the log
+//! criterion (analytic gradients from the Kriging predictors), in the unit box.
+//!
+//! **Batches** (Ginsbourger, Le Riche & Carraro 2010): `q` points per iteration, chosen one
+//! after another; after each choice the models are conditioned on a fantasy value at it (the
+//! Kriging mean: kriging believer, or the best observed value for the objective: constant
+//! liar) with the length-scales kept, and the next point maximises the criterion of the
+//! updated models. The `q` points go to the driver in one `evaluate_batch` call (parallel).
+//! `q = 1` is exactly the sequential method. The search itself is sequential and seeded, so a
+//! run is reproducible whatever the thread count.
+//!
+//! **Hyperparameters** are re-estimated at every iteration from a warm start (the previous
+//! iteration's length-scales) and, every `full_refit_every` iterations, from the multi-start
+//! design of [`KrigingSettings::n_starts`] as well.
+//!
+//! ## References
+//! * D. R. Jones, M. Schonlau, W. J. Welch (1998), Efficient global optimization of expensive
+//!   black-box functions, J. Global Optim. 13, 455-492.
+//! * M. Schonlau (1997), Computer experiments and global optimization, PhD thesis, University
+//!   of Waterloo (constrained EI).
+//! * D. Ginsbourger, R. Le Riche, L. Carraro (2010), Kriging is well-suited to parallelize
+//!   optimization, in Computational Intelligence in Expensive Optimization Problems,
+//!   Springer, 131-162 (kriging believer, constant liar).
+//! * S. Ament, S. Daulton, D. Eriksson, M. Balandat, E. Bakshy (2023), Unexpected improvements
+//!   to expected improvement for Bayesian optimization, NeurIPS (log-EI).
+
+use rand::Rng as _;
+use serde::{Deserialize, Serialize};
+
+use super::doe::{latin_hypercube, to_bounds, to_unit};
+use super::{Driver, History, Optimizer, Stop};
+use crate::surrogate::kriging::{Kriging, KrigingSettings};
+use crate::surrogate::SurrogateError;
+use crate::util::Rng;
+
+/// How the fantasy values of a batch are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BatchStrategy {
+    /// Kriging believer: the model's own mean.
+    KrigingBeliever,
+    /// Constant liar: the best observed objective value (constraints still use their mean).
+    ConstantLiar,
+}
+
+/// How failed evaluations steer the search away (they never enter the constraint models).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FailureHandling {
+    /// Failed points enter the objective model with the worst successful value observed.
+    WorstValue,
+    /// A Kriging regression of the labels `+1` failed / `-1` succeeded multiplies the
+    /// criterion by its probability of a negative label; the objective model excludes them.
+    Classifier,
+    /// Both of the above.
+    Both,
+}
+
+/// Settings of [`Ego`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EgoSettings {
+    /// Size of the initial design including the run's initial points (default
+    /// `max(5, 2d + 1)` when `None`).
+    pub n_init: Option<usize>,
+    /// Points per iteration (default: the run's `batch_size`).
+    pub batch: Option<usize>,
+    /// How batch points are fantasised.
+    pub strategy: BatchStrategy,
+    /// Kriging settings of every model.
+    pub kriging: KrigingSettings,
+    /// Random candidates scored per infill search (default `200 + 50 d` when 0).
+    pub n_candidates: usize,
+    /// Gradient-ascent starts per infill search (default 5).
+    pub n_local: usize,
+    /// Iterations of each gradient ascent (default 40).
+    pub local_iters: usize,
+    /// Stop when the best EI is below this fraction of the observed objective range
+    /// (default `1e-8`).
+    pub ei_tolerance: f64,
+    /// Multi-start hyperparameter search every this many iterations (default 5); warm start
+    /// only in between.
+    pub full_refit_every: usize,
+    /// Feasibility tolerance on constraints (the driver's run overrides it by the problem's).
+    pub constraint_tolerance: f64,
+    /// How failed evaluations are handled (default [`FailureHandling::Both`]).
+    pub failures: FailureHandling,
+    /// Seed; `None` uses the run's seed.
+    pub seed: Option<u64>,
+}
+
+impl Default for EgoSettings {
+    fn default() -> Self {
+        EgoSettings {
+            n_init: None,
+            batch: None,
+            strategy: BatchStrategy::KrigingBeliever,
+            kriging: KrigingSettings { n_starts: 4, max_iters: 40, ..Default::default() },
+            n_candidates: 0,
+            n_local: 5,
+            local_iters: 40,
+            ei_tolerance: 1e-8,
+            full_refit_every: 5,
+            constraint_tolerance: 1e-4,
+            failures: FailureHandling::Both,
+            seed: None,
+        }
+    }
+}
+
+/// One infill proposal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Proposal {
+    /// The proposed points, in the problem's coordinates.
+    pub points: Vec<Vec<f64>>,
+    /// The criterion's value at the first point: the constrained EI when a feasible point
+    /// exists, else the probability of feasibility.
+    pub criterion: f64,
+    /// Whether a feasible point existed (so `criterion` is an EI).
+    pub feasible_found: bool,
+    /// Observed range of the successful objective values (for relative stopping tests).
+    pub y_range: f64,
+}
+
+// ---------------------------------------------------------------------------------------
+// Normal distribution helpers, robust in the lower tail.
+
+const SQRT_2PI_LN: f64 = 0.918_938_533_204_672_7; // ln sqrt(2 pi)
+
+fn erfc(x: f64) -> f64 {
+    // Taylor series of erf for |x| < 2, Laplace continued fraction beyond: about 1e-14
+    // relative accuracy everywhere (smooth, so finite differences of it are meaningful).
+    if x < 0.0 {
+        return 2.0 - erfc(-x);
+    }
+    if x < 2.0 {
+        let x2 = x * x;
+        let mut term = x;
+        let mut sum = x;
+        let mut n = 0.0;
+        while term.abs() > 1e-17 * sum.abs() {
+            n += 1.0;
+            term *= -x2 / n;
+            sum += term / (2.0 * n + 1.0);
+        }
+        1.0 - sum * std::f64::consts::FRAC_2_SQRT_PI
+    } else {
+        // erfc(x) = exp(-x^2) / sqrt(pi) / (x + (1/2) / (x + 1 / (x + (3/2) / (x + ...)))).
+        let mut f = x;
+        for k in (1..=60).rev() {
+            f = x + (k as f64 / 2.0) / f;
+        }
+        (-x * x).exp() / (std::f64::consts::PI.sqrt() * f)
+    }
+}
+
+fn norm_cdf(z: f64) -> f64 {
+    0.5 * erfc(-z / std::f64::consts::SQRT_2)
+}
+
+fn norm_pdf(z: f64) -> f64 {
+    (-0.5 * z * z - SQRT_2PI_LN).exp()
+}
+
+/// `(ln h(z), Phi(z) / h(z))` with `h(z) = z Phi(z) + phi(z)`.
+fn log_h(z: f64) -> (f64, f64) {
+    if z > -10.0 {
+        let h = (z * norm_cdf(z) + norm_pdf(z)).max(1e-300);
+        (h.ln(), norm_cdf(z) / h)
+    } else {
+        let z2 = 1.0 / (z * z);
+        let sh = 1.0 - 3.0 * z2 + 15.0 * z2 * z2 - 105.0 * z2 * z2 * z2;
+        let sc = 1.0 - z2 + 3.0 * z2 * z2 - 15.0 * z2 * z2 * z2;
+        (-0.5 * z * z - SQRT_2PI_LN - 2.0 * (-z).ln() + sh.ln(), -z * sc / sh)
+    }
+}
+
+/// `(ln Phi(w), phi(w) / Phi(w))`.
+fn log_cdf(w: f64) -> (f64, f64) {
+    if w > -10.0 {
+        let c = norm_cdf(w).max(1e-300);
+        (c.ln(), norm_pdf(w) / c)
+    } else {
+        let w2 = 1.0 / (w * w);
+        let sc = 1.0 - w2 + 3.0 * w2 * w2 - 15.0 * w2 * w2 * w2;
+        (-0.5 * w * w - SQRT_2PI_LN - (-w).ln() + sc.ln(), -w / sc)
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The acquisition.
+
+struct Models {
+    obj: Option<Kriging>,
+    cons: Vec<Kriging>,
+    fail: Option<Kriging>,
+    y_min: Option<f64>,
+    tol: f64,
+}
+
+impl Models {
+    /// Log criterion at a unit-box point, with its gradient when `grad`.
+    fn log_acq(&self, u: &[f64], grad: bool) -> (f64, Vec<f64>) {
+        let d = u.len();
+        let mut val = 0.0;
+        let mut g = vec![0.0; if grad { d } else { 0 }];
+        let mut add = |m: &Kriging, kind: Term| {
+            let p = if grad {
+                m.predict_with_gradient(u)
+            } else {
+                let (mean, std) = m.predict(u);
+                crate::surrogate::kriging::Prediction {
+                    mean,
+                    std,
+                    grad_mean: vec![],
+                    grad_std: vec![],
+                }
+            };
+            let floor = 1e-9 * m.process_variance().sqrt().max(1e-300);
+            let s = p.std.max(floor);
+            let active = p.std > floor;
+            match kind {
+                Term::Ei(ymin) => {
+                    let z = (ymin - p.mean) / s;
+                    let (lh, ratio) = log_h(z);
+                    val += s.ln() + lh;
+                    if grad {
+                        for k in 0..d {
+                            let ds = if active { p.grad_std[k] } else { 0.0 };
+                            let dz = (-p.grad_mean[k] - z * ds) / s;
+                            g[k] += ds / s + ratio * dz;
+                        }
+                    }
+                }
+                Term::Pof(thr) => {
+                    let w = (thr - p.mean) / s;
+                    let (lc, ratio) = log_cdf(w);
+                    val += lc;
+                    if grad {
+                        for k in 0..d {
+                            let ds = if active { p.grad_std[k] } else { 0.0 };
+                            g[k] += ratio * (-p.grad_mean[k] - w * ds) / s;
+                        }
+                    }
+                }
+            }
+        };
+        if let (Some(m), Some(y)) = (&self.obj, self.y_min) {
+            add(m, Term::Ei(y));
+        }
+        for m in &self.cons {
+            add(m, Term::Pof(self.tol));
+        }
+        if let Some(m) = &self.fail {
+            add(m, Term::Pof(0.0));
+        }
+        (val, g)
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Term {
+    Ei(f64),
+    Pof(f64),
+}
+
+/// Projected, normalised gradient ascent with an adaptive step in the unit box.
+fn ascend(models: &Models, u0: &[f64], iters: usize) -> (f64, Vec<f64>) {
+    let mut u = u0.to_vec();
+    let (mut fu, mut g) = models.log_acq(&u, true);
+    let mut step = 0.05;
+    for _ in 0..iters {
+        for (k, gk) in g.iter_mut().enumerate() {
+            if (u[k] <= 0.0 && *gk < 0.0) || (u[k] >= 1.0 && *gk > 0.0) || !gk.is_finite() {
+                *gk = 0.0;
+            }
+        }
+        let gn = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if gn < 1e-14 {
+            break;
+        }
+        let un: Vec<f64> =
+            u.iter().zip(&g).map(|(x, gk)| (x + step * gk / gn).clamp(0.0, 1.0)).collect();
+        let (fnew, gnew) = models.log_acq(&un, true);
+        if fnew > fu {
+            u = un;
+            fu = fnew;
+            g = gnew;
+            step = (step * 1.6).min(0.3);
+        } else {
+            step *= 0.3;
+            if step < 1e-7 {
+                break;
+            }
+        }
+    }
+    (fu, u)
+}
+
+fn too_close(u: &[f64], pts: &[Vec<f64>]) -> bool {
+    pts.iter().any(|p| p.iter().zip(u).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() < 1e-12)
+}
+
+/// Stateful proposer: keeps the length-scales between calls for warm starts. The ask half of
+/// an ask/tell interface; [`propose`] is its stateless form.
+#[derive(Debug, Clone)]
+pub struct EgoSession {
+    settings: EgoSettings,
+    bounds: Vec<(f64, f64)>,
+    thetas: Vec<Option<Vec<f64>>>,
+    calls: usize,
+    last_objective_model: Option<Kriging>,
+}
+
+impl EgoSession {
+    /// A session over `bounds`.
+    pub fn new(bounds: &[(f64, f64)], settings: EgoSettings) -> Self {
+        EgoSession {
+            settings,
+            bounds: bounds.to_vec(),
+            thetas: Vec::new(),
+            calls: 0,
+            last_objective_model: None,
+        }
+    }
+
+    /// The objective model of the last [`EgoSession::ask`], in unit-box coordinates.
+    pub fn last_objective_model(&self) -> Option<&Kriging> {
+        self.last_objective_model.as_ref()
+    }
+
+    fn fit(
+        &mut self,
+        slot: usize,
+        xs: &[Vec<f64>],
+        ys: &[f64],
+        full: bool,
+        seed: u64,
+    ) -> Option<Kriging> {
+        if xs.len() < 2 {
+            return None;
+        }
+        if self.thetas.len() <= slot {
+            self.thetas.resize(slot + 1, None);
+        }
+        let d = xs[0].len();
+        let mut ks = self.settings.kriging.clone();
+        ks.seed = seed;
+        let warm = self.thetas[slot].clone();
+        if warm.is_some() && !full {
+            ks.n_starts = 0;
+        }
+        let unit = vec![(0.0, 1.0); d];
+        let m: Result<Kriging, SurrogateError> =
+            Kriging::fit_in(xs, ys, &unit, &ks, warm.as_deref());
+        let m = m.ok()?;
+        self.thetas[slot] = Some(m.theta().to_vec());
+        Some(m)
+    }
+
+    /// Propose `q` points from the evaluations so far: `xs` in the problem's coordinates,
+    /// `ys` the objective (non-finite for a failed evaluation), `constraints` per point (empty
+    /// for a failure; all points of one problem have the same number otherwise).
+    pub fn ask(
+        &mut self,
+        xs: &[Vec<f64>],
+        ys: &[f64],
+        constraints: &[Vec<f64>],
+        q: usize,
+        rng: &mut Rng,
+    ) -> Proposal {
+        let tol = self.settings.constraint_tolerance;
+        let full = self.calls % self.settings.full_refit_every.max(1) == 0;
+        self.calls += 1;
+        let seed: u64 = rng.random();
+        let us: Vec<Vec<f64>> = xs.iter().map(|x| to_unit(x, &self.bounds)).collect();
+        let ok: Vec<bool> = (0..xs.len())
+            .map(|i| {
+                ys[i].is_finite()
+                    && constraints.get(i).is_none_or(|c| c.iter().all(|v| v.is_finite()))
+            })
+            .collect();
+        let n_con = (0..xs.len())
+            .filter(|i| ok[*i])
+            .map(|i| constraints.get(i).map_or(0, |c| c.len()))
+            .max()
+            .unwrap_or(0);
+        let mut su: Vec<Vec<f64>> = Vec::new();
+        let mut sy: Vec<f64> = Vec::new();
+        let mut sc: Vec<Vec<f64>> = vec![Vec::new(); n_con];
+        let mut y_min: Option<f64> = None;
+        for i in 0..xs.len() {
+            if !ok[i] {
+                continue;
+            }
+            su.push(us[i].clone());
+            sy.push(ys[i]);
+            let c = constraints.get(i).cloned().unwrap_or_default();
+            for (j, col) in sc.iter_mut().enumerate() {
+                col.push(c.get(j).copied().unwrap_or(0.0));
+            }
+            if c.iter().all(|v| *v <= tol) {
+                y_min = Some(y_min.map_or(ys[i], |m: f64| m.min(ys[i])));
+            }
+        }
+        let y_range = sy.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - sy.iter().copied().fold(f64::INFINITY, f64::min);
+        let any_fail = ok.iter().any(|o| !o);
+        let fh = self.settings.failures;
+        let n_success = su.len();
+        let (mut ou, mut oy) = (su.clone(), sy.clone());
+        if any_fail && matches!(fh, FailureHandling::WorstValue | FailureHandling::Both) {
+            let worst = sy.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            for i in 0..xs.len() {
+                if !ok[i] {
+                    ou.push(us[i].clone());
+                    oy.push(worst);
+                }
+            }
+        }
+        let obj =
+            if y_min.is_some() && n_success > 0 { self.fit(0, &ou, &oy, full, seed) } else { None };
+        let cons: Vec<Kriging> = (0..n_con)
+            .filter_map(|j| self.fit(1 + j, &su, &sc[j], full, seed ^ (j as u64 + 1)))
+            .collect();
+        let labels: Vec<f64> = ok.iter().map(|o| if *o { -1.0 } else { 1.0 }).collect();
+        let fail = if any_fail && matches!(fh, FailureHandling::Classifier | FailureHandling::Both)
+        {
+            self.fit(1 + n_con, &us, &labels, full, seed ^ 0xfa11)
+        } else {
+            None
+        };
+        if let Some(m) = &obj {
+            self.last_objective_model = Some(m.clone());
+        }
+        let mut models = Models { obj, cons, fail, y_min, tol };
+        // Fantasy data for the batch.
+        let mut fu = ou.clone();
+        let mut fy = oy.clone();
+        let mut fcu = su.clone();
+        let mut fc = sc.clone();
+        let mut fall = us.clone();
+        let mut flab = labels.clone();
+        let mut taken: Vec<Vec<f64>> = us.clone();
+        let mut points = Vec::with_capacity(q);
+        let mut first_crit = 0.0;
+        for j in 0..q.max(1) {
+            let (lv, u) = self.search(&models, &su, &sy, &taken, rng);
+            if j == 0 {
+                first_crit = lv.exp();
+            }
+            points.push(to_bounds(&u, &self.bounds));
+            if j + 1 == q.max(1) {
+                break;
+            }
+            // Condition every model on the fantasy at u, keeping the length-scales.
+            taken.push(u.clone());
+            if let Some(m) = &models.obj {
+                let v = match self.settings.strategy {
+                    BatchStrategy::KrigingBeliever => m.predict_mean(&u),
+                    BatchStrategy::ConstantLiar => y_min.unwrap_or(m.predict_mean(&u)),
+                };
+                fu.push(u.clone());
+                fy.push(v);
+                if let Ok(mn) = m.with_data(&fu, &fy) {
+                    models.obj = Some(mn);
+                }
+            }
+            fcu.push(u.clone());
+            for (k, mc) in models.cons.iter().enumerate() {
+                fc[k].push(mc.predict_mean(&u));
+            }
+            let newc: Vec<Kriging> = models
+                .cons
+                .iter()
+                .enumerate()
+                .filter_map(|(k, m)| m.with_data(&fcu, &fc[k]).ok())
+                .collect();
+            if newc.len() == models.cons.len() {
+                models.cons = newc;
+            }
+            if let Some(m) = &models.fail {
+                fall.push(u.clone());
+                flab.push(-1.0);
+                if let Ok(mn) = m.with_data(&fall, &flab) {
+                    models.fail = Some(mn);
+                }
+            }
+        }
+        Proposal { points, criterion: first_crit, feasible_found: y_min.is_some(), y_range }
+    }
+
+    /// Maximise the log criterion; returns `(value, unit point)`.
+    fn search(
+        &self,
+        models: &Models,
+        su: &[Vec<f64>],
+        sy: &[f64],
+        taken: &[Vec<f64>],
+        rng: &mut Rng,
+    ) -> (f64, Vec<f64>) {
+        let d = self.bounds.len();
+        let n_cand =
+            if self.settings.n_candidates == 0 { 200 + 50 * d } else { self.settings.n_candidates };
+        let mut cands: Vec<Vec<f64>> =
+            (0..n_cand).map(|_| (0..d).map(|_| rng.random::<f64>()).collect()).collect();
+        // Perturbations of the best few successful points.
+        let mut order: Vec<usize> = (0..su.len()).collect();
+        order.sort_by(|a, b| sy[*a].total_cmp(&sy[*b]));
+        for &i in order.iter().take(3) {
+            for sigma in [0.01, 0.05, 0.15] {
+                for _ in 0..(5 * d) {
+                    let c = su[i]
+                        .iter()
+                        .map(|v| {
+                            let g = gauss(rng);
+                            (v + sigma * g).clamp(0.0, 1.0)
+                        })
+                        .collect();
+                    cands.push(c);
+                }
+            }
+        }
+        let mut scored: Vec<(f64, Vec<f64>)> = cands
+            .into_iter()
+            .map(|c| (models.log_acq(&c, false).0, c))
+            .filter(|(v, _)| v.is_finite())
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut starts: Vec<Vec<f64>> = Vec::new();
+        for (_, c) in &scored {
+            if starts.len() >= self.settings.n_local.max(1) {
+                break;
+            }
+            if starts
+                .iter()
+                .all(|s| s.iter().zip(c).map(|(a, b)| (a - b).powi(2)).sum::<f64>() > 1e-4)
+            {
+                starts.push(c.clone());
+            }
+        }
+        let mut results: Vec<(f64, Vec<f64>)> =
+            starts.iter().map(|s| ascend(models, s, self.settings.local_iters)).collect();
+        results.extend(scored.into_iter().take(20));
+        results.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (v, u) in &results {
+            if v.is_finite() && !too_close(u, taken) {
+                return (*v, u.clone());
+            }
+        }
+        // Everything coincides with data: a uniform random point.
+        (f64::NEG_INFINITY, (0..d).map(|_| rng.random::<f64>()).collect())
+    }
+}
+
+fn gauss(rng: &mut Rng) -> f64 {
+    // Box-Muller.
+    let u1: f64 = rng.random::<f64>().max(1e-300);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// Propose `q` points (stateless form of [`EgoSession::ask`]): `xs` in the problem's
+/// coordinates within `bounds`, `ys` the objective values (non-finite for failures),
+/// `constraints` the constraint values per point (`g <= settings.constraint_tolerance`
+/// feasible). Building block for ParEGO-style methods.
+pub fn propose(
+    xs: &[Vec<f64>],
+    ys: &[f64],
+    constraints: &[Vec<f64>],
+    bounds: &[(f64, f64)],
+    q: usize,
+    settings: &EgoSettings,
+    rng: &mut Rng,
+) -> Vec<Vec<f64>> {
+    EgoSession::new(bounds, settings.clone()).ask(xs, ys, constraints, q, rng).points
+}
+
+/// Split a history into `(xs, ys, constraints)` for [`propose`]: failures (and non-finite
+/// objectives or constraints) get `ys = NaN` and no constraints.
+pub fn history_data(history: &History) -> (Vec<Vec<f64>>, Vec<f64>, Vec<Vec<f64>>) {
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    let mut cs = Vec::new();
+    for r in &history.records {
+        xs.push(r.x.clone());
+        match &r.result {
+            Ok(e) if r.f().is_finite() && e.constraints.iter().all(|c| c.is_finite()) => {
+                ys.push(r.f());
+                cs.push(e.constraints.clone());
+            }
+            _ => {
+                ys.push(f64::NAN);
+                cs.push(Vec::new());
+            }
+        }
+    }
+    (xs, ys, cs)
+}
+
+/// Fit the Kriging model of the first objective on a history's successful evaluations, in
+/// the problem's coordinates (inputs scaled by `bounds`): for plotting the surrogate's
+/// mean +- std after a run.
+pub fn fit_objective_model(
+    history: &History,
+    bounds: &[(f64, f64)],
+    settings: &KrigingSettings,
+) -> Result<Kriging, SurrogateError> {
+    let (xs, ys, _) = history_data(history);
+    let (x, y): (Vec<Vec<f64>>, Vec<f64>) =
+        xs.into_iter().zip(ys).filter(|(_, y)| y.is_finite()).unzip();
+    Kriging::fit_in(&x, &y, bounds, settings, None)
+}
+
+/// The EGO optimiser.
+#[derive(Debug, Clone, Default)]
+pub struct Ego {
+    /// Its settings.
+    pub settings: EgoSettings,
+}
+
+impl Ego {
+    /// EGO with default settings.
+    pub fn new() -> Self {
+        Ego::default()
+    }
+
+    /// Run, and also return the last objective model (unit-box coordinates) of the search.
+    /// For a model over the problem's own coordinates use [`fit_objective_model`].
+    pub fn run_with_model(&self, driver: &Driver) -> (Result<(), Stop>, Option<Kriging>) {
+        let mut session = None;
+        let r = self.run_impl(driver, &mut session);
+        (r, session.and_then(|s: EgoSession| s.last_objective_model))
+    }
+
+    fn run_impl(&self, driver: &Driver, session_out: &mut Option<EgoSession>) -> Result<(), Stop> {
+        let bounds = driver.bounds().to_vec();
+        let d = bounds.len();
+        let seed = self.settings.seed.unwrap_or(driver.settings().seed);
+        let mut rng = crate::util::rng(seed, 0xe60);
+        let mut settings = self.settings.clone();
+        settings.constraint_tolerance = driver.problem().constraint_tolerance();
+        let n_init = settings.n_init.unwrap_or((2 * d + 1).max(5)).max(1);
+        let mut init: Vec<Vec<f64>> = driver.settings().initial_points.clone();
+        if init.len() < n_init {
+            for u in latin_hypercube(n_init - init.len(), d, &mut rng) {
+                init.push(to_bounds(&u, &bounds));
+            }
+        }
+        *session_out = Some(EgoSession::new(&bounds, settings.clone()));
+        driver.evaluate_batch(&init)?;
+        let q = settings.batch.unwrap_or(driver.settings().batch_size).max(1);
+        loop {
+            let (xs, ys, cs) = driver.with_history(history_data);
+            let n_ok = ys.iter().filter(|y| y.is_finite()).count();
+            if n_ok < 2 {
+                // Too little to model: more space filling.
+                let pts: Vec<Vec<f64>> =
+                    latin_hypercube(q, d, &mut rng).iter().map(|u| to_bounds(u, &bounds)).collect();
+                driver.evaluate_batch(&pts)?;
+                continue;
+            }
+            let session = session_out.as_mut().expect("session");
+            let p = session.ask(&xs, &ys, &cs, q, &mut rng);
+            if p.feasible_found && p.criterion < settings.ei_tolerance * p.y_range.max(1e-300) {
+                return Ok(());
+            }
+            driver.evaluate_batch(&p.points)?;
+        }
+    }
+}
+
+impl Optimizer for Ego {
+    fn name(&self) -> String {
+        match self.settings.batch {
+            Some(q) if q > 1 => format!("EGO (q = {q})"),
+            _ => "EGO".into(),
+        }
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        self.run_impl(driver, &mut None)
+    }
+}
+
+/// Private test problems shared by the surrogate optimisers' tests.
+#[cfg(test)]
+pub(crate) mod test_problems {
+    use crate::optim::{Evaluation, Problem};
+
+    /// Branin on [-5, 10] x [0, 15], f* = 0.397887.
+    pub struct Branin;
+    impl Problem for Branin {
+        fn name(&self) -> String {
+            "branin".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(-5.0, 10.0), (0.0, 15.0)]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            let pi = std::f64::consts::PI;
+            let (a, b, c, r, s, t) =
+                (1.0, 5.1 / (4.0 * pi * pi), 5.0 / pi, 6.0, 10.0, 1.0 / (8.0 * pi));
+            let f = a * (x[1] - b * x[0] * x[0] + c * x[0] - r).powi(2)
+                + s * (1.0 - t) * x[0].cos()
+                + s;
+            Ok(Evaluation { objectives: vec![f], ..Default::default() })
+        }
+    }
+
+    /// Hartmann-6 on [0, 1]^6, f* = -3.32237.
+    pub struct Hartmann6;
+    impl Problem for Hartmann6 {
+        fn name(&self) -> String {
+            "hartmann6".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 1.0); 6]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            let alpha = [1.0, 1.2, 3.0, 3.2];
+            let a = [
+                [10.0, 3.0, 17.0, 3.5, 1.7, 8.0],
+                [0.05, 10.0, 17.0, 0.1, 8.0, 14.0],
+                [3.0, 3.5, 1.7, 10.0, 17.0, 8.0],
+                [17.0, 8.0, 0.05, 10.0, 0.1, 14.0],
+            ];
+            let p = [
+                [0.1312, 0.1696, 0.5569, 0.0124, 0.8283, 0.5886],
+                [0.2329, 0.4135, 0.8307, 0.3736, 0.1004, 0.9991],
+                [0.2348, 0.1451, 0.3522, 0.2883, 0.3047, 0.6650],
+                [0.4047, 0.8828, 0.8732, 0.5743, 0.1091, 0.0381],
+            ];
+            let mut f = 0.0;
+            for i in 0..4 {
+                let e: f64 = (0..6).map(|j| a[i][j] * (x[j] - p[i][j]).powi(2)).sum();
+                f -= alpha[i] * (-e).exp();
+            }
+            Ok(Evaluation { objectives: vec![f], ..Default::default() })
+        }
+    }
+
+    /// Gramacy et al. (2016): min x1 + x2 s.t. two constraints, f* = 0.5997881.
+    pub struct Gramacy;
+    impl Problem for Gramacy {
+        fn name(&self) -> String {
+            "gramacy".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 1.0); 2]
+        }
+        fn n_constraints(&self) -> usize {
+            2
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            let pi = std::f64::consts::PI;
+            let c1 = 1.5 - x[0] - 2.0 * x[1] - 0.5 * (2.0 * pi * (x[0] * x[0] - 2.0 * x[1])).sin();
+            let c2 = x[0] * x[0] + x[1] * x[1] - 1.5;
+            Ok(Evaluation {
+                objectives: vec![x[0] + x[1]],
+                constraints: vec![c1, c2],
+                ..Default::default()
+            })
+        }
+    }
+
+    /// Evaluations until a feasible record reaches `target` (None if never).
+    pub fn evals_to(h: &crate::optim::History, target: f64) -> Option<usize> {
+        h.best_so_far().iter().position(|v| *v <= target).map(|i| i + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_problems::*;
+    use super::*;
+    use crate::optim::{optimize, Evaluation, Problem, RunSettings};
+
+    #[test]
+    fn log_ei_helpers_are_consistent() {
+        for z in [-14.0, -10.5, -9.5, -6.0, -2.0, 0.0, 1.5] {
+            let (lh, ratio) = log_h(z);
+            // d ln h / dz = Phi / h, by central differences.
+            let e = 1e-5;
+            let fd = (log_h(z + e).0 - log_h(z - e).0) / (2.0 * e);
+            assert!((fd - ratio).abs() < 2e-3 * ratio.abs().max(1.0), "z {z}: {fd} vs {ratio}");
+            assert!(lh.is_finite());
+            let (lc, r2) = log_cdf(z);
+            let fd = (log_cdf(z + e).0 - log_cdf(z - e).0) / (2.0 * e);
+            assert!((fd - r2).abs() < 2e-3 * r2.abs().max(1.0), "z {z}: {fd} vs {r2}");
+            assert!(lc <= 0.0);
+        }
+        // Continuity across the switch to the asymptotic forms.
+        assert!((log_h(-9.999_999).0 - log_h(-10.000_001).0).abs() < 1e-4);
+        assert!((log_cdf(-9.999_999).0 - log_cdf(-10.000_001).0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn branin_within_budget() {
+        let target = 0.397887 + 1e-3;
+        let r = optimize(
+            &Branin,
+            &Ego::new(),
+            RunSettings { budget: 40, seed: 1, target: Some(target), ..Default::default() },
+        );
+        let n = evals_to(&r.history, target);
+        assert!(
+            n.is_some_and(|n| n <= 40),
+            "not reached: best {:?}",
+            r.best_record().map(|b| b.f())
+        );
+    }
+
+    #[test]
+    fn batch_of_two_evaluates_two_distinct_points_per_iteration() {
+        struct Logged(std::sync::Mutex<Vec<usize>>);
+        impl Problem for Logged {
+            fn name(&self) -> String {
+                "logged".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                Branin.bounds()
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+                Branin.evaluate(x)
+            }
+            fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+                self.0.lock().unwrap().push(xs.len());
+                xs.iter().map(|x| self.evaluate(x)).collect()
+            }
+        }
+        let p = Logged(Default::default());
+        let ego = Ego { settings: EgoSettings { batch: Some(2), ..Default::default() } };
+        let r = optimize(&p, &ego, RunSettings { budget: 15, seed: 3, ..Default::default() });
+        let sizes = p.0.lock().unwrap().clone();
+        assert_eq!(sizes[0], 5, "initial design");
+        assert!(sizes[1..].iter().all(|s| *s == 2), "{sizes:?}");
+        for pair in r.history.records[5..].chunks(2) {
+            if pair.len() == 2 {
+                assert_ne!(pair[0].x, pair[1].x);
+            }
+        }
+    }
+
+    #[test]
+    fn q1_equals_sequential_and_is_thread_independent() {
+        let s = RunSettings { budget: 14, seed: 5, ..Default::default() };
+        let batch1 = Ego { settings: EgoSettings { batch: Some(1), ..Default::default() } };
+        let a = optimize(&Gramacy, &batch1, s.clone());
+        // Sequential reference: the same session, one driver.evaluate per point.
+        struct Seq;
+        impl Optimizer for Seq {
+            fn name(&self) -> String {
+                "seq".into()
+            }
+            fn run(&self, d: &Driver) -> Result<(), Stop> {
+                let bounds = d.bounds().to_vec();
+                let mut rng = crate::util::rng(d.settings().seed, 0xe60);
+                let mut st = EgoSettings::default();
+                st.constraint_tolerance = d.problem().constraint_tolerance();
+                let init: Vec<Vec<f64>> =
+                    latin_hypercube(5, 2, &mut rng).iter().map(|u| to_bounds(u, &bounds)).collect();
+                for x in &init {
+                    d.evaluate(x)?;
+                }
+                let mut session = EgoSession::new(&bounds, st);
+                loop {
+                    let (xs, ys, cs) = d.with_history(history_data);
+                    let p = session.ask(&xs, &ys, &cs, 1, &mut rng);
+                    d.evaluate(&p.points[0])?;
+                }
+            }
+        }
+        let b = optimize(&Gramacy, &Seq, s.clone());
+        let xa: Vec<_> = a.history.records.iter().map(|r| r.x.clone()).collect();
+        let xb: Vec<_> = b.history.records.iter().map(|r| r.x.clone()).collect();
+        assert_eq!(xa, xb);
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let c = one.install(|| {
+            optimize(
+                &Gramacy,
+                &Ego { settings: EgoSettings { batch: Some(2), ..Default::default() } },
+                s.clone(),
+            )
+        });
+        let d = optimize(
+            &Gramacy,
+            &Ego { settings: EgoSettings { batch: Some(2), ..Default::default() } },
+            s,
+        );
+        let xc: Vec<_> = c.history.records.iter().map(|r| (r.x.clone(), r.f())).collect();
+        let xd: Vec<_> = d.history.records.iter().map(|r| (r.x.clone(), r.f())).collect();
+        assert_eq!(xc, xd);
+    }
+
+    #[test]
+    fn one_dimensional_small_budget() {
+        struct Damp;
+        impl Problem for Damp {
+            fn name(&self) -> String {
+                "damp".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                vec![(2.0, 6.0)]
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+                // Smooth, asymmetric, unimodal-ish with a shoulder.
+                let t = x[0];
+                Ok(Evaluation {
+                    objectives: vec![
+                        1.0 + (t - 4.3).powi(2) + 0.3 * (3.0 * t).sin() + 0.2 * (t - 2.0),
+                    ],
+                    ..Default::default()
+                })
+            }
+        }
+        // Dense grid optimum.
+        let fstar = (0..=40_000)
+            .map(|i| Damp.evaluate(&[2.0 + 4.0 * i as f64 / 40_000.0]).unwrap().objectives[0])
+            .fold(f64::INFINITY, f64::min);
+        for seed in 1..=5 {
+            let r = optimize(
+                &Damp,
+                &Ego::new(),
+                RunSettings { budget: 15, seed, ..Default::default() },
+            );
+            let best = r.best_record().unwrap().f();
+            assert!(best <= fstar + 0.02 * fstar.abs(), "seed {seed}: {best} vs {fstar}");
+        }
+        let r =
+            optimize(&Damp, &Ego::new(), RunSettings { budget: 10, seed: 1, ..Default::default() });
+        let m =
+            fit_objective_model(&r.history, &Damp.bounds(), &KrigingSettings::default()).unwrap();
+        let (mean, sd) = m.predict(&r.history.records[0].x);
+        assert!((mean - r.history.records[0].f()).abs() < 1e-3 && sd < 1e-2);
+    }
+
+    #[test]
+    fn failures_are_avoided() {
+        struct Holey;
+        impl Problem for Holey {
+            fn name(&self) -> String {
+                "holey".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                vec![(0.0, 1.0); 2]
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+                if x[0] < 0.3 {
+                    return Err("diverged".into());
+                }
+                Ok(Evaluation {
+                    objectives: vec![(x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2)],
+                    ..Default::default()
+                })
+            }
+        }
+        let r = optimize(
+            &Holey,
+            &Ego::new(),
+            RunSettings { budget: 25, seed: 2, ..Default::default() },
+        );
+        let fails_after_init = r.history.records[5..].iter().filter(|r| r.result.is_err()).count();
+        assert!(fails_after_init <= 3, "{fails_after_init} failures");
+        assert!(r.best_record().unwrap().f() < 1e-3);
+    }
+}
