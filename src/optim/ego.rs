@@ -55,7 +55,7 @@ use serde::{Deserialize, Serialize};
 
 use super::doe::{latin_hypercube, to_bounds, to_unit};
 use super::{Driver, History, Optimizer, Stop};
-use crate::surrogate::kriging::{Kriging, KrigingSettings};
+use crate::surrogate::kriging::{Kernel, Kriging, KrigingSettings};
 use crate::surrogate::SurrogateError;
 use crate::util::Rng;
 
@@ -118,7 +118,12 @@ impl Default for EgoSettings {
             n_init: None,
             batch: None,
             strategy: BatchStrategy::KrigingBeliever,
-            kriging: KrigingSettings { n_starts: 4, max_iters: 40, ..Default::default() },
+            kriging: KrigingSettings {
+                kernel: Kernel::Matern52,
+                n_starts: 4,
+                max_iters: 40,
+                ..Default::default()
+            },
             n_candidates: 0,
             n_local: 5,
             local_iters: 40,
@@ -457,6 +462,24 @@ impl EgoSession {
             self.last_objective_model = Some(m.clone());
         }
         let mut models = Models { obj, cons, fail, y_min, tol };
+        // Ranking of the successful points for the local candidates: feasible ones by
+        // objective, then infeasible ones by violation (Deb's rule as one number).
+        let worst_feasible = (0..su.len())
+            .filter(|i| sc.iter().all(|c| c[*i] <= tol))
+            .map(|i| sy[i])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let rank: Vec<f64> = (0..su.len())
+            .map(|i| {
+                let v: f64 = sc.iter().map(|c| (c[i] - tol).max(0.0)).sum();
+                if v == 0.0 {
+                    sy[i]
+                } else {
+                    worst_feasible.max(sy.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+                        + 1.0
+                        + v
+                }
+            })
+            .collect();
         // Fantasy data for the batch.
         let mut fu = ou.clone();
         let mut fy = oy.clone();
@@ -468,7 +491,7 @@ impl EgoSession {
         let mut points = Vec::with_capacity(q);
         let mut first_crit = 0.0;
         for j in 0..q.max(1) {
-            let (lv, u) = self.search(&models, &su, &sy, &taken, rng);
+            let (lv, u) = self.search(&models, &su, &rank, &taken, rng);
             if j == 0 {
                 first_crit = lv.exp();
             }
@@ -527,7 +550,7 @@ impl EgoSession {
             if self.settings.n_candidates == 0 { 200 + 50 * d } else { self.settings.n_candidates };
         let mut cands: Vec<Vec<f64>> =
             (0..n_cand).map(|_| (0..d).map(|_| rng.random::<f64>()).collect()).collect();
-        // Perturbations of the best few successful points.
+        // Perturbations of the best few successful points (by the feasibility rule).
         let mut order: Vec<usize> = (0..su.len()).collect();
         order.sort_by(|a, b| sy[*a].total_cmp(&sy[*b]));
         for &i in order.iter().take(3) {
@@ -685,6 +708,9 @@ impl Ego {
             }
             let session = session_out.as_mut().expect("session");
             let p = session.ask(&xs, &ys, &cs, q, &mut rng);
+            if std::env::var("EGO_DEBUG").is_ok() {
+                eprintln!("crit {:.3e} range {:.3e} pt {:?}", p.criterion, p.y_range, p.points[0]);
+            }
             if p.feasible_found && p.criterion < settings.ei_tolerance * p.y_range.max(1e-300) {
                 return Ok(());
             }
@@ -986,5 +1012,91 @@ mod tests {
         let fails_after_init = r.history.records[5..].iter().filter(|r| r.result.is_err()).count();
         assert!(fails_after_init <= 3, "{fails_after_init} failures");
         assert!(r.best_record().unwrap().f() < 1e-3);
+    }
+}
+
+#[cfg(test)]
+pub(crate) use bench::report as bench_report;
+
+#[cfg(test)]
+mod bench {
+    use super::test_problems::*;
+    use crate::optim::{optimize, Optimizer, Problem, RunSettings};
+
+    /// Medians over seeds 1-5 of evaluations to f* + 1e-3 max(1, |f*|) and the optimiser
+    /// overhead per evaluation. `cargo test --release --lib bench_surrogate -- --ignored --nocapture`
+    pub(crate) fn report(name: &str, make: &dyn Fn(u64) -> Box<dyn Optimizer>) {
+        let cases: Vec<(&str, Box<dyn Problem>, f64, usize)> = vec![
+            ("Branin", Box::new(Branin), 0.397887, 100),
+            ("Hartmann-6", Box::new(Hartmann6), -3.32237, 200),
+            ("Gramacy", Box::new(Gramacy), 0.5997881, 100),
+        ];
+        for (pname, p, fstar, budget) in &cases {
+            let target = fstar + 1e-3 * fstar.abs().max(1.0);
+            let mut evals = Vec::new();
+            let mut over = Vec::new();
+            for seed in 1..=5 {
+                let opt = make(seed);
+                let r = optimize(
+                    p.as_ref(),
+                    opt.as_ref(),
+                    RunSettings {
+                        budget: *budget,
+                        seed,
+                        target: Some(target),
+                        ..Default::default()
+                    },
+                );
+                let n = evals_to(&r.history, target);
+                evals.push(n);
+                over.push(1e3 * r.overhead_seconds / r.history.records.len() as f64);
+            }
+            let mut e: Vec<usize> = evals.iter().map(|n| n.unwrap_or(usize::MAX)).collect();
+            e.sort();
+            over.sort_by(f64::total_cmp);
+            let med = if e[2] == usize::MAX { "not reached".to_string() } else { e[2].to_string() };
+            eprintln!(
+                "BENCH {name:>12} {pname:>11}: median {med:>11} ({} of 5 reached; {:?}), overhead {:.1} ms/eval",
+                evals.iter().filter(|n| n.is_some()).count(),
+                evals,
+                over[2]
+            );
+        }
+    }
+
+    #[test]
+    #[ignore]
+    fn bench_surrogate_ego() {
+        report("EGO", &|s| {
+            Box::new(super::Ego {
+                settings: super::EgoSettings { seed: Some(s), ..Default::default() },
+            })
+        });
+    }
+}
+#[cfg(test)]
+mod diag {
+    use super::test_problems::*;
+    use crate::optim::{optimize, RunSettings};
+    #[test]
+    #[ignore]
+    fn diag_gramacy() {
+        for seed in 1..=2 {
+            let r = optimize(
+                &Gramacy,
+                &super::Ego::new(),
+                RunSettings { budget: 60, seed, ..Default::default() },
+            );
+            for (i, rec) in r.history.records.iter().enumerate() {
+                let c = rec.result.as_ref().unwrap().constraints.clone();
+                eprintln!(
+                    "{seed} {i} x {:.5?} f {:.6} c {:.3?} feas {}",
+                    rec.x,
+                    rec.f(),
+                    c,
+                    rec.feasible
+                );
+            }
+        }
     }
 }
