@@ -23,10 +23,13 @@ pub mod benchmark;
 pub mod brent;
 pub mod cmaes;
 pub mod doe;
+pub mod ego;
 pub mod nelder_mead;
 pub mod problems;
 pub mod pso;
 pub mod random;
+pub mod rbf_opt;
+pub mod trust_region;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;
