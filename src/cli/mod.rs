@@ -10,6 +10,7 @@ mod bench;
 mod benchmark;
 mod drop;
 mod evaluate;
+mod optimise;
 
 /// catcher: design the catcher bearings of machines on active magnetic bearings.
 ///
@@ -43,6 +44,13 @@ enum Command {
     /// Runs the drop simulator (every scenario) or the external program once per design,
     /// through the evaluation cache under --out (default reports/<objective name>/).
     Evaluate(evaluate::EvaluateArgs),
+    /// Optimise a design: an objective file, an optimiser, a budget (a study file).
+    ///
+    /// Writes history.csv, convergence.svg, surrogate.svg and README.md (with the dense
+    /// comparison sweep when the study asks for one) under --out (default
+    /// reports/<study name>/). Rerunning into the same folder resumes from its history and
+    /// cache.
+    Optimise(optimise::OptimiseArgs),
     /// Run the optimiser benchmark suite beside the peers' results.
     Benchmark(benchmark::BenchmarkArgs),
     /// Speed figures: the bearing model and a full 1-second drop (medians).
@@ -55,6 +63,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Drop(a) => drop::run(a),
         Command::Bearing(a) => bearing::run(a),
         Command::Evaluate(a) => evaluate::run(a),
+        Command::Optimise(a) => optimise::run(a),
         Command::Benchmark(a) => benchmark::run(a),
         Command::Bench(a) => bench::run(a),
     }

@@ -29,6 +29,7 @@ pub mod problems;
 pub mod pso;
 pub mod random;
 pub mod rbf_opt;
+pub mod registry;
 pub mod trust_region;
 
 use std::collections::BTreeMap;

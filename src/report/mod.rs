@@ -2,4 +2,5 @@
 
 pub mod bearing;
 pub mod drop;
+pub mod optimise;
 pub mod plot;

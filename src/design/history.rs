@@ -1,0 +1,149 @@
+//! Writing histories: JSON (for resume, rewritten atomically after every evaluation) and CSV
+//! (every evaluation with its design in physical units, objectives, constraints and outputs).
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::objective::DesignProblem;
+use crate::optim::{Evaluation, History, Observer, Problem, Record};
+
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    key: String,
+    records: Vec<SavedRecord>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct SavedRecord {
+    x: Vec<f64>,
+    ok: Option<Evaluation>,
+    error: Option<String>,
+    wall_seconds: f64,
+}
+
+/// Write `text` to `path` atomically (temporary file, then rename).
+pub fn write_atomic(path: &Path, text: &str) -> io::Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// Save a history for resume, tagged with `key` (what must match to resume).
+pub fn save_json(path: &Path, key: &str, h: &History) -> io::Result<()> {
+    let s = Saved {
+        key: key.to_string(),
+        records: h
+            .records
+            .iter()
+            .map(|r| SavedRecord {
+                x: r.x.clone(),
+                ok: r.result.as_ref().ok().cloned(),
+                error: r.result.as_ref().err().cloned(),
+                wall_seconds: r.wall_seconds,
+            })
+            .collect(),
+    };
+    write_atomic(path, &serde_json::to_string(&s).map_err(io::Error::other)?)
+}
+
+/// Load a saved history if its key matches (else `None`: a different study, start afresh).
+pub fn load_json(path: &Path, key: &str, tol: f64) -> Option<History> {
+    let s: Saved = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    if s.key != key {
+        return None;
+    }
+    let records = s
+        .records
+        .into_iter()
+        .map(|r| {
+            let res = match (r.ok, r.error) {
+                (Some(e), _) => Ok(e),
+                (None, Some(e)) => Err(e),
+                (None, None) => Err("missing result".into()),
+            };
+            Record::new(r.x, res, tol, r.wall_seconds)
+        })
+        .collect();
+    Some(History { records })
+}
+
+/// An observer that saves the history after every evaluation.
+pub struct Checkpoint {
+    /// File.
+    pub path: PathBuf,
+    /// Resume key.
+    pub key: String,
+    /// Records so far.
+    pub history: History,
+    /// Called with (evaluations so far) for progress display.
+    pub progress: Option<Box<dyn Fn(usize) + Send>>,
+}
+
+impl Observer for Checkpoint {
+    fn record(&mut self, _index: usize, record: &Record) {
+        self.history.records.push(record.clone());
+        if let Err(e) = save_json(&self.path, &self.key, &self.history) {
+            eprintln!("warning: checkpoint {} not written: {e}", self.path.display());
+        }
+        if let Some(p) = &self.progress {
+            p(self.history.records.len());
+        }
+    }
+}
+
+/// The CSV of a history: `eval`, each variable (physical units, by key), each objective (by
+/// output name, as the output's own value), each constraint's `g` (<= 0 holds), `feasible`,
+/// `best_so_far`, `wall_seconds`, `error`, then every output.
+pub fn write_csv(path: &Path, problem: &DesignProblem, h: &History) -> io::Result<()> {
+    let mut out_names: Vec<String> = Vec::new();
+    for r in &h.records {
+        if let Ok(e) = &r.result {
+            for k in e.outputs.keys() {
+                if !out_names.contains(k) {
+                    out_names.push(k.clone());
+                }
+            }
+        }
+    }
+    let mut w = csv::Writer::from_path(path).map_err(io::Error::other)?;
+    let mut head = vec!["eval".to_string()];
+    head.extend(problem.variables.iter().map(|v| v.key.clone()));
+    head.extend(problem.spec.objectives.iter().map(|g| format!("objective:{}", g.output)));
+    head.extend(problem.constraint_names().iter().map(|c| format!("g:{c}")));
+    head.extend(["feasible", "best_so_far", "wall_seconds", "error"].map(String::from));
+    head.extend(out_names.iter().cloned());
+    w.write_record(&head).map_err(io::Error::other)?;
+    let best = h.best_so_far();
+    for (i, r) in h.records.iter().enumerate() {
+        let mut row = vec![(i + 1).to_string()];
+        row.extend(problem.physical(&r.x).iter().map(|v| format!("{v}")));
+        match &r.result {
+            Ok(e) => {
+                row.extend(
+                    problem.spec.objectives.iter().map(|g| {
+                        format!("{}", e.outputs.get(&g.output).copied().unwrap_or(f64::NAN))
+                    }),
+                );
+                row.extend(e.constraints.iter().map(|g| format!("{g}")));
+            }
+            Err(_) => {
+                row.extend(problem.spec.objectives.iter().map(|_| String::new()));
+                row.extend(problem.spec.constraints.iter().map(|_| String::new()));
+            }
+        }
+        row.push(r.feasible.to_string());
+        row.push(if best[i].is_finite() { format!("{}", best[i]) } else { String::new() });
+        row.push(format!("{:.4}", r.wall_seconds));
+        row.push(r.result.as_ref().err().cloned().unwrap_or_default());
+        for n in &out_names {
+            row.push(match &r.result {
+                Ok(e) => e.outputs.get(n).map(|v| format!("{v}")).unwrap_or_default(),
+                Err(_) => String::new(),
+            });
+        }
+        w.write_record(&row).map_err(io::Error::other)?;
+    }
+    w.flush()
+}

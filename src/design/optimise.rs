@@ -1,0 +1,251 @@
+//! `catcher optimise STUDY.toml`: one objective file, one optimiser, a budget; with an
+//! optional dense sweep of a 1-D design space to show how far the optimiser's answer is
+//! from the best a brute-force engineer would find.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use super::history::{load_json, save_json, write_atomic, write_csv, Checkpoint};
+use crate::objective::DesignProblem;
+use crate::optim::{
+    optimize_with, registry, Driver, History, Problem, Record, RunResult, RunSettings,
+};
+use crate::surrogate::kriging::{Kriging, KrigingSettings};
+
+/// An optimisation study file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimiseSpec {
+    /// Name (output folder `reports/<name>/`).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Objective file, relative to the study file.
+    pub objective: String,
+    /// Optimiser name (see `optim::registry`).
+    pub optimizer: String,
+    /// Evaluation budget (designs; each design runs every scenario of the objective).
+    pub budget: usize,
+    /// Seed.
+    #[serde(default = "one")]
+    pub seed: u64,
+    /// Designs per iteration evaluated in parallel (batch-capable optimisers).
+    #[serde(default = "one_usize")]
+    pub batch_size: usize,
+    /// Designs to start from, in physical units (one list per design).
+    #[serde(default)]
+    pub initial_points: Vec<Vec<f64>>,
+    /// A dense comparison sweep (1-D design spaces only).
+    #[serde(default)]
+    pub sweep: Option<SweepSpec>,
+}
+
+fn one() -> u64 {
+    1
+}
+fn one_usize() -> usize {
+    1
+}
+
+/// A dense sweep over the (single) design variable, evenly spaced in its scale.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Number of points (ends included).
+    pub points: usize,
+}
+
+/// A loaded, validated optimisation study.
+pub struct OptimiseStudy {
+    /// The file as written.
+    pub spec: OptimiseSpec,
+    /// Where it is.
+    pub path: PathBuf,
+    /// The objective.
+    pub problem: DesignProblem,
+}
+
+/// The dense sweep's results.
+pub struct Sweep {
+    /// The designs' records (unit coordinates).
+    pub records: Vec<Record>,
+    /// Simulations it needed (beyond the cache).
+    pub simulations: usize,
+}
+
+/// What a study run produced.
+pub struct OptimiseOutcome {
+    /// The run.
+    pub run: RunResult,
+    /// Simulations the optimiser needed (cache hits excluded; every scenario counts).
+    pub simulations: usize,
+    /// Designs answered entirely from a previous run's history or the cache.
+    pub reused: usize,
+    /// The sweep, when asked for.
+    pub sweep: Option<Sweep>,
+    /// A Kriging model of the objective over the unit cube fitted to the run's history.
+    pub model: Option<Kriging>,
+    /// Wall time, s.
+    pub wall_seconds: f64,
+    /// Files written.
+    pub history_csv: PathBuf,
+}
+
+impl OptimiseStudy {
+    /// Load and validate a study file and its objective.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+        let table: toml::Table =
+            text.parse().map_err(|e| format!("{}: invalid TOML: {e}", path.display()))?;
+        let spec: OptimiseSpec = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| format!("{}: {}: {}", path.display(), e.path(), e.inner()))?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let problem = DesignProblem::load(dir.join(&spec.objective)).map_err(|e| e.to_string())?;
+        registry::single_objective(&spec.optimizer)
+            .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
+        if spec.budget == 0 {
+            return Err(format!("{}: budget = 0: must be at least 1", path.display()));
+        }
+        if spec.batch_size == 0 {
+            return Err(format!("{}: batch_size = 0: must be at least 1", path.display()));
+        }
+        for (i, p) in spec.initial_points.iter().enumerate() {
+            if p.len() != problem.variables.len() {
+                return Err(format!(
+                    "{}: initial_points[{i}] = {p:?}: needs {} values",
+                    path.display(),
+                    problem.variables.len()
+                ));
+            }
+            for (v, x) in problem.variables.iter().zip(p) {
+                if !(*x >= v.lower && *x <= v.upper) {
+                    return Err(format!(
+                        "{}: initial_points[{i}]: {} = {x} is outside [{}, {}]",
+                        path.display(),
+                        v.key,
+                        v.lower,
+                        v.upper
+                    ));
+                }
+            }
+        }
+        if let Some(s) = &spec.sweep {
+            if s.points < 2 {
+                return Err(format!(
+                    "{}: sweep.points = {}: needs at least 2",
+                    path.display(),
+                    s.points
+                ));
+            }
+            if problem.variables.len() != 1 {
+                return Err(format!(
+                    "{}: sweep: only 1-D design spaces can be swept densely ({} variables)",
+                    path.display(),
+                    problem.variables.len()
+                ));
+            }
+        }
+        Ok(OptimiseStudy { spec, path: path.to_path_buf(), problem })
+    }
+
+    /// What must match for a saved history to be resumed.
+    fn resume_key(&self) -> String {
+        let obj = std::fs::read_to_string(&self.problem.path).unwrap_or_default();
+        let s = toml::to_string(&self.spec).unwrap_or_default();
+        format!(
+            "{:016x}",
+            crate::util::fnv1a64(
+                format!("{}\n{s}\n{obj}", crate::objective::SIMULATOR_VERSION).as_bytes()
+            )
+        )
+    }
+
+    /// Run the study into `out` (created): the optimiser, the sweep, the model; writes
+    /// `history.json`, `history.csv`, `sweep.csv`, `study.toml` and the cache there.
+    pub fn run(
+        self,
+        out: &Path,
+        progress: Option<Box<dyn Fn(usize) + Send>>,
+    ) -> Result<(Self, OptimiseOutcome), String> {
+        let t0 = Instant::now();
+        std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+        let OptimiseStudy { spec, path, problem } = self;
+        let problem = problem
+            .with_cache_file(&out.join("cache.jsonl"))
+            .map_err(|e| format!("{}: {e}", out.display()))?;
+        let me = OptimiseStudy { spec, path, problem };
+        write_atomic(
+            &out.join("study.toml"),
+            &toml::to_string(&me.spec).map_err(|e| e.to_string())?,
+        )
+        .map_err(|e| e.to_string())?;
+        let key = me.resume_key();
+        let json = out.join("history.json");
+        let view = me.problem.scalarized();
+        let previous = load_json(&json, &key, view.constraint_tolerance());
+        let reused = previous.as_ref().map(|h| h.records.len()).unwrap_or(0);
+        let settings = RunSettings {
+            budget: me.spec.budget,
+            seed: me.spec.seed,
+            batch_size: me.spec.batch_size,
+            initial_points: me.spec.initial_points.iter().map(|p| me.problem.unit(p)).collect(),
+            target: None,
+        };
+        let optimizer = registry::single_objective(&me.spec.optimizer)?;
+        let mut driver = Driver::new(&view, settings).with_observer(Box::new(Checkpoint {
+            path: json.clone(),
+            key: key.clone(),
+            history: History::default(),
+            progress,
+        }));
+        if let Some(h) = previous {
+            driver = driver.with_replay(h);
+        }
+        let sims0 = me.problem.simulations();
+        let run = optimize_with(driver, optimizer.as_ref());
+        let simulations = me.problem.simulations() - sims0;
+        save_json(&json, &key, &run.history).map_err(|e| e.to_string())?;
+        let history_csv = out.join("history.csv");
+        write_csv(&history_csv, &me.problem, &run.history)
+            .map_err(|e| format!("{}: {e}", history_csv.display()))?;
+        // The sweep runs through the same cache: designs the optimiser already evaluated are free.
+        let sweep = match &me.spec.sweep {
+            Some(s) => {
+                let before = me.problem.simulations();
+                let xs: Vec<Vec<f64>> =
+                    (0..s.points).map(|i| vec![i as f64 / (s.points - 1) as f64]).collect();
+                let res = view.evaluate_batch(&xs);
+                let records: Vec<Record> = xs
+                    .into_iter()
+                    .zip(res)
+                    .map(|(x, r)| Record::new(x, r, view.constraint_tolerance(), 0.0))
+                    .collect();
+                let h = History { records };
+                write_csv(&out.join("sweep.csv"), &me.problem, &h).map_err(|e| e.to_string())?;
+                Some(Sweep { records: h.records, simulations: me.problem.simulations() - before })
+            }
+            None => None,
+        };
+        let model = crate::optim::ego::fit_objective_model(
+            &run.history,
+            &view.bounds(),
+            &KrigingSettings::default(),
+        )
+        .ok();
+        let outcome = OptimiseOutcome {
+            run,
+            simulations,
+            reused,
+            sweep,
+            model,
+            wall_seconds: t0.elapsed().as_secs_f64(),
+            history_csv,
+        };
+        Ok((me, outcome))
+    }
+}

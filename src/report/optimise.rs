@@ -1,0 +1,248 @@
+//! The report of an optimisation study: `README.md`, `convergence.svg`, `surrogate.svg`.
+
+use std::fmt::Write as _;
+use std::io;
+use std::path::Path;
+
+use super::plot::{write_figure, Panel, Series, Style};
+use crate::design::optimise::{OptimiseOutcome, OptimiseStudy};
+use crate::drop::PI_NAMES;
+use crate::optim::{Problem, Record};
+
+fn disp(study: &OptimiseStudy, u: &[f64]) -> Vec<f64> {
+    study
+        .problem
+        .physical(u)
+        .iter()
+        .zip(&study.problem.variables)
+        .map(|(x, v)| x * v.display_factor)
+        .collect()
+}
+
+fn objective_value(study: &OptimiseStudy, r: &Record) -> Option<f64> {
+    let g = &study.problem.spec.objectives[0];
+    r.result.as_ref().ok().and_then(|e| e.outputs.get(&g.output).copied())
+}
+
+/// The best feasible record of the sweep.
+pub fn sweep_best(o: &OptimiseOutcome) -> Option<&Record> {
+    let s = o.sweep.as_ref()?;
+    s.records
+        .iter()
+        .filter(|r| r.feasible && r.result.is_ok())
+        .min_by(|a, b| a.f().total_cmp(&b.f()))
+}
+
+/// Write the plots and the README; returns the README's path.
+pub fn write(
+    study: &OptimiseStudy,
+    o: &OptimiseOutcome,
+    out: &Path,
+    command: &str,
+) -> io::Result<std::path::PathBuf> {
+    let p = &study.problem;
+    let obj = &p.spec.objectives[0].output;
+    let h = &o.run.history;
+    // Convergence.
+    let best: Vec<(f64, f64)> = h
+        .best_so_far()
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.is_finite())
+        .map(|(i, v)| ((i + 1) as f64, *v))
+        .collect();
+    let feas: Vec<(f64, f64)> = h
+        .records
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.feasible)
+        .map(|(i, r)| ((i + 1) as f64, r.f()))
+        .collect();
+    let infeas: Vec<(f64, f64)> = h
+        .records
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| !r.feasible && r.f().is_finite())
+        .map(|(i, r)| ((i + 1) as f64, r.f()))
+        .collect();
+    let mut conv =
+        Panel::new(format!("{} by {}", p.spec.name, o.run.optimizer), "evaluation", obj.as_str())
+            .with(Series::line("best feasible so far", best).styled(Style::LinePoints))
+            .with(Series::points("feasible evaluation", feas))
+            .with(Series::points("infeasible evaluation", infeas));
+    if let Some(b) = sweep_best(o) {
+        conv = conv.with(
+            Series::line(
+                "dense sweep best",
+                vec![(1.0, b.f()), (h.records.len().max(2) as f64, b.f())],
+            )
+            .styled(Style::Dashed),
+        );
+    }
+    write_figure(&out.join("convergence.svg"), "Convergence", &[conv], 1)?;
+    // Surrogate over the variable (1-D).
+    if p.variables.len() == 1 {
+        let v = &p.variables[0];
+        let xlabel = if v.display_unit.is_empty() {
+            v.name.clone()
+        } else {
+            format!("{} ({})", v.name, v.display_unit)
+        };
+        let mut panel = Panel::new(
+            "Kriging model of the objective (mean +- 2 sd) and the evaluations",
+            xlabel,
+            obj.as_str(),
+        );
+        panel.x_log = v.scale == crate::objective::Scale::Log;
+        if let Some(m) = &o.model {
+            let n = 300;
+            let mut mean = Vec::new();
+            let mut lo = Vec::new();
+            let mut hi = Vec::new();
+            for i in 0..=n {
+                let u = i as f64 / n as f64;
+                let (mu, var) = m.predict(&[u]);
+                let sd = var.max(0.0).sqrt();
+                let x = disp(study, &[u])[0];
+                mean.push((x, mu));
+                lo.push((x, mu - 2.0 * sd));
+                hi.push((x, mu + 2.0 * sd));
+            }
+            panel = panel
+                .with(Series::line("Kriging mean", mean))
+                .with(Series::line("mean - 2 sd", lo).styled(Style::Dashed))
+                .with(Series::line("mean + 2 sd", hi).styled(Style::Dashed));
+        }
+        if let Some(s) = &o.sweep {
+            let pts: Vec<(f64, f64)> = s
+                .records
+                .iter()
+                .filter(|r| r.result.is_ok())
+                .map(|r| (disp(study, &r.x)[0], r.f()))
+                .collect();
+            panel = panel.with(Series::line("dense sweep", pts).styled(Style::LinePoints));
+        }
+        let ev = |f: bool| -> Vec<(f64, f64)> {
+            h.records
+                .iter()
+                .filter(|r| r.feasible == f && r.f().is_finite())
+                .map(|r| (disp(study, &r.x)[0], r.f()))
+                .collect()
+        };
+        panel = panel
+            .with(Series::points("optimiser: feasible", ev(true)))
+            .with(Series::points("optimiser: infeasible", ev(false)));
+        write_figure(
+            &out.join("surrogate.svg"),
+            &format!("{}: {}", p.spec.name, obj),
+            &[panel],
+            1,
+        )?;
+    }
+    // README.
+    let mut md = String::new();
+    let _ = writeln!(md, "# {}\n\n{}\n", study.spec.name, study.spec.description);
+    let _ = writeln!(
+        md,
+        "Objective file `{}` ({}), optimiser **{}**, budget {} designs, seed {}, batch size {}.\n",
+        p.path.display(),
+        p.spec.description,
+        o.run.optimizer,
+        study.spec.budget,
+        study.spec.seed,
+        study.spec.batch_size
+    );
+    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0));
+    match o.run.best_record() {
+        Some(b) if b.feasible => {
+            let _ = writeln!(md, "## Optimum\n");
+            let _ = writeln!(md, "| variable | value | unit |\n|---|---|---|");
+            for (v, x) in p.variables.iter().zip(disp(study, &b.x)) {
+                let _ =
+                    writeln!(md, "| {} (`{}`) | {:.4} | {} |", v.name, v.key, x, v.display_unit);
+            }
+            let e = b.result.as_ref().expect("feasible is ok");
+            let _ = writeln!(
+                md,
+                "\nObjective `{obj}` = **{:.4}**; constraints:",
+                objective_value(study, b).unwrap_or(f64::NAN)
+            );
+            for (n, g) in p.constraint_names().iter().zip(&e.constraints) {
+                let _ = writeln!(
+                    md,
+                    "- `{n}`: {} (g = {g:.4})",
+                    if *g <= 0.0 { "holds" } else { "violated" }
+                );
+            }
+            let _ = writeln!(
+                md,
+                "\nThe 15 performance indices at the optimum{}:\n",
+                if p.n_scenarios() > 1 {
+                    " (aggregated over the scenarios as the objective file says; other outputs are scenario means)"
+                } else {
+                    ""
+                }
+            );
+            let _ = writeln!(md, "| PI | name | value |\n|---|---|---|");
+            for (i, n) in PI_NAMES.iter().enumerate() {
+                let _ = writeln!(
+                    md,
+                    "| {} | `{n}` | {:.4} |",
+                    i + 1,
+                    e.outputs.get(*n).copied().unwrap_or(f64::NAN)
+                );
+            }
+            if let Some(r) = e.outputs.get("energy_residual_percent") {
+                let _ = writeln!(md, "\nEnergy residual of that drop: {r:.2e} %.");
+            }
+        }
+        _ => {
+            let _ = writeln!(md, "## No feasible design found\n\nEvery evaluated design violates a constraint or failed; see `history.csv`.");
+        }
+    }
+    let _ = writeln!(md, "\n## How good is that?\n");
+    let ob = o.run.best_record().filter(|b| b.feasible);
+    match (sweep_best(o), ob, &o.sweep) {
+        (Some(sb), Some(b), Some(s)) => {
+            let rel = (b.f() - sb.f()) / sb.f().abs().max(1e-300);
+            let _ = writeln!(md, "| | designs evaluated | simulations | best objective | at |\n|---|---|---|---|---|");
+            let vname = &p.variables[0];
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {:.4} | {} = {:.4} {} |",
+                o.run.optimizer,
+                o.run.history.records.len(),
+                o.simulations + o.reused * p.n_scenarios().min(o.reused.max(1)) * 0,
+                b.f(),
+                vname.name,
+                disp(study, &b.x)[0],
+                vname.display_unit
+            );
+            let _ = writeln!(
+                md,
+                "| dense sweep | {} | {} (new; the rest from the cache) | {:.4} | {} = {:.4} {} |",
+                s.records.len(),
+                s.simulations,
+                sb.f(),
+                vname.name,
+                disp(study, &sb.x)[0],
+                vname.display_unit
+            );
+            let _ = writeln!(md, "\nThe optimiser's best is {:+.2} % from the sweep's best (negative: better than every sweep point).", 100.0 * rel);
+            let ok = rel <= 0.02
+                && o.run.history.records.len() * p.n_scenarios() <= 15 * p.n_scenarios();
+            let _ = writeln!(
+                md,
+                "Target (within 2 % of the sweep's best in at most 15 simulations): **{}**.",
+                if ok { "holds" } else { "does not hold" }
+            );
+        }
+        _ => {
+            let _ = writeln!(md, "No dense sweep, or no feasible point in it.");
+        }
+    }
+    let _ = writeln!(md, "\n## Files\n\n- `convergence.svg`: best feasible objective vs evaluations.\n- `surrogate.svg`: the Kriging model's mean and +-2 sd over the design variable, the evaluations and the sweep (1-D studies).\n- `history.csv`: every evaluation (design in physical units, objectives, constraints g <= 0, outputs).\n- `sweep.csv`: the dense sweep.\n- `history.json`, `cache.jsonl`, `study.toml`: what resumes and reproduces the run.");
+    let readme = out.join("README.md");
+    std::fs::write(&readme, md)?;
+    Ok(readme)
+}
