@@ -547,7 +547,7 @@ impl RowModel {
         speed_rad_s: f64,
         guess: Option<&AxialSolution>,
     ) -> Result<AxialSolution, BearingError> {
-        if !speed_rad_s.is_finite() || !(axial_load_n.is_finite() && axial_load_n > 0.0) {
+        if !speed_rad_s.is_finite() || !axial_load_n.is_finite() || axial_load_n <= 0.0 {
             return Err(BearingError::InvalidInput(format!(
                 "pure axial solve needs a finite speed and a positive axial load, got \
                  {speed_rad_s} rad/s and {axial_load_n} N"

@@ -143,7 +143,7 @@ impl StiffnessTable {
     #[inline]
     pub fn slope(&self, speed_rad_s: f64) -> (f64, f64) {
         let s = speed_rad_s.abs();
-        if !(s < self.max_speed_rad_s) {
+        if s.is_nan() || s >= self.max_speed_rad_s {
             return (0.0, 0.0);
         }
         let u = s * self.inv_h;

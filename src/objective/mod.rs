@@ -25,13 +25,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 pub use cache::Cache;
 pub use spec::{Aggregate, ObjectiveSpec, Scale, Sense};
 
 use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
 use crate::machine::{apply_override, load_table, Machine, MachineError};
-use crate::optim::{Evaluation, Problem};
 
 /// Version tag mixed into cache keys: a change of the simulator's numbers must change it.
 pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r1");
@@ -182,7 +182,7 @@ impl DesignProblem {
                 if x.command.is_empty() {
                     return Err(ferr(path, "external.command", "[]", "needs the program to run"));
                 }
-                if !(x.timeout_s > 0.0) {
+                if x.timeout_s.is_nan() || x.timeout_s <= 0.0 {
                     return Err(ferr(path, "external.timeout_s", x.timeout_s, "must be positive"));
                 }
                 Kind::External {
@@ -561,7 +561,7 @@ impl DesignProblem {
     }
 }
 
-impl Problem for DesignProblem {
+impl Objective for DesignProblem {
     fn name(&self) -> String {
         self.spec.name.clone()
     }
@@ -594,7 +594,7 @@ impl Problem for DesignProblem {
 /// The weighted-sum single-objective view of a [`DesignProblem`].
 pub struct Scalarized<'a>(pub &'a DesignProblem);
 
-impl Problem for Scalarized<'_> {
+impl Objective for Scalarized<'_> {
     fn name(&self) -> String {
         self.0.name()
     }
@@ -686,3 +686,54 @@ fn set_value(
 
 #[cfg(test)]
 mod tests;
+
+/// A successful evaluation of one design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Evaluation {
+    /// Objective values, all minimised.
+    pub objectives: Vec<f64>,
+    /// Constraint values, feasible when `<= tolerance` (see [`Problem::constraint_tolerance`]).
+    pub constraints: Vec<f64>,
+    /// Raw named outputs (for the drop simulator: the 15 PIs and the energy residual).
+    pub outputs: BTreeMap<String, f64>,
+}
+
+/// A design problem over a bounded box: what every optimiser minimises (re-exported as
+/// `optim::Problem`). Evaluate a design vector (in its own bounded space) to objective values,
+/// constraint values and raw outputs, or a failure with its message.
+pub trait Objective: Sync {
+    /// Short name, for reports.
+    fn name(&self) -> String;
+    /// Lower and upper bound of each variable (`lower < upper`).
+    fn bounds(&self) -> Vec<(f64, f64)>;
+    /// Number of objectives (1 for single-objective problems).
+    fn n_objectives(&self) -> usize {
+        1
+    }
+    /// Number of constraints `g(x) <= 0`.
+    fn n_constraints(&self) -> usize {
+        0
+    }
+    /// Feasibility tolerance on each constraint.
+    fn constraint_tolerance(&self) -> f64 {
+        1e-4
+    }
+    /// Names of the variables, for reports (default `x1`, `x2`, ...).
+    fn variable_names(&self) -> Vec<String> {
+        (1..=self.bounds().len()).map(|i| format!("x{i}")).collect()
+    }
+    /// Names of the objectives, for reports.
+    fn objective_names(&self) -> Vec<String> {
+        (1..=self.n_objectives()).map(|i| format!("f{i}")).collect()
+    }
+    /// Names of the constraints, for reports.
+    fn constraint_names(&self) -> Vec<String> {
+        (1..=self.n_constraints()).map(|i| format!("g{i}")).collect()
+    }
+    /// Evaluate one design; `Err` carries the failure message (a failed evaluation).
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String>;
+    /// Evaluate a batch in parallel (rayon); results in input order.
+    fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        xs.par_iter().map(|x| self.evaluate(x)).collect()
+    }
+}

@@ -32,61 +32,12 @@ pub mod rbf_opt;
 pub mod registry;
 pub mod trust_region;
 
-use std::collections::BTreeMap;
+pub use crate::objective::{Evaluation, Objective as Problem};
+
 use std::sync::Mutex;
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// A successful evaluation of one design.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-pub struct Evaluation {
-    /// Objective values, all minimised.
-    pub objectives: Vec<f64>,
-    /// Constraint values, feasible when `<= tolerance` (see [`Problem::constraint_tolerance`]).
-    pub constraints: Vec<f64>,
-    /// Raw named outputs (for the drop simulator: the 15 PIs and the energy residual).
-    pub outputs: BTreeMap<String, f64>,
-}
-
-/// A design problem over a bounded box.
-pub trait Problem: Sync {
-    /// Short name, for reports.
-    fn name(&self) -> String;
-    /// Lower and upper bound of each variable (`lower < upper`).
-    fn bounds(&self) -> Vec<(f64, f64)>;
-    /// Number of objectives (1 for single-objective problems).
-    fn n_objectives(&self) -> usize {
-        1
-    }
-    /// Number of constraints `g(x) <= 0`.
-    fn n_constraints(&self) -> usize {
-        0
-    }
-    /// Feasibility tolerance on each constraint.
-    fn constraint_tolerance(&self) -> f64 {
-        1e-4
-    }
-    /// Names of the variables, for reports (default `x1`, `x2`, ...).
-    fn variable_names(&self) -> Vec<String> {
-        (1..=self.bounds().len()).map(|i| format!("x{i}")).collect()
-    }
-    /// Names of the objectives, for reports.
-    fn objective_names(&self) -> Vec<String> {
-        (1..=self.n_objectives()).map(|i| format!("f{i}")).collect()
-    }
-    /// Names of the constraints, for reports.
-    fn constraint_names(&self) -> Vec<String> {
-        (1..=self.n_constraints()).map(|i| format!("g{i}")).collect()
-    }
-    /// Evaluate one design; `Err` carries the failure message (a failed evaluation).
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String>;
-    /// Evaluate a batch in parallel (rayon); results in input order.
-    fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
-        xs.par_iter().map(|x| self.evaluate(x)).collect()
-    }
-}
 
 /// One evaluation in a history.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -521,6 +472,7 @@ pub fn optimize_with(driver: Driver, optimizer: &dyn Optimizer) -> RunResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::BTreeMap;
 
     struct Sphere;
     impl Problem for Sphere {
