@@ -36,8 +36,9 @@
 //! run is reproducible whatever the thread count.
 //!
 //! **Hyperparameters** are re-estimated at every iteration from a warm start (the previous
-//! iteration's length-scales) and, every `full_refit_every` iterations, from the multi-start
-//! design of [`KrigingSettings::n_starts`] as well.
+//! iteration's length-scales) and, every `full_refit_every` iterations (every iteration
+//! while there are fewer than `always_full_below` points), from the multi-start design of
+//! [`KrigingSettings::n_starts`] as well.
 //!
 //! ## References
 //! * D. R. Jones, M. Schonlau, W. J. Welch (1998), Efficient global optimization of expensive
@@ -90,8 +91,11 @@ pub struct EgoSettings {
     pub batch: Option<usize>,
     /// How batch points are fantasised.
     pub strategy: BatchStrategy,
-    /// Kriging settings of every model.
+    /// Kriging settings of the objective model (default squared exponential).
     pub kriging: KrigingSettings,
+    /// Kriging settings of the constraint and failure models (default Matern 5/2, which is
+    /// less over-confident about a constraint boundary than the squared exponential).
+    pub constraint_kriging: KrigingSettings,
     /// Random candidates scored per infill search (default `200 + 50 d` when 0).
     pub n_candidates: usize,
     /// Gradient-ascent starts per infill search (default 5).
@@ -104,6 +108,9 @@ pub struct EgoSettings {
     /// Multi-start hyperparameter search every this many iterations (default 5); warm start
     /// only in between.
     pub full_refit_every: usize,
+    /// Below this many points every iteration uses the multi-start search (default 40: it is
+    /// cheap there and the length-scales still move a lot).
+    pub always_full_below: usize,
     /// Feasibility tolerance on constraints (the driver's run overrides it by the problem's).
     pub constraint_tolerance: f64,
     /// How failed evaluations are handled (default [`FailureHandling::Both`]).
@@ -118,7 +125,8 @@ impl Default for EgoSettings {
             n_init: None,
             batch: None,
             strategy: BatchStrategy::KrigingBeliever,
-            kriging: KrigingSettings {
+            kriging: KrigingSettings { n_starts: 4, max_iters: 40, ..Default::default() },
+            constraint_kriging: KrigingSettings {
                 kernel: Kernel::Matern52,
                 n_starts: 4,
                 max_iters: 40,
@@ -129,6 +137,7 @@ impl Default for EgoSettings {
             local_iters: 40,
             ei_tolerance: 1e-8,
             full_refit_every: 5,
+            always_full_below: 40,
             constraint_tolerance: 1e-4,
             failures: FailureHandling::Both,
             seed: None,
@@ -253,10 +262,10 @@ impl Models {
                     let (lh, ratio) = log_h(z);
                     val += s.ln() + lh;
                     if grad {
-                        for k in 0..d {
+                        for (k, gk) in g.iter_mut().enumerate() {
                             let ds = if active { p.grad_std[k] } else { 0.0 };
                             let dz = (-p.grad_mean[k] - z * ds) / s;
-                            g[k] += ds / s + ratio * dz;
+                            *gk += ds / s + ratio * dz;
                         }
                     }
                 }
@@ -265,9 +274,9 @@ impl Models {
                     let (lc, ratio) = log_cdf(w);
                     val += lc;
                     if grad {
-                        for k in 0..d {
+                        for (k, gk) in g.iter_mut().enumerate() {
                             let ds = if active { p.grad_std[k] } else { 0.0 };
-                            g[k] += ratio * (-p.grad_mean[k] - w * ds) / s;
+                            *gk += ratio * (-p.grad_mean[k] - w * ds) / s;
                         }
                     }
                 }
@@ -372,7 +381,11 @@ impl EgoSession {
             self.thetas.resize(slot + 1, None);
         }
         let d = xs[0].len();
-        let mut ks = self.settings.kriging.clone();
+        let mut ks = if slot == 0 {
+            self.settings.kriging.clone()
+        } else {
+            self.settings.constraint_kriging.clone()
+        };
         ks.seed = seed;
         let warm = self.thetas[slot].clone();
         if warm.is_some() && !full {
@@ -398,7 +411,8 @@ impl EgoSession {
         rng: &mut Rng,
     ) -> Proposal {
         let tol = self.settings.constraint_tolerance;
-        let full = self.calls % self.settings.full_refit_every.max(1) == 0;
+        let full = xs.len() <= self.settings.always_full_below
+            || self.calls.is_multiple_of(self.settings.full_refit_every.max(1));
         self.calls += 1;
         let seed: u64 = rng.random();
         let us: Vec<Vec<f64>> = xs.iter().map(|x| to_unit(x, &self.bounds)).collect();
@@ -709,7 +723,15 @@ impl Ego {
             let session = session_out.as_mut().expect("session");
             let p = session.ask(&xs, &ys, &cs, q, &mut rng);
             if std::env::var("EGO_DEBUG").is_ok() {
-                eprintln!("crit {:.3e} range {:.3e} pt {:?}", p.criterion, p.y_range, p.points[0]);
+                let m = session.last_objective_model();
+                eprintln!(
+                    "crit {:.3e} range {:.3e} pt {:?} nug {:?} theta {:?}",
+                    p.criterion,
+                    p.y_range,
+                    p.points[0],
+                    m.map(|m| m.nugget()),
+                    m.map(|m| m.theta().to_vec())
+                );
             }
             if p.feasible_found && p.criterion < settings.ei_tolerance * p.y_range.max(1e-300) {
                 return Ok(());
@@ -730,6 +752,50 @@ impl Optimizer for Ego {
     fn run(&self, driver: &Driver) -> Result<(), Stop> {
         self.run_impl(driver, &mut None)
     }
+}
+
+/// A named optimiser factory: seed to a boxed optimiser.
+pub type OptimizerFactory = Box<dyn Fn(u64) -> Box<dyn Optimizer> + Sync + Send>;
+
+/// The surrogate-based optimisers for the benchmark table, as `(name, seed -> optimiser)`:
+/// EGO, EGO with batches of 4 (kriging believer), the stochastic RBF method and the
+/// trust-region response-surface method, all with default settings.
+pub fn surrogate_optimizers() -> Vec<(String, OptimizerFactory)> {
+    use super::rbf_opt::{StochasticRbf, StochasticRbfSettings};
+    use super::trust_region::{TrustRegion, TrustRegionSettings};
+    vec![
+        (
+            "EGO".to_string(),
+            Box::new(|s| {
+                Box::new(Ego { settings: EgoSettings { seed: Some(s), ..Default::default() } })
+                    as Box<dyn Optimizer>
+            }) as OptimizerFactory,
+        ),
+        (
+            "EGO (q = 4)".to_string(),
+            Box::new(|s| {
+                Box::new(Ego {
+                    settings: EgoSettings { seed: Some(s), batch: Some(4), ..Default::default() },
+                }) as Box<dyn Optimizer>
+            }),
+        ),
+        (
+            "SRBF".to_string(),
+            Box::new(|s| {
+                Box::new(StochasticRbf {
+                    settings: StochasticRbfSettings { seed: Some(s), ..Default::default() },
+                }) as Box<dyn Optimizer>
+            }),
+        ),
+        (
+            "TR-RSM".to_string(),
+            Box::new(|s| {
+                Box::new(TrustRegion {
+                    settings: TrustRegionSettings { seed: Some(s), ..Default::default() },
+                }) as Box<dyn Optimizer>
+            }),
+        ),
+    ]
 }
 
 /// Private test problems shared by the surrogate optimisers' tests.
@@ -905,8 +971,10 @@ mod tests {
             fn run(&self, d: &Driver) -> Result<(), Stop> {
                 let bounds = d.bounds().to_vec();
                 let mut rng = crate::util::rng(d.settings().seed, 0xe60);
-                let mut st = EgoSettings::default();
-                st.constraint_tolerance = d.problem().constraint_tolerance();
+                let st = EgoSettings {
+                    constraint_tolerance: d.problem().constraint_tolerance(),
+                    ..Default::default()
+                };
                 let init: Vec<Vec<f64>> =
                     latin_hypercube(5, 2, &mut rng).iter().map(|u| to_bounds(u, &bounds)).collect();
                 for x in &init {
@@ -1096,6 +1164,25 @@ mod diag {
                     c,
                     rec.feasible
                 );
+            }
+        }
+    }
+}
+#[cfg(test)]
+mod diag2 {
+    use super::test_problems::*;
+    use crate::optim::{optimize, RunSettings};
+    #[test]
+    #[ignore]
+    fn diag_branin() {
+        for seed in [1, 5] {
+            let r = optimize(
+                &Branin,
+                &super::Ego::new(),
+                RunSettings { budget: 40, seed, ..Default::default() },
+            );
+            for (i, rec) in r.history.records.iter().enumerate() {
+                eprintln!("{seed} {i} x {:.4?} f {:.5}", rec.x, rec.f());
             }
         }
     }
