@@ -41,7 +41,8 @@
 //! cuts the slow final convergence of plain EI (on Branin from 27 to 21 evaluations).
 //!
 //! **Hyperparameters** are re-estimated at every iteration from a warm start (the previous
-//! iteration's length-scales) and, every `full_refit_every` iterations (every iteration
+//! iteration's length-scales; above `fixed_theta_above` points they are kept fixed instead)
+//! and, every `full_refit_every` iterations (every iteration
 //! while there are fewer than `always_full_below` points), from the multi-start design of
 //! [`KrigingSettings::n_starts`] as well.
 //!
@@ -118,6 +119,11 @@ pub struct EgoSettings {
     /// Below this many points every iteration uses the multi-start search (default 40: it is
     /// cheap there and the length-scales still move a lot).
     pub always_full_below: usize,
+    /// Above this many points the iterations between the periodic searches keep the previous
+    /// length-scales without any likelihood search (one factorisation instead of an L-BFGS
+    /// run: the length-scales move little there), and the periodic search is a warm-started
+    /// L-BFGS of at most 20 iterations instead of the multi-start (default 60).
+    pub fixed_theta_above: usize,
     /// Feasibility tolerance on constraints (the driver's run overrides it by the problem's).
     pub constraint_tolerance: f64,
     /// TREGO (Diouane, Picheny, Le Riche & Scotto Di Perrotolo 2023): after a global step that
@@ -152,6 +158,7 @@ impl Default for EgoSettings {
             ei_tolerance: 1e-8,
             full_refit_every: 5,
             always_full_below: 40,
+            fixed_theta_above: 60,
             constraint_tolerance: 1e-4,
             failures: FailureHandling::Both,
             trego: TREGO_DEFAULT,
@@ -405,12 +412,22 @@ impl EgoSession {
         };
         ks.seed = seed;
         let warm = self.thetas[slot].clone();
-        if warm.is_some() && !full {
+        let big = xs.len() > self.settings.fixed_theta_above;
+        if warm.is_some() && (!full || big) {
+            // Warm start only; with many points also a shorter search (the cost of one
+            // likelihood evaluation grows as n^3).
             ks.n_starts = 0;
+            if big {
+                ks.max_iters = ks.max_iters.min(20);
+            }
         }
         let unit = vec![(0.0, 1.0); d];
-        let m: Result<Kriging, SurrogateError> =
-            Kriging::fit_in(xs, ys, &unit, &ks, warm.as_deref());
+        let m: Result<Kriging, SurrogateError> = match &warm {
+            Some(w) if !full && xs.len() > self.settings.fixed_theta_above => {
+                Kriging::fit_with_theta(xs, ys, &unit, &ks, w)
+            }
+            _ => Kriging::fit_in(xs, ys, &unit, &ks, warm.as_deref()),
+        };
         let m = m.ok()?;
         self.thetas[slot] = Some(m.theta().to_vec());
         Some(m)
@@ -1197,5 +1214,36 @@ mod bench {
                 settings: super::EgoSettings { seed: Some(s), ..Default::default() },
             })
         });
+    }
+}
+
+#[cfg(test)]
+mod overhead {
+    use super::test_problems::*;
+    use crate::optim::{optimize, RunSettings};
+
+    /// Optimiser overhead over a full 200-evaluation Hartmann-6 run (no target).
+    #[test]
+    #[ignore]
+    fn overhead_hartmann6_200() {
+        let t0 = std::time::Instant::now();
+        for tol in [1e-8, 0.0] {
+            let ego = super::Ego {
+                settings: super::EgoSettings { ei_tolerance: tol, ..Default::default() },
+            };
+            let r = optimize(
+                &Hartmann6,
+                &ego,
+                RunSettings { budget: 200, seed: 3, ..Default::default() },
+            );
+            let n = evals_to(&r.history, -3.32237 + 3.32237e-3);
+            eprintln!("OVERHEAD tol {tol}: evals {} reached at {n:?}", r.history.records.len());
+            eprintln!(
+                "OVERHEAD EGO Hartmann-6 200 evals: {:.1} ms/eval (wall {:.1} s), best {:.5}",
+                1e3 * r.overhead_seconds / r.history.records.len() as f64,
+                t0.elapsed().as_secs_f64(),
+                r.best_record().unwrap().f()
+            );
+        }
     }
 }

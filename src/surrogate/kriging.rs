@@ -350,6 +350,24 @@ impl Kriging {
         Self::fit_scaled(xs, ys, settings, lo, scale, warm)
     }
 
+    /// Fit with given log length-scales `theta` (unit-box coordinates, inputs scaled by
+    /// `bounds`): no likelihood search, one factorisation.
+    pub fn fit_with_theta(
+        xs: &[Vec<f64>],
+        ys: &[f64],
+        bounds: &[(f64, f64)],
+        settings: &KrigingSettings,
+        theta: &[f64],
+    ) -> Result<Kriging, SurrogateError> {
+        let d = check_data(xs, ys, 2)?;
+        if bounds.len() != d || theta.len() != d {
+            return Err(SurrogateError::BadData("bounds or theta dimension".into()));
+        }
+        let lo = bounds.iter().map(|b| b.0).collect();
+        let scale = bounds.iter().map(|b| (b.1 - b.0).max(1e-300)).collect();
+        Self::build(xs, ys, settings, lo, scale, |_| Ok(theta.to_vec()))
+    }
+
     /// Refit on new data keeping this model's length-scales, nugget and input scaling (no
     /// likelihood search): the cheap update used by the kriging believer.
     pub fn with_data(&self, xs: &[Vec<f64>], ys: &[f64]) -> Result<Kriging, SurrogateError> {
@@ -762,5 +780,31 @@ mod tests {
         let (t, ll) = bench();
         assert!(ll.is_finite());
         assert!(t < 20.0, "refit took {t} s");
+    }
+}
+
+#[cfg(test)]
+mod timing {
+    use super::*;
+
+    #[test]
+    #[ignore]
+    fn print_refit_times() {
+        let (t, _) = bench();
+        use rand::Rng as _;
+        let mut rng = crate::util::rng(42, 0);
+        let xs: Vec<Vec<f64>> =
+            (0..200).map(|_| (0..6).map(|_| rng.random::<f64>()).collect()).collect();
+        let ys: Vec<f64> = xs
+            .iter()
+            .map(|x| x.iter().enumerate().map(|(k, v)| ((k + 1) as f64 * v).sin()).sum())
+            .collect();
+        let s = KrigingSettings::default();
+        let k = Kriging::fit(&xs, &ys, &s).unwrap();
+        let warm = KrigingSettings { n_starts: 0, max_iters: 40, ..s };
+        let t0 = std::time::Instant::now();
+        let _ = Kriging::fit_in(&xs, &ys, &[(0.0, 1.0); 6], &warm, Some(k.theta())).unwrap();
+        let tw = t0.elapsed().as_secs_f64();
+        eprintln!("TIMING cold refit 200x6 (5 starts): {:.3} s; warm-start refit: {:.3} s", t, tw);
     }
 }
