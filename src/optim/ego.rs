@@ -1247,3 +1247,20 @@ mod overhead {
         }
     }
 }
+
+#[cfg(test)]
+mod bench_batch {
+    #[test]
+    #[ignore]
+    fn bench_surrogate_ego_q4() {
+        super::bench_report("EGO q=4", &|s| {
+            Box::new(super::Ego {
+                settings: super::EgoSettings {
+                    seed: Some(s),
+                    batch: Some(4),
+                    ..Default::default()
+                },
+            })
+        });
+    }
+}
