@@ -212,7 +212,7 @@ pub fn write(
                 "| {} | {} | {} | {:.4} | {} = {:.4} {} |",
                 o.run.optimizer,
                 o.run.history.records.len(),
-                o.simulations + o.reused * p.n_scenarios().min(o.reused.max(1)) * 0,
+                o.simulations,
                 b.f(),
                 vname.name,
                 disp(study, &b.x)[0],
