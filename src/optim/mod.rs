@@ -20,6 +20,11 @@
 //!   a point outside the bounds, so an optimiser bug never evaluates outside them.
 
 pub mod doe;
+pub mod mo_benchmark;
+pub mod mo_problems;
+pub mod nsga2;
+pub mod parego;
+pub mod pareto;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;
