@@ -147,13 +147,27 @@ pub fn crowding_distance(objectives: &[Vec<f64>], front: &[usize]) -> Vec<f64> {
 }
 
 /// Indices (ascending) of the mutually non-dominated points of `points`; of several equal
-/// vectors only the first is kept. Points with a NaN are ignored. `O(n log n + n |F|)`.
+/// vectors only the first is kept. Points with a NaN are ignored. `O(n log n)` for two
+/// objectives, `O(n log n + n |F|)` beyond.
 pub fn non_dominated(points: &[Vec<f64>]) -> Vec<usize> {
     let mut order: Vec<usize> =
         (0..points.len()).filter(|&i| points[i].iter().all(|v| !v.is_nan())).collect();
     // Lexicographic order: a dominating point always comes before the points it dominates.
     order.sort_by(|&a, &b| lex_cmp(&points[a], &points[b]).then(a.cmp(&b)));
     let mut kept: Vec<usize> = Vec::new();
+    if points.first().is_some_and(|p| p.len() == 2) && points.iter().all(|p| p.len() == 2) {
+        // Two objectives: in lexicographic order a point is non-dominated exactly when its
+        // second objective is below every earlier one.
+        let mut low = f64::INFINITY;
+        for i in order {
+            if points[i][1] < low {
+                low = points[i][1];
+                kept.push(i);
+            }
+        }
+        kept.sort_unstable();
+        return kept;
+    }
     for i in order {
         let p = &points[i];
         if kept.iter().all(|&k| !dominates(&points[k], p) && points[k] != *p) {
