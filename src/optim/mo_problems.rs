@@ -220,7 +220,12 @@ mod tests {
         ];
         for p in &problems {
             let f = p.true_front(5000);
-            assert_eq!(non_dominated(&f).len(), f.len(), "{}: front not mutually non-dominated", p.name());
+            assert_eq!(
+                non_dominated(&f).len(),
+                f.len(),
+                "{}: front not mutually non-dominated",
+                p.name()
+            );
             let hv = hypervolume(&f, &p.reference_point());
             let rel = (hv - p.true_hypervolume()).abs() / p.true_hypervolume();
             assert!(rel < 1e-3, "{}: {hv} vs {}", p.name(), p.true_hypervolume());

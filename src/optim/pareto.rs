@@ -424,7 +424,11 @@ mod tests {
             let box_vol = 1.1f64.powi(d as i32);
             let p = hits as f64 / n as f64;
             let sigma = (p * (1.0 - p) / n as f64).sqrt() * box_vol;
-            assert!((p * box_vol - hv).abs() < 4.0 * sigma + 1e-9, "d={d}: {hv} vs {}", p * box_vol);
+            assert!(
+                (p * box_vol - hv).abs() < 4.0 * sigma + 1e-9,
+                "d={d}: {hv} vs {}",
+                p * box_vol
+            );
         }
     }
 
