@@ -1,1 +1,555 @@
-//! (being written)
+//! ParEGO (Knowles 2006): multi-objective efficient global optimisation by random
+//! scalarisation.
+//!
+//! After an initial Latin hypercube, every iteration:
+//! 1. normalises each objective to `[0, 1]` by the smallest and largest values seen;
+//! 2. draws a weight vector `lambda` from the simplex lattice
+//!    `{lambda : lambda_j = l_j / s, sum l_j = s}` (`s = 10` for two objectives, 4 for
+//!    three, 3 beyond, as Knowles);
+//! 3. scalarises every record by the augmented Chebyshev function
+//!    `f_lambda = max_j(lambda_j f_j) + rho sum_j lambda_j f_j` (`rho = 0.05`);
+//!    constraints are handled by a penalty: an infeasible record gets the largest feasible
+//!    `f_lambda` plus its violation divided by the largest finite violation seen, so every
+//!    infeasible point models worse than every feasible one and less infeasible ones better;
+//!    failed evaluations are left out of the model;
+//! 4. fits a Gaussian-process (Kriging) model of `f_lambda` (at most
+//!    [`ParEgo::max_model_points`] records: the best half by `f_lambda` and the rest
+//!    drawn at random, as Knowles) and picks the point of largest expected improvement
+//!    over the best modelled value.
+//!
+//! With a batch size `q > 1` ([`crate::optim::RunSettings::batch_size`]) `q` different
+//! weight vectors give `q` models and `q` points per iteration, evaluated together by one
+//! [`Driver::evaluate_batch`]; the `q` models are fitted in parallel, each from its own
+//! seeded random stream, so a run does not depend on the thread count.
+//!
+//! ## The model
+//! The surrogate step uses a small private Gaussian process (the project's shared Kriging
+//! module was not available when this was written): inputs scaled to the unit cube,
+//! outputs standardised, constant mean estimated by generalised least squares, isotropic
+//! squared-exponential kernel `k(a, b) = exp(-|a - b|^2 / (2 l^2))` with a small nugget,
+//! and the length scale `l` chosen by maximising the concentrated log-likelihood over a
+//! geometric grid refined once around the best value. Expected improvement is maximised
+//! over random points, Gaussian perturbations of the best records (clamped to the bounds,
+//! which puts many candidates exactly on them) and a short (1+1) local search from the
+//! best candidates.
+//!
+//! The initial design defaults to `2 (d + 1)` points instead of Knowles' `11 d - 1`: the
+//! budgets that matter here (100-200 evaluations) leave too few model-based iterations
+//! after `11 d - 1` random points.
+//!
+//! ## References
+//! * J. Knowles, "ParEGO: a hybrid algorithm with on-line landscape approximation for
+//!   expensive multiobjective optimization problems", IEEE Trans. Evol. Comput. 10(1),
+//!   50-66, 2006.
+//! * D. R. Jones, M. Schonlau, W. J. Welch, "Efficient global optimization of expensive
+//!   black-box functions", J. Global Optim. 13, 455-492, 1998.
+
+use nalgebra::{DMatrix, DVector};
+use rand::seq::SliceRandom;
+use rand::Rng as _;
+use rayon::prelude::*;
+
+use super::doe::{latin_hypercube, to_bounds, to_unit};
+use super::{Driver, Optimizer, Record, Stop};
+use crate::util::{rng, Rng};
+
+/// Random stream of ParEGO.
+const STREAM: u64 = 0x5061_7245;
+
+/// ParEGO settings.
+#[derive(Debug, Clone)]
+pub struct ParEgo {
+    /// Size of the initial Latin hypercube; `None` (default) means `2 (d + 1)`.
+    pub initial_samples: Option<usize>,
+    /// Augmentation weight `rho` of the Chebyshev scalarisation. Default 0.05.
+    pub rho: f64,
+    /// Lattice parameter `s` of the weight vectors; `None` (default) means 10 for two
+    /// objectives, 4 for three, 3 beyond.
+    pub lattice: Option<usize>,
+    /// Largest number of records in one model (keeps the `O(n^3)` fit cheap). Default 150.
+    pub max_model_points: usize,
+    /// Random candidates per expected-improvement search. Default 1000.
+    pub candidates: usize,
+}
+
+impl Default for ParEgo {
+    fn default() -> Self {
+        ParEgo {
+            initial_samples: None,
+            rho: 0.05,
+            lattice: None,
+            max_model_points: 150,
+            candidates: 1000,
+        }
+    }
+}
+
+/// All weight vectors `l / s` with non-negative integers `l` summing to `s`, `m` entries.
+pub fn simplex_lattice(m: usize, s: usize) -> Vec<Vec<f64>> {
+    fn rec(m: usize, left: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if cur.len() + 1 == m {
+            cur.push(left);
+            out.push(cur.clone());
+            cur.pop();
+            return;
+        }
+        for l in 0..=left {
+            cur.push(l);
+            rec(m, left - l, cur, out);
+            cur.pop();
+        }
+    }
+    if m == 0 {
+        return Vec::new();
+    }
+    let s = s.max(1);
+    let mut out = Vec::new();
+    rec(m, s, &mut Vec::new(), &mut out);
+    out.into_iter().map(|l| l.into_iter().map(|v| v as f64 / s as f64).collect()).collect()
+}
+
+/// Augmented Chebyshev scalarisation `max_j(w_j f_j) + rho sum_j w_j f_j` of normalised
+/// objectives `f`.
+pub fn augmented_chebyshev(f: &[f64], w: &[f64], rho: f64) -> f64 {
+    let mx = f.iter().zip(w).map(|(a, b)| a * b).fold(f64::NEG_INFINITY, f64::max);
+    let sum: f64 = f.iter().zip(w).map(|(a, b)| a * b).sum();
+    mx + rho * sum
+}
+
+// ---------------------------------------------------------------------------------------
+// A minimal Gaussian process.
+
+/// A fitted Gaussian process on unit-cube inputs.
+struct Gp {
+    x: Vec<Vec<f64>>,
+    /// Lower Cholesky factor of the correlation matrix, row-major `n x n`.
+    l: Vec<f64>,
+    /// `K^-1 (y - mu)` in standardised units.
+    alpha: Vec<f64>,
+    mu: f64,
+    sigma2: f64,
+    length: f64,
+    y_mean: f64,
+    y_std: f64,
+}
+
+fn sq_dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum()
+}
+
+impl Gp {
+    /// Fit with the length scale of largest concentrated likelihood.
+    fn fit(x: Vec<Vec<f64>>, y: &[f64]) -> Option<Gp> {
+        let n = y.len();
+        if n < 2 {
+            return None;
+        }
+        let y_mean = y.iter().sum::<f64>() / n as f64;
+        let var = y.iter().map(|v| (v - y_mean).powi(2)).sum::<f64>() / n as f64;
+        let y_std = if var > 0.0 { var.sqrt() } else { 1.0 };
+        let ys: Vec<f64> = y.iter().map(|v| (v - y_mean) / y_std).collect();
+        let d = x[0].len() as f64;
+        let d2: Vec<f64> = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| sq_dist(&x[i], &x[j]))
+            .collect();
+        let try_fit = |length: f64| Self::fit_length(&x, &d2, &ys, length);
+        let grid: Vec<f64> = (0..10).map(|k| d.sqrt() * 0.02 * 1.8f64.powi(k)).collect();
+        let mut best: Option<(f64, f64)> = None;
+        for &l in &grid {
+            if let Some((ll, ..)) = try_fit(l) {
+                if best.is_none_or(|(b, _)| ll > b) {
+                    best = Some((ll, l));
+                }
+            }
+        }
+        let (mut best_ll, mut best_l) = best?;
+        // One refinement between the neighbours of the best grid value.
+        for f in [0.75, 0.87, 1.15, 1.33] {
+            if let Some((ll, ..)) = try_fit(best_l * f) {
+                if ll > best_ll {
+                    best_ll = ll;
+                    best_l *= f;
+                }
+            }
+        }
+        let (_, l, alpha, mu, sigma2) = try_fit(best_l)?;
+        Some(Gp { x, l, alpha, mu, sigma2, length: best_l, y_mean, y_std })
+    }
+
+    /// (log-likelihood, L, alpha, mu, sigma2) for one length scale.
+    #[allow(clippy::type_complexity)]
+    fn fit_length(
+        x: &[Vec<f64>],
+        d2: &[f64],
+        ys: &[f64],
+        length: f64,
+    ) -> Option<(f64, Vec<f64>, Vec<f64>, f64, f64)> {
+        let n = x.len();
+        let inv = 1.0 / (2.0 * length * length);
+        let mut nugget = 1e-8;
+        while nugget < 1e-1 {
+            let k = DMatrix::from_fn(n, n, |i, j| {
+                (-d2[i * n + j] * inv).exp() + if i == j { nugget } else { 0.0 }
+            });
+            if let Some(ch) = k.cholesky() {
+                let ones = DVector::from_element(n, 1.0);
+                let yv = DVector::from_column_slice(ys);
+                let ki1 = ch.solve(&ones);
+                let kiy = ch.solve(&yv);
+                let mu = kiy.sum() / ki1.sum();
+                let r = &yv - &ones * mu;
+                let alpha = ch.solve(&r);
+                let sigma2 = (r.dot(&alpha) / n as f64).max(1e-12);
+                let lm = ch.l();
+                let logdet: f64 = (0..n).map(|i| lm[(i, i)].ln()).sum::<f64>() * 2.0;
+                let ll = -0.5 * n as f64 * sigma2.ln() - 0.5 * logdet;
+                let l: Vec<f64> = (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| lm[(i, j)])
+                    .collect();
+                return Some((ll, l, alpha.as_slice().to_vec(), mu, sigma2));
+            }
+            nugget *= 100.0;
+        }
+        None
+    }
+
+    /// Predicted mean and standard deviation, in the units of the fitted `y`.
+    fn predict(&self, p: &[f64]) -> (f64, f64) {
+        let n = self.x.len();
+        let inv = 1.0 / (2.0 * self.length * self.length);
+        let k: Vec<f64> = self.x.iter().map(|xi| (-sq_dist(xi, p) * inv).exp()).collect();
+        let mean = self.mu + k.iter().zip(&self.alpha).map(|(a, b)| a * b).sum::<f64>();
+        // v = L^-1 k by forward substitution; var = sigma2 (1 - v.v).
+        let mut v = vec![0.0; n];
+        for i in 0..n {
+            let row = &self.l[i * n..i * n + i];
+            let s: f64 = row.iter().zip(&v[..i]).map(|(a, b)| a * b).sum();
+            v[i] = (k[i] - s) / self.l[i * n + i];
+        }
+        let var = self.sigma2 * (1.0 - v.iter().map(|a| a * a).sum::<f64>()).max(0.0);
+        (mean * self.y_std + self.y_mean, var.sqrt() * self.y_std)
+    }
+}
+
+/// Complementary error function (Numerical Recipes' Chebyshev fit, |rel. error| < 1.2e-7).
+fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
+/// Logarithm of the expected improvement below `best` of a normal `(mean, sd)`; finite far
+/// into the tail (asymptotic form), so that candidates stay comparable where EI underflows.
+fn log_ei(mean: f64, sd: f64, best: f64) -> f64 {
+    if sd <= 1e-300 {
+        return if mean < best { (best - mean).ln() } else { f64::NEG_INFINITY };
+    }
+    let z = (best - mean) / sd;
+    let log_pdf = |z: f64| -0.5 * z * z - 0.5 * (2.0 * std::f64::consts::PI).ln();
+    if z > -6.0 {
+        let cdf = 0.5 * erfc(-z / std::f64::consts::SQRT_2);
+        let ei = sd * (z * cdf + log_pdf(z).exp());
+        if ei > 0.0 {
+            return ei.ln();
+        }
+    }
+    // EI ~ sd phi(z) / z^2 for z -> -inf.
+    sd.ln() + log_pdf(z) - 2.0 * z.abs().ln()
+}
+
+// ---------------------------------------------------------------------------------------
+
+/// What the model of one iteration needs from the history.
+struct Data {
+    /// Unit-cube inputs of the successful records.
+    u: Vec<Vec<f64>>,
+    /// Their normalised objectives.
+    f: Vec<Vec<f64>>,
+    /// Their total violations (0 when feasible).
+    violation: Vec<f64>,
+}
+
+impl Data {
+    fn from_records(records: &[Record], bounds: &[(f64, f64)], m: usize) -> Data {
+        let ok: Vec<&Record> = records
+            .iter()
+            .filter(|r| {
+                r.result.is_ok()
+                    && r.objectives().len() == m
+                    && r.objectives().iter().all(|v| v.is_finite())
+                    && r.violation.is_finite()
+            })
+            .collect();
+        let mut lo = vec![f64::INFINITY; m];
+        let mut hi = vec![f64::NEG_INFINITY; m];
+        for r in &ok {
+            for (j, v) in r.objectives().iter().enumerate() {
+                lo[j] = lo[j].min(*v);
+                hi[j] = hi[j].max(*v);
+            }
+        }
+        let f = ok
+            .iter()
+            .map(|r| {
+                r.objectives()
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| if hi[j] > lo[j] { (v - lo[j]) / (hi[j] - lo[j]) } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        Data {
+            u: ok.iter().map(|r| to_unit(&r.x, bounds)).collect(),
+            f,
+            violation: ok.iter().map(|r| r.violation).collect(),
+        }
+    }
+
+    /// Penalised scalarised value of every record for weights `w`.
+    fn scalarise(&self, w: &[f64], rho: f64) -> Vec<f64> {
+        let s: Vec<f64> = self.f.iter().map(|f| augmented_chebyshev(f, w, rho)).collect();
+        let worst_feasible = s
+            .iter()
+            .zip(&self.violation)
+            .filter(|(_, v)| **v == 0.0)
+            .map(|(s, _)| *s)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let base = if worst_feasible.is_finite() {
+            worst_feasible
+        } else {
+            s.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        };
+        let vmax = self.violation.iter().copied().fold(0.0, f64::max);
+        s.iter()
+            .zip(&self.violation)
+            .map(|(s, v)| if *v == 0.0 { *s } else { base + 0.1 + v / vmax })
+            .collect()
+    }
+}
+
+impl ParEgo {
+    fn lattice_for(&self, m: usize) -> usize {
+        self.lattice.unwrap_or(match m {
+            0..=2 => 10,
+            3 => 4,
+            _ => 3,
+        })
+    }
+
+    /// One proposal (unit cube) for weights `w`, avoiding the points in `avoid`.
+    fn propose(&self, data: &Data, w: &[f64], avoid: &[Vec<f64>], rng: &mut Rng) -> Vec<f64> {
+        let d = data.u.first().map_or(0, |u| u.len());
+        let random_point = |rng: &mut Rng| (0..d).map(|_| rng.random::<f64>()).collect::<Vec<_>>();
+        let s = self.scalarise_all(data, w);
+        // Model subset: the best half by s, the rest at random (Knowles 2006).
+        let mut order: Vec<usize> = (0..s.len()).collect();
+        order.sort_by(|&a, &b| s[a].total_cmp(&s[b]).then(a.cmp(&b)));
+        let cap = self.max_model_points.max(4);
+        let chosen: Vec<usize> = if order.len() > cap {
+            let half = cap / 2;
+            let mut rest = order[half..].to_vec();
+            rest.shuffle(rng);
+            order[..half].iter().chain(rest[..cap - half].iter()).copied().collect()
+        } else {
+            order.clone()
+        };
+        let xs: Vec<Vec<f64>> = chosen.iter().map(|&i| data.u[i].clone()).collect();
+        let ys: Vec<f64> = chosen.iter().map(|&i| s[i]).collect();
+        let Some(gp) = Gp::fit(xs, &ys) else {
+            return random_point(rng);
+        };
+        let best = ys.iter().copied().fold(f64::INFINITY, f64::min);
+        let score = |p: &[f64]| {
+            if avoid.iter().any(|a| sq_dist(a, p) < 1e-16) {
+                return f64::NEG_INFINITY;
+            }
+            let (mean, sd) = gp.predict(p);
+            log_ei(mean, sd, best)
+        };
+        // Candidates: random points and perturbations of the best records.
+        let mut cands: Vec<Vec<f64>> = (0..self.candidates).map(|_| random_point(rng)).collect();
+        for &i in order.iter().take(5) {
+            for scale in [0.3, 0.1, 0.03, 0.01] {
+                for _ in 0..self.candidates / 20 {
+                    let c: Vec<f64> = data.u[i]
+                        .iter()
+                        .map(|v| (v + scale * gauss(rng)).clamp(0.0, 1.0))
+                        .collect();
+                    cands.push(c);
+                }
+            }
+        }
+        let mut scored: Vec<(f64, Vec<f64>)> = cands.into_iter().map(|c| (score(&c), c)).collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+        // (1+1) local search from the three best candidates.
+        let mut winner = scored[0].clone();
+        for (s0, c0) in scored.into_iter().take(3) {
+            let (mut sc, mut c) = (s0, c0);
+            let mut step = 0.05;
+            for _ in 0..60 {
+                let t: Vec<f64> =
+                    c.iter().map(|v| (v + step * gauss(rng)).clamp(0.0, 1.0)).collect();
+                let st = score(&t);
+                if st > sc {
+                    sc = st;
+                    c = t;
+                    step *= 1.5;
+                } else {
+                    step *= 0.85;
+                }
+                if step < 1e-5 {
+                    break;
+                }
+            }
+            if sc > winner.0 {
+                winner = (sc, c);
+            }
+        }
+        if winner.0 == f64::NEG_INFINITY {
+            return random_point(rng);
+        }
+        winner.1
+    }
+
+    fn scalarise_all(&self, data: &Data, w: &[f64]) -> Vec<f64> {
+        data.scalarise(w, self.rho)
+    }
+}
+
+/// A standard normal deviate (Box-Muller).
+fn gauss(rng: &mut Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(1e-300);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+impl Optimizer for ParEgo {
+    fn name(&self) -> String {
+        "ParEGO".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let settings = driver.settings();
+        let bounds = driver.bounds().to_vec();
+        let d = bounds.len();
+        let m = driver.problem().n_objectives();
+        let q = settings.batch_size.max(1);
+        let mut rng = rng(settings.seed, STREAM);
+        let n0 = self.initial_samples.unwrap_or(2 * (d + 1)).max(2);
+        let mut init: Vec<Vec<f64>> =
+            settings.initial_points.iter().map(|x| driver.clamp(x)).collect();
+        let lhs = latin_hypercube(n0.saturating_sub(init.len()), d, &mut rng);
+        init.extend(lhs.iter().map(|u| to_bounds(u, &bounds)));
+        driver.evaluate_batch(&init)?;
+        let weights = simplex_lattice(m, self.lattice_for(m));
+        loop {
+            let data = driver.with_history(|h| Data::from_records(&h.records, &bounds, m));
+            let mut ws = weights.clone();
+            ws.shuffle(&mut rng);
+            let slots: Vec<(Vec<f64>, u64)> =
+                (0..q).map(|k| (ws[k % ws.len()].clone(), rng.random::<u64>())).collect();
+            let props: Vec<Vec<f64>> = slots
+                .par_iter()
+                .map(|(w, s)| self.propose(&data, w, &data.u, &mut crate::util::rng(*s, STREAM)))
+                .collect();
+            // Points of one batch must differ: a repeat is replaced by a random point.
+            let mut batch: Vec<Vec<f64>> = Vec::with_capacity(q);
+            for p in props {
+                let p = if batch.iter().any(|b| sq_dist(b, &p) < 1e-16) {
+                    (0..d).map(|_| rng.random::<f64>()).collect()
+                } else {
+                    p
+                };
+                batch.push(p);
+            }
+            let xs: Vec<Vec<f64>> = batch.iter().map(|u| to_bounds(u, &bounds)).collect();
+            driver.evaluate_batch(&xs)?;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::mo_problems::{Bnh, KnownFront, Zdt};
+    use crate::optim::pareto::{front, front_objectives, hypervolume};
+    use crate::optim::{optimize, RunSettings};
+
+    #[test]
+    fn lattice_and_scalarisation() {
+        let w = simplex_lattice(2, 10);
+        assert_eq!(w.len(), 11);
+        assert_eq!(simplex_lattice(3, 4).len(), 15);
+        assert!(w.iter().all(|v| (v.iter().sum::<f64>() - 1.0).abs() < 1e-12));
+        assert!(
+            (augmented_chebyshev(&[0.2, 0.8], &[0.5, 0.5], 0.05) - (0.4 + 0.05 * 0.5)).abs()
+                < 1e-12
+        );
+    }
+
+    #[test]
+    fn gp_interpolates_and_ei_behaves() {
+        let xs: Vec<Vec<f64>> = (0..12).map(|i| vec![i as f64 / 11.0]).collect();
+        let ys: Vec<f64> = xs.iter().map(|x| (6.0 * x[0]).sin()).collect();
+        let gp = Gp::fit(xs.clone(), &ys).unwrap();
+        let (m, s) = gp.predict(&[0.5 / 11.0]);
+        assert!((m - (6.0 * 0.5f64 / 11.0).sin()).abs() < 1e-2, "{m}");
+        let (m0, s0) = gp.predict(&xs[3]);
+        assert!((m0 - ys[3]).abs() < 1e-4 && s0 < s);
+        // EI grows with the standard deviation and as the mean drops.
+        assert!(log_ei(0.0, 1.0, 0.0) > log_ei(0.0, 0.5, 0.0));
+        assert!(log_ei(-1.0, 1.0, 0.0) > log_ei(0.0, 1.0, 0.0));
+        assert!(log_ei(30.0, 1.0, 0.0).is_finite());
+        assert!((erfc(0.5) - 0.479_500_122).abs() < 1e-6);
+    }
+
+    #[test]
+    fn zdt1_6d_beats_random_clearly() {
+        let p = Zdt::zdt1(6);
+        let r = optimize(
+            &p,
+            &ParEgo::default(),
+            RunSettings { budget: 100, seed: 1, ..Default::default() },
+        );
+        assert_eq!(r.history.records.len(), 100);
+        let ratio = hypervolume(&front_objectives(&r.history, 100), &p.reference_point())
+            / p.true_hypervolume();
+        assert!(ratio > 0.8, "ratio {ratio}");
+    }
+
+    #[test]
+    fn batches_deterministic_and_constraints_respected() {
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+                let s = RunSettings { budget: 40, seed: 4, batch_size: 3, ..Default::default() };
+                optimize(&Bnh, &ParEgo::default(), s).history
+            })
+        };
+        let a = run(1);
+        let b = run(2);
+        let xs =
+            |h: &crate::optim::History| h.records.iter().map(|r| r.x.clone()).collect::<Vec<_>>();
+        assert_eq!(a.records.len(), 40);
+        assert_eq!(xs(&a), xs(&b));
+        let f = front(&a);
+        assert!(f.iter().all(|&i| a.records[i].feasible));
+        let ratio =
+            hypervolume(&front_objectives(&a, 40), &Bnh.reference_point()) / Bnh.true_hypervolume();
+        assert!(ratio > 0.9, "ratio {ratio}");
+    }
+}
