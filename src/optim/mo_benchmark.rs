@@ -1,1 +1,282 @@
-//! (being written)
+//! The multi-objective benchmark: hypervolume ratios of catcher's optimisers on the test
+//! problems of [`super::mo_problems`], beside the numbers the peers measured
+//! (`/work/shared/peers.md`: pymoo NSGA-II, egobox ParEGO, random sampling).
+//!
+//! The hypervolume ratio of a run after `n` evaluations is the hypervolume of the feasible
+//! non-dominated records among its first `n` evaluations (all evaluations so far, as the
+//! peers' expensive-budget table), against the peers' reference point, divided by the
+//! true-front hypervolume. Each optimiser runs once per seed at the largest budget of its
+//! row group; the smaller budget is read off the same history (every optimiser here decides
+//! nothing from its budget, so the first `n` evaluations of the long run are exactly a run
+//! with budget `n`).
+//!
+//! Cases: ZDT1/2/3 with 30 variables, NSGA-II pop 100, at 1 000 and 10 000 evaluations;
+//! BNH, NSGA-II pop 100, at 500 and 2 000; ZDT1 with 6 variables at 100 and 200 for
+//! ParEGO, NSGA-II pop 20 and random sampling.
+
+use rand::Rng as _;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::mo_problems::{Bnh, KnownFront, Zdt};
+use super::nsga2::Nsga2;
+use super::parego::ParEgo;
+use super::pareto::{front_objectives, hypervolume, igd};
+use super::{optimize, Driver, Optimizer, RunSettings, Stop};
+
+/// Uniform random sampling of the box in batches of 10: the baseline.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RandomSampling;
+
+impl Optimizer for RandomSampling {
+    fn name(&self) -> String {
+        "random sampling".into()
+    }
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let mut rng = crate::util::rng(driver.settings().seed, 0x5241_4e44);
+        let b = driver.bounds().to_vec();
+        loop {
+            let xs: Vec<Vec<f64>> = (0..10)
+                .map(|_| b.iter().map(|(lo, hi)| lo + (hi - lo) * rng.random::<f64>()).collect())
+                .collect();
+            driver.evaluate_batch(&xs)?;
+        }
+    }
+}
+
+/// One row of the benchmark: one (problem, optimiser, budget).
+#[derive(Debug, Clone, Serialize)]
+pub struct MoRow {
+    /// Problem name, e.g. `ZDT1-30d`.
+    pub problem: String,
+    /// Optimiser name, e.g. `NSGA-II (pop 100)`.
+    pub optimizer: String,
+    /// Evaluations counted.
+    pub budget: usize,
+    /// The seeds run.
+    pub seeds: Vec<u64>,
+    /// Hypervolume ratio (HV / true-front HV) per seed, in the order of `seeds`.
+    pub per_seed_hv_ratio: Vec<f64>,
+    /// Median of `per_seed_hv_ratio`.
+    pub median_hv_ratio: f64,
+    /// Median IGD of the front to 1000 points of the true front.
+    pub median_igd: f64,
+    /// Median optimiser overhead (wall time outside the objective) per evaluation, ms,
+    /// of the whole run the row was read from.
+    pub overhead_ms_per_eval: f64,
+    /// The peer's name and median ratio at this budget, when peers.md gives one.
+    pub peer: Option<(String, f64)>,
+}
+
+impl MoRow {
+    /// The row in the shape of the `catcher benchmark optimisers` output: the common keys
+    /// (the single-objective ones are `null` here) plus `budget` and `median_hv_ratio`.
+    pub fn to_benchmark_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "problem": self.problem,
+            "optimizer": self.optimizer,
+            "seeds": self.seeds,
+            "reached": null,
+            "median_evals_to_target": null,
+            "per_seed_evals_to_target": null,
+            "median_best_at_50": null,
+            "median_best_at_100": null,
+            "overhead_ms_per_eval": self.overhead_ms_per_eval,
+            "budget": self.budget,
+            "median_hv_ratio": self.median_hv_ratio,
+            "per_seed_hv_ratio": self.per_seed_hv_ratio,
+            "peer": self.peer.as_ref().map(|(n, v)| serde_json::json!({"name": n, "median_hv_ratio": v})),
+        })
+    }
+}
+
+fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+/// One row group: a problem, an optimiser, the budgets to report, and each budget's peer.
+struct Case {
+    problem: Box<dyn KnownFront>,
+    optimizer: Box<dyn Optimizer>,
+    budgets: Vec<(usize, Option<(&'static str, f64)>)>,
+}
+
+fn cases() -> Vec<Case> {
+    let pymoo = "pymoo NSGA-II (pop 100)";
+    let mut out = Vec::new();
+    for (p, lo, hi) in [
+        (Zdt::zdt1(30), 0.000, 0.969),
+        (Zdt::zdt2(30), 0.000, 0.910),
+        (Zdt::zdt3(30), 0.041, 0.976),
+    ] {
+        out.push(Case {
+            problem: Box::new(p),
+            optimizer: Box::new(Nsga2::default()),
+            budgets: vec![(1000, Some((pymoo, lo))), (10_000, Some((pymoo, hi)))],
+        });
+    }
+    out.push(Case {
+        problem: Box::new(Bnh),
+        optimizer: Box::new(Nsga2::default()),
+        budgets: vec![(500, Some((pymoo, 0.991))), (2000, Some((pymoo, 0.995)))],
+    });
+    let six = [
+        (
+            Box::new(ParEgo::default()) as Box<dyn Optimizer>,
+            ("egobox ParEGO", 0.953),
+            ("egobox ParEGO", 0.961),
+        ),
+        (
+            Box::new(Nsga2::with_population(20)),
+            ("NSGA-II pop 20", 0.000),
+            ("NSGA-II pop 20", 0.159),
+        ),
+        (Box::new(RandomSampling), ("random sampling", 0.000), ("random sampling", 0.000)),
+    ];
+    for (opt, p100, p200) in six {
+        out.push(Case {
+            problem: Box::new(Zdt::zdt1(6)),
+            optimizer: opt,
+            budgets: vec![(100, Some(p100)), (200, Some(p200))],
+        });
+    }
+    out
+}
+
+/// Run the multi-objective benchmark over `seeds` (the peers used 1-5): one row per
+/// (problem, optimiser, budget). Seeds run in parallel; each run is deterministic.
+pub fn run_mo_benchmarks(seeds: &[u64]) -> Vec<MoRow> {
+    let mut rows = Vec::new();
+    for case in cases() {
+        let p = case.problem.as_ref();
+        let max_budget = case.budgets.iter().map(|b| b.0).max().unwrap_or(0);
+        let truth = p.true_front(1000);
+        let runs: Vec<_> = seeds
+            .par_iter()
+            .map(|&seed| {
+                let s = RunSettings { budget: max_budget, seed, ..Default::default() };
+                optimize(p, case.optimizer.as_ref(), s)
+            })
+            .collect();
+        let overhead = median(
+            &runs
+                .iter()
+                .map(|r| 1e3 * r.overhead_seconds / r.history.records.len().max(1) as f64)
+                .collect::<Vec<_>>(),
+        );
+        for (budget, peer) in &case.budgets {
+            let fronts: Vec<Vec<Vec<f64>>> =
+                runs.iter().map(|r| front_objectives(&r.history, *budget)).collect();
+            let ratios: Vec<f64> = fronts
+                .iter()
+                .map(|f| hypervolume(f, &p.reference_point()) / p.true_hypervolume())
+                .collect();
+            let igds: Vec<f64> = fronts.iter().map(|f| igd(f, &truth)).collect();
+            rows.push(MoRow {
+                problem: p.name(),
+                optimizer: case.optimizer.name(),
+                budget: *budget,
+                seeds: seeds.to_vec(),
+                median_hv_ratio: median(&ratios),
+                per_seed_hv_ratio: ratios,
+                median_igd: median(&igds),
+                overhead_ms_per_eval: overhead,
+                peer: peer.map(|(n, v)| (n.to_string(), v)),
+            });
+        }
+    }
+    rows
+}
+
+/// A markdown table of the rows, ours beside the peer's number and the difference.
+pub fn format_table(rows: &[MoRow]) -> String {
+    let mut s = String::from(
+        "| problem | optimiser | budget | median HV ratio | per seed | median IGD | peer | peer HV ratio | ours - peer | overhead ms/eval |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let per: Vec<String> = r.per_seed_hv_ratio.iter().map(|v| format!("{v:.3}")).collect();
+        let (pn, pv, diff) = match &r.peer {
+            Some((n, v)) => {
+                (n.clone(), format!("{v:.3}"), format!("{:+.3}", r.median_hv_ratio - v))
+            }
+            None => ("-".into(), "-".into(), "-".into()),
+        };
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.3} | {} | {:.4} | {} | {} | {} | {:.3} |\n",
+            r.problem,
+            r.optimizer,
+            r.budget,
+            r.median_hv_ratio,
+            per.join(" "),
+            r.median_igd,
+            pn,
+            pv,
+            diff,
+            r.overhead_ms_per_eval
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_and_json_shape() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+        let row = MoRow {
+            problem: "ZDT1-6d".into(),
+            optimizer: "ParEGO".into(),
+            budget: 100,
+            seeds: vec![1, 2],
+            per_seed_hv_ratio: vec![0.9, 0.8],
+            median_hv_ratio: 0.85,
+            median_igd: 0.01,
+            overhead_ms_per_eval: 1.0,
+            peer: Some(("egobox ParEGO".into(), 0.953)),
+        };
+        let j = row.to_benchmark_json();
+        for k in [
+            "problem",
+            "optimizer",
+            "seeds",
+            "reached",
+            "median_evals_to_target",
+            "per_seed_evals_to_target",
+            "median_best_at_50",
+            "median_best_at_100",
+            "overhead_ms_per_eval",
+            "budget",
+            "median_hv_ratio",
+        ] {
+            assert!(j.get(k).is_some(), "missing {k}");
+        }
+        assert!(j["reached"].is_null());
+        assert_eq!(j["budget"], 100);
+        let t = format_table(&[row]);
+        assert!(t.contains("| ZDT1-6d | ParEGO | 100 | 0.850 |") && t.contains("-0.103"));
+    }
+
+    /// The full benchmark (about a minute on 2 cores): run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn full_benchmark() {
+        let t0 = std::time::Instant::now();
+        let rows = run_mo_benchmarks(&[1, 2, 3, 4, 5]);
+        println!("{}", format_table(&rows));
+        println!("total {:.1} s", t0.elapsed().as_secs_f64());
+        assert_eq!(rows.len(), 14);
+    }
+}
