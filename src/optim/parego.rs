@@ -2,7 +2,9 @@
 //! scalarisation.
 //!
 //! After an initial Latin hypercube, every iteration:
-//! 1. normalises each objective to `[0, 1]` by the smallest and largest values seen;
+//! 1. normalises each objective by its smallest value seen and its largest value on the
+//!    current feasible non-dominated set (Knowles uses the largest value seen; see
+//!    [`ParEgo::front_normalisation`]);
 //! 2. draws a weight vector `lambda` from the simplex lattice
 //!    `{lambda : lambda_j = l_j / s, sum l_j = s}` (`s = 10` for two objectives, 4 for
 //!    three, 3 beyond, as Knowles);
@@ -25,10 +27,11 @@
 //! ## The model
 //! The surrogate step uses a small private Gaussian process (the project's shared Kriging
 //! module was not available when this was written): inputs scaled to the unit cube,
-//! outputs standardised, constant mean estimated by generalised least squares, isotropic
-//! squared-exponential kernel `k(a, b) = exp(-|a - b|^2 / (2 l^2))` with a small nugget,
-//! and the length scale `l` chosen by maximising the concentrated log-likelihood over a
-//! geometric grid refined once around the best value. Expected improvement is maximised
+//! outputs standardised, constant mean estimated by generalised least squares,
+//! squared-exponential kernel `k(a, b) = exp(-sum_k (a_k - b_k)^2 / (2 l_k^2))` with a small
+//! nugget; the length scales maximise the concentrated log-likelihood, found cheaply: a
+//! common `l` on a geometric grid (refined once), then one coordinate sweep rescaling each
+//! `l_k` by 1/3, 1/1.7, 1.7 or 3 where that helps (about 40 Cholesky factorisations). Expected improvement is maximised
 //! over random points, Gaussian perturbations of the best records (clamped to the bounds,
 //! which puts many candidates exactly on them) and a short (1+1) local search from the
 //! best candidates.
@@ -70,6 +73,11 @@ pub struct ParEgo {
     pub max_model_points: usize,
     /// Random candidates per expected-improvement search. Default 1000.
     pub candidates: usize,
+    /// Normalise each objective from its smallest value to the largest value on the
+    /// current feasible non-dominated set (instead of the largest value seen, Knowles'
+    /// choice), so that the weight vectors spread the points along the front rather than
+    /// crowd them where the range of the dominated points is large. Default true.
+    pub front_normalisation: bool,
 }
 
 impl Default for ParEgo {
@@ -80,6 +88,7 @@ impl Default for ParEgo {
             lattice: None,
             max_model_points: 150,
             candidates: 1000,
+            front_normalisation: true,
         }
     }
 }
@@ -128,9 +137,19 @@ struct Gp {
     alpha: Vec<f64>,
     mu: f64,
     sigma2: f64,
-    length: f64,
+    /// Kernel weights `theta_k = 1 / (2 l_k^2)`, one per input.
+    theta: Vec<f64>,
     y_mean: f64,
     y_std: f64,
+}
+
+/// One fit for given kernel weights.
+struct FitAt {
+    ll: f64,
+    l: Vec<f64>,
+    alpha: Vec<f64>,
+    mu: f64,
+    sigma2: f64,
 }
 
 fn sq_dist(a: &[f64], b: &[f64]) -> f64 {
@@ -138,59 +157,72 @@ fn sq_dist(a: &[f64], b: &[f64]) -> f64 {
 }
 
 impl Gp {
-    /// Fit with the length scale of largest concentrated likelihood.
+    /// Fit the kernel weights by concentrated likelihood: first a common length scale on a
+    /// geometric grid (refined once), then one coordinate sweep that rescales each input's
+    /// length scale by factors 1/3, 1/1.7, 1.7, 3 when that raises the likelihood.
     fn fit(x: Vec<Vec<f64>>, y: &[f64]) -> Option<Gp> {
         let n = y.len();
         if n < 2 {
             return None;
         }
+        let d = x[0].len();
         let y_mean = y.iter().sum::<f64>() / n as f64;
         let var = y.iter().map(|v| (v - y_mean).powi(2)).sum::<f64>() / n as f64;
         let y_std = if var > 0.0 { var.sqrt() } else { 1.0 };
         let ys: Vec<f64> = y.iter().map(|v| (v - y_mean) / y_std).collect();
-        let d = x[0].len() as f64;
-        let d2: Vec<f64> = (0..n)
-            .flat_map(|i| (0..n).map(move |j| (i, j)))
-            .map(|(i, j)| sq_dist(&x[i], &x[j]))
-            .collect();
-        let try_fit = |length: f64| Self::fit_length(&x, &d2, &ys, length);
-        let grid: Vec<f64> = (0..10).map(|k| d.sqrt() * 0.02 * 1.8f64.powi(k)).collect();
-        let mut best: Option<(f64, f64)> = None;
-        for &l in &grid {
-            if let Some((ll, ..)) = try_fit(l) {
-                if best.is_none_or(|(b, _)| ll > b) {
-                    best = Some((ll, l));
+        // Per-input squared differences, [(i * n + j) * d + k].
+        let mut diffs = vec![0.0; n * n * d];
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..d {
+                    diffs[(i * n + j) * d + k] = (x[i][k] - x[j][k]).powi(2);
                 }
             }
         }
-        let (mut best_ll, mut best_l) = best?;
-        // One refinement between the neighbours of the best grid value.
+        let try_fit = |theta: &[f64]| Self::fit_theta(n, d, &diffs, &ys, theta);
+        let iso = |length: f64| vec![1.0 / (2.0 * length * length); d];
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        let consider = |theta: Vec<f64>, best: &mut Option<(f64, Vec<f64>)>| {
+            if let Some(f) = try_fit(&theta) {
+                if best.as_ref().is_none_or(|(b, _)| f.ll > *b) {
+                    *best = Some((f.ll, theta));
+                }
+            }
+        };
+        for k in 0..10 {
+            consider(iso((d as f64).sqrt() * 0.02 * 1.8f64.powi(k)), &mut best);
+        }
+        let (_, t0) = best.clone()?;
         for f in [0.75, 0.87, 1.15, 1.33] {
-            if let Some((ll, ..)) = try_fit(best_l * f) {
-                if ll > best_ll {
-                    best_ll = ll;
-                    best_l *= f;
+            consider(t0.iter().map(|t| t / (f * f)).collect(), &mut best);
+        }
+        if d > 1 {
+            for k in 0..d {
+                let (_, base) = best.clone()?;
+                for f in [1.0 / 3.0, 1.0 / 1.7, 1.7, 3.0] {
+                    let mut t = base.clone();
+                    t[k] /= f * f;
+                    consider(t, &mut best);
                 }
             }
         }
-        let (_, l, alpha, mu, sigma2) = try_fit(best_l)?;
-        Some(Gp { x, l, alpha, mu, sigma2, length: best_l, y_mean, y_std })
+        let (_, theta) = best?;
+        let f = try_fit(&theta)?;
+        Some(Gp { x, l: f.l, alpha: f.alpha, mu: f.mu, sigma2: f.sigma2, theta, y_mean, y_std })
     }
 
-    /// (log-likelihood, L, alpha, mu, sigma2) for one length scale.
-    #[allow(clippy::type_complexity)]
-    fn fit_length(
-        x: &[Vec<f64>],
-        d2: &[f64],
-        ys: &[f64],
-        length: f64,
-    ) -> Option<(f64, Vec<f64>, Vec<f64>, f64, f64)> {
-        let n = x.len();
-        let inv = 1.0 / (2.0 * length * length);
+    /// The fit for kernel weights `theta`, with the smallest nugget (from 1e-8, times 100
+    /// per failure) that lets the Cholesky factorisation succeed.
+    fn fit_theta(n: usize, d: usize, diffs: &[f64], ys: &[f64], theta: &[f64]) -> Option<FitAt> {
         let mut nugget = 1e-8;
         while nugget < 1e-1 {
             let k = DMatrix::from_fn(n, n, |i, j| {
-                (-d2[i * n + j] * inv).exp() + if i == j { nugget } else { 0.0 }
+                let q: f64 = diffs[(i * n + j) * d..(i * n + j + 1) * d]
+                    .iter()
+                    .zip(theta)
+                    .map(|(a, b)| a * b)
+                    .sum();
+                (-q).exp() + if i == j { nugget } else { 0.0 }
             });
             if let Some(ch) = k.cholesky() {
                 let ones = DVector::from_element(n, 1.0);
@@ -208,7 +240,7 @@ impl Gp {
                     .flat_map(|i| (0..n).map(move |j| (i, j)))
                     .map(|(i, j)| lm[(i, j)])
                     .collect();
-                return Some((ll, l, alpha.as_slice().to_vec(), mu, sigma2));
+                return Some(FitAt { ll, l, alpha: alpha.as_slice().to_vec(), mu, sigma2 });
             }
             nugget *= 100.0;
         }
@@ -218,8 +250,19 @@ impl Gp {
     /// Predicted mean and standard deviation, in the units of the fitted `y`.
     fn predict(&self, p: &[f64]) -> (f64, f64) {
         let n = self.x.len();
-        let inv = 1.0 / (2.0 * self.length * self.length);
-        let k: Vec<f64> = self.x.iter().map(|xi| (-sq_dist(xi, p) * inv).exp()).collect();
+        let k: Vec<f64> = self
+            .x
+            .iter()
+            .map(|xi| {
+                let q: f64 = xi
+                    .iter()
+                    .zip(p)
+                    .zip(&self.theta)
+                    .map(|((a, b), t)| t * (a - b) * (a - b))
+                    .sum();
+                (-q).exp()
+            })
+            .collect();
         let mean = self.mu + k.iter().zip(&self.alpha).map(|(a, b)| a * b).sum::<f64>();
         // v = L^-1 k by forward substitution; var = sigma2 (1 - v.v).
         let mut v = vec![0.0; n];
@@ -285,7 +328,12 @@ struct Data {
 }
 
 impl Data {
-    fn from_records(records: &[Record], bounds: &[(f64, f64)], m: usize) -> Data {
+    fn from_records(
+        records: &[Record],
+        bounds: &[(f64, f64)],
+        m: usize,
+        front_normalisation: bool,
+    ) -> Data {
         let ok: Vec<&Record> = records
             .iter()
             .filter(|r| {
@@ -301,6 +349,22 @@ impl Data {
             for (j, v) in r.objectives().iter().enumerate() {
                 lo[j] = lo[j].min(*v);
                 hi[j] = hi[j].max(*v);
+            }
+        }
+        if front_normalisation {
+            // Ideal point to the nadir of the feasible non-dominated set, when that set
+            // spans every objective.
+            let feas: Vec<Vec<f64>> =
+                ok.iter().filter(|r| r.violation == 0.0).map(|r| r.objectives().to_vec()).collect();
+            let nd = super::pareto::non_dominated(&feas);
+            let mut nadir = vec![f64::NEG_INFINITY; m];
+            for &i in &nd {
+                for j in 0..m {
+                    nadir[j] = nadir[j].max(feas[i][j]);
+                }
+            }
+            if (0..m).all(|j| nadir[j] > lo[j]) {
+                hi = nadir;
             }
         }
         let f = ok
@@ -394,6 +458,17 @@ impl ParEgo {
                 }
             }
         }
+        // Boundary candidates: optima of engineering problems often sit on bounds; snap a
+        // random subset of a good record's coordinates to their nearest bound.
+        for &i in order.iter().take(5) {
+            for _ in 0..self.candidates / 20 {
+                let c: Vec<f64> = data.u[i]
+                    .iter()
+                    .map(|v| if rng.random::<f64>() < 0.3 { v.round() } else { *v })
+                    .collect();
+                cands.push(c);
+            }
+        }
         let mut scored: Vec<(f64, Vec<f64>)> = cands.into_iter().map(|c| (score(&c), c)).collect();
         scored.sort_by(|a, b| b.0.total_cmp(&a.0));
         // (1+1) local search from the three best candidates.
@@ -402,8 +477,12 @@ impl ParEgo {
             let (mut sc, mut c) = (s0, c0);
             let mut step = 0.05;
             for _ in 0..60 {
-                let t: Vec<f64> =
+                let mut t: Vec<f64> =
                     c.iter().map(|v| (v + step * gauss(rng)).clamp(0.0, 1.0)).collect();
+                if rng.random::<f64>() < 0.2 {
+                    let j = rng.random_range(0..d);
+                    t[j] = c[j].round();
+                }
                 let st = score(&t);
                 if st > sc {
                     sc = st;
@@ -458,7 +537,9 @@ impl Optimizer for ParEgo {
         driver.evaluate_batch(&init)?;
         let weights = simplex_lattice(m, self.lattice_for(m));
         loop {
-            let data = driver.with_history(|h| Data::from_records(&h.records, &bounds, m));
+            let data = driver.with_history(|h| {
+                Data::from_records(&h.records, &bounds, m, self.front_normalisation)
+            });
             let mut ws = weights.clone();
             ws.shuffle(&mut rng);
             let slots: Vec<(Vec<f64>, u64)> =
