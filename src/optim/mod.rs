@@ -20,11 +20,14 @@
 //!   a point outside the bounds, so an optimiser bug never evaluates outside them.
 
 pub mod doe;
+pub mod ego;
 pub mod mo_benchmark;
 pub mod mo_problems;
 pub mod nsga2;
 pub mod parego;
 pub mod pareto;
+pub mod rbf_opt;
+pub mod trust_region;
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;
