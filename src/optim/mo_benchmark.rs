@@ -12,7 +12,7 @@
 //!
 //! Cases: ZDT1/2/3 with 30 variables, NSGA-II pop 100, at 1 000 and 10 000 evaluations;
 //! BNH, NSGA-II pop 100, at 500 and 2 000; ZDT1 with 6 variables at 100 and 200 for
-//! ParEGO, NSGA-II pop 20 and random sampling.
+//! ParEGO (shared Kriging and with the minimal GP), NSGA-II pop 20 and random sampling.
 
 use rand::Rng as _;
 use rayon::prelude::*;
@@ -62,7 +62,8 @@ pub struct MoRow {
     /// Median IGD of the front to 1000 points of the true front.
     pub median_igd: f64,
     /// Median optimiser overhead (wall time outside the objective) per evaluation, ms,
-    /// of the whole run the row was read from.
+    /// of the whole run the row was read from. The seeds run in parallel, so on a machine
+    /// with fewer cores than seeds this is an upper bound.
     pub overhead_ms_per_eval: f64,
     /// The peer's name and median ratio at this budget, when peers.md gives one.
     pub peer: Option<(String, f64)>,
@@ -111,7 +112,7 @@ struct Case {
     budgets: Vec<(usize, Option<(&'static str, f64)>)>,
 }
 
-fn cases() -> Vec<Case> {
+fn cases(with_minimal_parego: bool) -> Vec<Case> {
     let pymoo = "pymoo NSGA-II (pop 100)";
     let mut out = Vec::new();
     for (p, lo, hi) in [
@@ -143,6 +144,11 @@ fn cases() -> Vec<Case> {
         ),
         (Box::new(RandomSampling), ("random sampling", 0.000), ("random sampling", 0.000)),
     ];
+    let mut six: Vec<_> = six.into_iter().collect();
+    if with_minimal_parego {
+        let egobox = (("egobox ParEGO", 0.953), ("egobox ParEGO", 0.961));
+        six.insert(1, (Box::new(ParEgo::minimal()) as Box<dyn Optimizer>, egobox.0, egobox.1));
+    }
     for (opt, p100, p200) in six {
         out.push(Case {
             problem: Box::new(Zdt::zdt1(6)),
@@ -154,10 +160,21 @@ fn cases() -> Vec<Case> {
 }
 
 /// Run the multi-objective benchmark over `seeds` (the peers used 1-5): one row per
-/// (problem, optimiser, budget). Seeds run in parallel; each run is deterministic.
+/// (problem, optimiser, budget), 14 rows. Seeds run in parallel; each run is
+/// deterministic. About 85 s on 2 cores for 5 seeds, most of it ParEGO.
 pub fn run_mo_benchmarks(seeds: &[u64]) -> Vec<MoRow> {
+    run_cases(cases(false), seeds)
+}
+
+/// [`run_mo_benchmarks`] plus the rows of ParEGO with its minimal private GP
+/// ([`ParEgo::minimal`]) on ZDT1-6d: 16 rows, about 120 s on 2 cores for 5 seeds.
+pub fn run_mo_benchmarks_extended(seeds: &[u64]) -> Vec<MoRow> {
+    run_cases(cases(true), seeds)
+}
+
+fn run_cases(cases: Vec<Case>, seeds: &[u64]) -> Vec<MoRow> {
     let mut rows = Vec::new();
-    for case in cases() {
+    for case in cases {
         let p = case.problem.as_ref();
         let max_budget = case.budgets.iter().map(|b| b.0).max().unwrap_or(0);
         let truth = p.true_front(1000);
@@ -269,14 +286,14 @@ mod tests {
         assert!(t.contains("| ZDT1-6d | ParEGO | 100 | 0.850 |") && t.contains("-0.103"));
     }
 
-    /// The full benchmark (about a minute on 2 cores): run with `--ignored --nocapture`.
+    /// The extended benchmark (about 2 minutes on 2 cores): run with `--ignored --nocapture`.
     #[test]
     #[ignore]
     fn full_benchmark() {
         let t0 = std::time::Instant::now();
-        let rows = run_mo_benchmarks(&[1, 2, 3, 4, 5]);
+        let rows = run_mo_benchmarks_extended(&[1, 2, 3, 4, 5]);
         println!("{}", format_table(&rows));
         println!("total {:.1} s", t0.elapsed().as_secs_f64());
-        assert_eq!(rows.len(), 14);
+        assert_eq!(rows.len(), 16);
     }
 }

@@ -10,31 +10,37 @@
 //!    three, 3 beyond, as Knowles);
 //! 3. scalarises every record by the augmented Chebyshev function
 //!    `f_lambda = max_j(lambda_j f_j) + rho sum_j lambda_j f_j` (`rho = 0.05`);
-//!    constraints are handled by a penalty: an infeasible record gets the largest feasible
-//!    `f_lambda` plus its violation divided by the largest finite violation seen, so every
-//!    infeasible point models worse than every feasible one and less infeasible ones better;
-//!    failed evaluations are left out of the model;
-//! 4. fits a Gaussian-process (Kriging) model of `f_lambda` (at most
-//!    [`ParEgo::max_model_points`] records: the best half by `f_lambda` and the rest
-//!    drawn at random, as Knowles) and picks the point of largest expected improvement
-//!    over the best modelled value.
+//! 4. fits a Gaussian-process (Kriging) model of `f_lambda` and picks the point of largest
+//!    expected improvement over the best feasible modelled value (see "The models").
 //!
 //! With a batch size `q > 1` ([`crate::optim::RunSettings::batch_size`]) `q` different
 //! weight vectors give `q` models and `q` points per iteration, evaluated together by one
 //! [`Driver::evaluate_batch`]; the `q` models are fitted in parallel, each from its own
 //! seeded random stream, so a run does not depend on the thread count.
 //!
-//! ## The model
-//! The surrogate step uses a small private Gaussian process (the project's shared Kriging
-//! module was not available when this was written): inputs scaled to the unit cube,
-//! outputs standardised, constant mean estimated by generalised least squares,
-//! squared-exponential kernel `k(a, b) = exp(-sum_k (a_k - b_k)^2 / (2 l_k^2))` with a small
-//! nugget; the length scales maximise the concentrated log-likelihood, found cheaply: a
-//! common `l` on a geometric grid (refined once), then one coordinate sweep rescaling each
-//! `l_k` by 1/3, 1/1.7, 1.7 or 3 where that helps (about 40 Cholesky factorisations). Expected improvement is maximised
-//! over random points, Gaussian perturbations of the best records (clamped to the bounds,
-//! which puts many candidates exactly on them) and a short (1+1) local search from the
-//! best candidates.
+//! ## The models ([`ParEgoModel`])
+//! * **Shared** (default): the project's Kriging and EGO infill,
+//!   [`crate::optim::ego::propose`], on the scalarised values of all successful records.
+//!   Constraints are modelled: each gets its own Kriging model and the expected improvement
+//!   is multiplied by the probability of feasibility; failed evaluations are handled as EGO
+//!   handles them. The default settings are a cheap form of EGO's (one likelihood start of
+//!   20 L-BFGS iterations, two gradient-ascent starts of 20 steps), because each iteration
+//!   fits a fresh model for a new weight vector.
+//! * **Minimal**: a small private Gaussian process, several times cheaper: inputs scaled to
+//!   the unit cube, outputs standardised, constant mean by generalised least squares,
+//!   squared-exponential kernel `k(a, b) = exp(-sum_k (a_k - b_k)^2 / (2 l_k^2))` with a small
+//!   nugget; the length scales maximise the concentrated log-likelihood, found cheaply: a
+//!   common `l` on a geometric grid (refined once), then one coordinate sweep rescaling each
+//!   `l_k` by 1/3, 1/1.7, 1.7 or 3 where that helps (about 40 Cholesky factorisations). At
+//!   most [`ParEgo::max_model_points`] records enter the model (the best half by
+//!   `f_lambda`, the rest drawn at random, as Knowles). Constraints are handled by a
+//!   penalty: an infeasible record gets the largest feasible `f_lambda` plus 0.1 plus its
+//!   violation divided by the largest finite violation seen, so every infeasible point
+//!   models worse than every feasible one and less infeasible ones better; failed
+//!   evaluations are left out. Expected improvement (in logarithms, with the asymptotic
+//!   tail) is maximised over random points, Gaussian perturbations of the best records
+//!   (clamped to the bounds), copies of them with coordinates snapped to a bound, and a
+//!   short (1+1) local search from the best three candidates.
 //!
 //! The initial design defaults to `2 (d + 1)` points instead of Knowles' `11 d - 1`: the
 //! budgets that matter here (100-200 evaluations) leave too few model-based iterations
@@ -53,15 +59,31 @@ use rand::Rng as _;
 use rayon::prelude::*;
 
 use super::doe::{latin_hypercube, to_bounds, to_unit};
+use super::ego::{propose, EgoSettings};
 use super::{Driver, Optimizer, Record, Stop};
 use crate::util::{rng, Rng};
 
 /// Random stream of ParEGO.
 const STREAM: u64 = 0x5061_7245;
 
+/// Which Gaussian-process model ParEGO fits to the scalarised objective.
+#[derive(Debug, Clone)]
+pub enum ParEgoModel {
+    /// The small private GP of this module (grid-searched anisotropic length scales,
+    /// penalty for infeasible records). Cheap: about 40 factorisations per iteration.
+    Minimal,
+    /// The shared Kriging/EGO infill of [`crate::optim::ego::propose`] with these settings:
+    /// likelihood by multi-start L-BFGS, constraints modelled by their own Kriging models
+    /// and the probability of feasibility (no penalty). More expensive.
+    Shared(EgoSettings),
+}
+
 /// ParEGO settings.
 #[derive(Debug, Clone)]
 pub struct ParEgo {
+    /// The surrogate of the scalarised objective. Default: [`ParEgoModel::Shared`] with
+    /// [`ParEgo::cheap_ego_settings`].
+    pub model: ParEgoModel,
     /// Size of the initial Latin hypercube; `None` (default) means `2 (d + 1)`.
     pub initial_samples: Option<usize>,
     /// Augmentation weight `rho` of the Chebyshev scalarisation. Default 0.05.
@@ -69,9 +91,11 @@ pub struct ParEgo {
     /// Lattice parameter `s` of the weight vectors; `None` (default) means 10 for two
     /// objectives, 4 for three, 3 beyond.
     pub lattice: Option<usize>,
-    /// Largest number of records in one model (keeps the `O(n^3)` fit cheap). Default 150.
+    /// Largest number of records in one [`ParEgoModel::Minimal`] model (keeps the
+    /// `O(n^3)` fit cheap). Default 150.
     pub max_model_points: usize,
-    /// Random candidates per expected-improvement search. Default 1000.
+    /// Random candidates per expected-improvement search of [`ParEgoModel::Minimal`].
+    /// Default 1000.
     pub candidates: usize,
     /// Normalise each objective from its smallest value to the largest value on the
     /// current feasible non-dominated set (instead of the largest value seen, Knowles'
@@ -83,6 +107,7 @@ pub struct ParEgo {
 impl Default for ParEgo {
     fn default() -> Self {
         ParEgo {
+            model: ParEgoModel::Shared(ParEgo::cheap_ego_settings()),
             initial_samples: None,
             rho: 0.05,
             lattice: None,
@@ -325,6 +350,8 @@ struct Data {
     f: Vec<Vec<f64>>,
     /// Their total violations (0 when feasible).
     violation: Vec<f64>,
+    /// Their indices in the history.
+    index: Vec<usize>,
 }
 
 impl Data {
@@ -334,15 +361,16 @@ impl Data {
         m: usize,
         front_normalisation: bool,
     ) -> Data {
-        let ok: Vec<&Record> = records
-            .iter()
-            .filter(|r| {
+        let index: Vec<usize> = (0..records.len())
+            .filter(|&i| {
+                let r = &records[i];
                 r.result.is_ok()
                     && r.objectives().len() == m
                     && r.objectives().iter().all(|v| v.is_finite())
                     && r.violation.is_finite()
             })
             .collect();
+        let ok: Vec<&Record> = index.iter().map(|&i| &records[i]).collect();
         let mut lo = vec![f64::INFINITY; m];
         let mut hi = vec![f64::NEG_INFINITY; m];
         for r in &ok {
@@ -381,6 +409,7 @@ impl Data {
             u: ok.iter().map(|r| to_unit(&r.x, bounds)).collect(),
             f,
             violation: ok.iter().map(|r| r.violation).collect(),
+            index,
         }
     }
 
@@ -407,6 +436,22 @@ impl Data {
 }
 
 impl ParEgo {
+    /// The EGO settings of the default model: one likelihood start of 20 L-BFGS
+    /// iterations, two gradient-ascent starts of 20 steps each.
+    pub fn cheap_ego_settings() -> EgoSettings {
+        let mut es = EgoSettings::default();
+        es.kriging.n_starts = 1;
+        es.kriging.max_iters = 20;
+        es.n_local = 2;
+        es.local_iters = 20;
+        es
+    }
+
+    /// ParEGO with the private minimal GP ([`ParEgoModel::Minimal`]).
+    pub fn minimal() -> Self {
+        ParEgo { model: ParEgoModel::Minimal, ..Default::default() }
+    }
+
     fn lattice_for(&self, m: usize) -> usize {
         self.lattice.unwrap_or(match m {
             0..=2 => 10,
@@ -519,7 +564,10 @@ fn gauss(rng: &mut Rng) -> f64 {
 
 impl Optimizer for ParEgo {
     fn name(&self) -> String {
-        "ParEGO".into()
+        match self.model {
+            ParEgoModel::Shared(_) => "ParEGO".into(),
+            ParEgoModel::Minimal => "ParEGO (minimal GP)".into(),
+        }
     }
 
     fn run(&self, driver: &Driver) -> Result<(), Stop> {
@@ -544,10 +592,45 @@ impl Optimizer for ParEgo {
             ws.shuffle(&mut rng);
             let slots: Vec<(Vec<f64>, u64)> =
                 (0..q).map(|k| (ws[k % ws.len()].clone(), rng.random::<u64>())).collect();
-            let props: Vec<Vec<f64>> = slots
-                .par_iter()
-                .map(|(w, s)| self.propose(&data, w, &data.u, &mut crate::util::rng(*s, STREAM)))
-                .collect();
+            let props: Vec<Vec<f64>> = match &self.model {
+                ParEgoModel::Minimal => slots
+                    .par_iter()
+                    .map(|(w, s)| {
+                        self.propose(&data, w, &data.u, &mut crate::util::rng(*s, STREAM))
+                    })
+                    .collect(),
+                ParEgoModel::Shared(es) => {
+                    let (xs, cs, n) = driver.with_history(|h| {
+                        let xs: Vec<Vec<f64>> = h.records.iter().map(|r| r.x.clone()).collect();
+                        let cs: Vec<Vec<f64>> = h
+                            .records
+                            .iter()
+                            .map(|r| {
+                                r.result.as_ref().map(|e| e.constraints.clone()).unwrap_or_default()
+                            })
+                            .collect();
+                        (xs, cs, h.records.len())
+                    });
+                    let mut es = es.clone();
+                    es.constraint_tolerance = driver.problem().constraint_tolerance();
+                    slots
+                        .par_iter()
+                        .map(|(w, s)| {
+                            // Scalarised values of the successful records, NaN elsewhere.
+                            let mut ys = vec![f64::NAN; n];
+                            for (k, &i) in data.index.iter().enumerate() {
+                                ys[i] = augmented_chebyshev(&data.f[k], w, self.rho);
+                            }
+                            let mut r = crate::util::rng(*s, STREAM);
+                            let p = propose(&xs, &ys, &cs, &bounds, 1, &es, &mut r);
+                            p.first().map_or_else(
+                                || (0..d).map(|_| r.random::<f64>()).collect(),
+                                |x| to_unit(x, &bounds),
+                            )
+                        })
+                        .collect()
+                }
+            };
             // Points of one batch must differ: a repeat is replaced by a random point.
             let mut batch: Vec<Vec<f64>> = Vec::with_capacity(q);
             for p in props {
@@ -601,36 +684,41 @@ mod tests {
 
     #[test]
     fn zdt1_6d_beats_random_clearly() {
+        // Random sampling and NSGA-II reach 0.000 at 100 evaluations here (peers.md and our
+        // benchmark); both ParEGO models are stated to exceed 0.9 (seed 1).
         let p = Zdt::zdt1(6);
-        let r = optimize(
-            &p,
-            &ParEgo::default(),
-            RunSettings { budget: 100, seed: 1, ..Default::default() },
-        );
-        assert_eq!(r.history.records.len(), 100);
-        let ratio = hypervolume(&front_objectives(&r.history, 100), &p.reference_point())
-            / p.true_hypervolume();
-        assert!(ratio > 0.8, "ratio {ratio}");
+        for o in [ParEgo::default(), ParEgo::minimal()] {
+            let r = optimize(&p, &o, RunSettings { budget: 100, seed: 1, ..Default::default() });
+            assert_eq!(r.history.records.len(), 100);
+            let ratio = hypervolume(&front_objectives(&r.history, 100), &p.reference_point())
+                / p.true_hypervolume();
+            assert!(ratio > 0.9, "{}: ratio {ratio}", o.name());
+        }
     }
 
     #[test]
     fn batches_deterministic_and_constraints_respected() {
-        let run = |threads: usize| {
-            rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
-                let s = RunSettings { budget: 40, seed: 4, batch_size: 3, ..Default::default() };
-                optimize(&Bnh, &ParEgo::default(), s).history
-            })
-        };
-        let a = run(1);
-        let b = run(2);
-        let xs =
-            |h: &crate::optim::History| h.records.iter().map(|r| r.x.clone()).collect::<Vec<_>>();
-        assert_eq!(a.records.len(), 40);
-        assert_eq!(xs(&a), xs(&b));
-        let f = front(&a);
-        assert!(f.iter().all(|&i| a.records[i].feasible));
-        let ratio =
-            hypervolume(&front_objectives(&a, 40), &Bnh.reference_point()) / Bnh.true_hypervolume();
-        assert!(ratio > 0.9, "ratio {ratio}");
+        for o in [ParEgo::default(), ParEgo::minimal()] {
+            let run = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                pool.install(|| {
+                    let s =
+                        RunSettings { budget: 40, seed: 4, batch_size: 3, ..Default::default() };
+                    optimize(&Bnh, &o, s).history
+                })
+            };
+            let a = run(1);
+            let b = run(2);
+            let xs = |h: &crate::optim::History| {
+                h.records.iter().map(|r| r.x.clone()).collect::<Vec<_>>()
+            };
+            assert_eq!(a.records.len(), 40);
+            assert_eq!(xs(&a), xs(&b), "{}", o.name());
+            let f = front(&a);
+            assert!(!f.is_empty() && f.iter().all(|&i| a.records[i].feasible));
+            let ratio = hypervolume(&front_objectives(&a, 40), &Bnh.reference_point())
+                / Bnh.true_hypervolume();
+            assert!(ratio > 0.9, "{}: ratio {ratio}", o.name());
+        }
     }
 }
