@@ -17,8 +17,8 @@
 //!
 //! Constraints follow Deb's constraint domination (feasible first, then by total
 //! violation); a failed evaluation counts as infinitely infeasible. All random choices are
-//! made on the calling thread from one ChaCha8 stream seeded by [`RunSettings::seed`]
-//! (`crate::optim::RunSettings`), and the parallel batch returns results in input order,
+//! made on the calling thread from one ChaCha8 stream seeded by the run's seed
+//! ([`crate::optim::RunSettings::seed`]), and the parallel batch returns results in input order,
 //! so a run is identical whatever the number of threads.
 //!
 //! ## References

@@ -126,6 +126,8 @@ pub fn crowding_distance(objectives: &[Vec<f64>], front: &[usize]) -> Vec<f64> {
     }
     let m = objectives[front[0]].len();
     let mut order: Vec<usize> = (0..n).collect();
+    // `k` is the objective, used across several points' vectors: a range loop is clearest.
+    #[allow(clippy::needless_range_loop)]
     for k in 0..m {
         order.sort_by(|&a, &b| {
             objectives[front[a]][k].total_cmp(&objectives[front[b]][k]).then(a.cmp(&b))
@@ -135,7 +137,7 @@ pub fn crowding_distance(objectives: &[Vec<f64>], front: &[usize]) -> Vec<f64> {
         dist[order[0]] = f64::INFINITY;
         dist[order[n - 1]] = f64::INFINITY;
         let range = hi - lo;
-        if !(range > 0.0) || !range.is_finite() {
+        if range.is_nan() || range <= 0.0 || range.is_infinite() {
             continue;
         }
         for w in 1..(n - 1) {
