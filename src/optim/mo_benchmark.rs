@@ -10,6 +10,10 @@
 //! nothing from its budget, so the first `n` evaluations of the long run are exactly a run
 //! with budget `n`).
 //!
+//! pymoo's NSGA-II numbers are of its final population (`result.F`), so the NSGA-II rows
+//! against pymoo also give that measure ([`MoRow::median_hv_ratio_population`], from a
+//! separate run with exactly the row's budget) and compare on it.
+//!
 //! Cases: ZDT1/2/3 with 30 variables, NSGA-II pop 100, at 1 000 and 10 000 evaluations;
 //! BNH, NSGA-II pop 100, at 500 and 2 000; ZDT1 with 6 variables at 100 and 200 for
 //! ParEGO (shared Kriging and with the minimal GP), NSGA-II pop 20 and random sampling.
@@ -21,7 +25,9 @@ use serde::Serialize;
 use super::mo_problems::{Bnh, KnownFront, Zdt};
 use super::nsga2::Nsga2;
 use super::parego::ParEgo;
-use super::pareto::{front_objectives, hypervolume, igd};
+use std::sync::Mutex;
+
+use super::pareto::{front_objectives, hypervolume, igd, non_dominated};
 use super::{optimize, Driver, Optimizer, RunSettings, Stop};
 
 /// Uniform random sampling of the box in batches of 10: the baseline.
@@ -61,6 +67,12 @@ pub struct MoRow {
     pub median_hv_ratio: f64,
     /// Median IGD of the front to 1000 points of the true front.
     pub median_igd: f64,
+    /// For NSGA-II against pymoo: the hypervolume ratio of the feasible non-dominated
+    /// members of the final population of a run with exactly this budget (what pymoo
+    /// reports as `result.F`, and what the peer's number measures), per seed.
+    pub per_seed_hv_ratio_population: Option<Vec<f64>>,
+    /// Median of `per_seed_hv_ratio_population`.
+    pub median_hv_ratio_population: Option<f64>,
     /// Median optimiser overhead (wall time outside the objective) per evaluation, ms,
     /// of the whole run the row was read from. The seeds run in parallel, so on a machine
     /// with fewer cores than seeds this is an upper bound.
@@ -86,6 +98,7 @@ impl MoRow {
             "budget": self.budget,
             "median_hv_ratio": self.median_hv_ratio,
             "per_seed_hv_ratio": self.per_seed_hv_ratio,
+            "median_hv_ratio_population": self.median_hv_ratio_population,
             "peer": self.peer.as_ref().map(|(n, v)| serde_json::json!({"name": n, "median_hv_ratio": v})),
         })
     }
@@ -110,6 +123,39 @@ struct Case {
     problem: Box<dyn KnownFront>,
     optimizer: Box<dyn Optimizer>,
     budgets: Vec<(usize, Option<(&'static str, f64)>)>,
+    /// For NSGA-II whose peer (pymoo) reports its final population: the settings, so that
+    /// each budget is also run on its own to read that population.
+    population_peer: Option<Nsga2>,
+}
+
+/// NSGA-II that keeps its last population.
+struct Recorder<'a>(&'a Nsga2, Mutex<Vec<usize>>);
+
+impl Optimizer for Recorder<'_> {
+    fn name(&self) -> String {
+        self.0.name()
+    }
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let (r, last) = self.0.run_with_population(driver);
+        *self.1.lock().expect("recorder lock") = last;
+        r
+    }
+}
+
+/// Hypervolume ratio of the feasible non-dominated members of NSGA-II's final population.
+fn population_ratio(p: &dyn KnownFront, nsga: &Nsga2, budget: usize, seed: u64) -> f64 {
+    let rec = Recorder(nsga, Mutex::new(Vec::new()));
+    let s = RunSettings { budget, seed, ..Default::default() };
+    let r = optimize(p, &rec, s);
+    let last = rec.1.into_inner().expect("recorder lock");
+    let pts: Vec<Vec<f64>> = last
+        .iter()
+        .map(|&i| &r.history.records[i])
+        .filter(|r| r.feasible)
+        .map(|r| r.objectives().to_vec())
+        .collect();
+    let nd: Vec<Vec<f64>> = non_dominated(&pts).into_iter().map(|i| pts[i].clone()).collect();
+    hypervolume(&nd, &p.reference_point()) / p.true_hypervolume()
 }
 
 fn cases(with_minimal_parego: bool) -> Vec<Case> {
@@ -124,12 +170,14 @@ fn cases(with_minimal_parego: bool) -> Vec<Case> {
             problem: Box::new(p),
             optimizer: Box::new(Nsga2::default()),
             budgets: vec![(1000, Some((pymoo, lo))), (10_000, Some((pymoo, hi)))],
+            population_peer: Some(Nsga2::default()),
         });
     }
     out.push(Case {
         problem: Box::new(Bnh),
         optimizer: Box::new(Nsga2::default()),
         budgets: vec![(500, Some((pymoo, 0.991))), (2000, Some((pymoo, 0.995)))],
+        population_peer: Some(Nsga2::default()),
     });
     let six = [
         (
@@ -154,6 +202,7 @@ fn cases(with_minimal_parego: bool) -> Vec<Case> {
             problem: Box::new(Zdt::zdt1(6)),
             optimizer: opt,
             budgets: vec![(100, Some(p100)), (200, Some(p200))],
+            population_peer: None,
         });
     }
     out
@@ -199,6 +248,9 @@ fn run_cases(cases: Vec<Case>, seeds: &[u64]) -> Vec<MoRow> {
                 .map(|f| hypervolume(f, &p.reference_point()) / p.true_hypervolume())
                 .collect();
             let igds: Vec<f64> = fronts.iter().map(|f| igd(f, &truth)).collect();
+            let pop: Option<Vec<f64>> = case.population_peer.as_ref().map(|nsga| {
+                seeds.par_iter().map(|&seed| population_ratio(p, nsga, *budget, seed)).collect()
+            });
             rows.push(MoRow {
                 problem: p.name(),
                 optimizer: case.optimizer.name(),
@@ -207,6 +259,8 @@ fn run_cases(cases: Vec<Case>, seeds: &[u64]) -> Vec<MoRow> {
                 median_hv_ratio: median(&ratios),
                 per_seed_hv_ratio: ratios,
                 median_igd: median(&igds),
+                median_hv_ratio_population: pop.as_deref().map(median),
+                per_seed_hv_ratio_population: pop,
                 overhead_ms_per_eval: overhead,
                 peer: peer.map(|(n, v)| (n.to_string(), v)),
             });
@@ -215,26 +269,33 @@ fn run_cases(cases: Vec<Case>, seeds: &[u64]) -> Vec<MoRow> {
     rows
 }
 
-/// A markdown table of the rows, ours beside the peer's number and the difference.
+/// A markdown table of the rows, ours beside the peer's number and the difference. The
+/// difference uses the measure the peer used: the final population for pymoo's NSGA-II
+/// rows, all evaluations so far for the others.
 pub fn format_table(rows: &[MoRow]) -> String {
     let mut s = String::from(
-        "| problem | optimiser | budget | median HV ratio | per seed | median IGD | peer | peer HV ratio | ours - peer | overhead ms/eval |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| problem | optimiser | budget | HV ratio, all evals (median) | per seed | HV ratio, final pop | median IGD | peer | peer HV ratio | ours - peer | overhead ms/eval |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let per: Vec<String> = r.per_seed_hv_ratio.iter().map(|v| format!("{v:.3}")).collect();
+        let ours = r.median_hv_ratio_population.unwrap_or(r.median_hv_ratio);
         let (pn, pv, diff) = match &r.peer {
             Some((n, v)) => {
-                (n.clone(), format!("{v:.3}"), format!("{:+.3}", r.median_hv_ratio - v))
+                // Round first so that a tiny negative difference does not print as -0.000.
+                let d = ((ours - v) * 1e3).round() / 1e3 + 0.0;
+                (n.clone(), format!("{v:.3}"), format!("{d:+.3}"))
             }
             None => ("-".into(), "-".into(), "-".into()),
         };
+        let popv = r.median_hv_ratio_population.map_or("-".into(), |v| format!("{v:.3}"));
         s.push_str(&format!(
-            "| {} | {} | {} | {:.3} | {} | {:.4} | {} | {} | {} | {:.3} |\n",
+            "| {} | {} | {} | {:.3} | {} | {} | {:.4} | {} | {} | {} | {:.3} |\n",
             r.problem,
             r.optimizer,
             r.budget,
             r.median_hv_ratio,
             per.join(" "),
+            popv,
             r.median_igd,
             pn,
             pv,
@@ -261,6 +322,8 @@ mod tests {
             per_seed_hv_ratio: vec![0.9, 0.8],
             median_hv_ratio: 0.85,
             median_igd: 0.01,
+            per_seed_hv_ratio_population: None,
+            median_hv_ratio_population: None,
             overhead_ms_per_eval: 1.0,
             peer: Some(("egobox ParEGO".into(), 0.953)),
         };
@@ -283,7 +346,7 @@ mod tests {
         assert!(j["reached"].is_null());
         assert_eq!(j["budget"], 100);
         let t = format_table(&[row]);
-        assert!(t.contains("| ZDT1-6d | ParEGO | 100 | 0.850 |") && t.contains("-0.103"));
+        assert!(t.contains("| ZDT1-6d | ParEGO | 100 | 0.850 |") && t.contains("-0.103"), "{t}");
     }
 
     /// The extended benchmark (about 2 minutes on 2 cores): run with `--ignored --nocapture`.

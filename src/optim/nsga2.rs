@@ -81,15 +81,18 @@ struct Member {
     x: Vec<f64>,
     f: Vec<f64>,
     violation: f64,
+    /// Index of its record in the history.
+    index: usize,
 }
 
 impl Member {
-    fn from_record(r: &Record, m: usize) -> Self {
+    fn from_record(r: &Record, m: usize, index: usize) -> Self {
         let f = r.objectives();
         if r.result.is_ok() && f.len() == m && f.iter().all(|v| v.is_finite()) {
-            Member { x: r.x.clone(), f: f.to_vec(), violation: r.violation }
+            Member { x: r.x.clone(), f: f.to_vec(), violation: r.violation, index }
         } else {
-            Member { x: r.x.clone(), f: vec![f64::INFINITY; m], violation: f64::INFINITY }
+            let f = vec![f64::INFINITY; m];
+            Member { x: r.x.clone(), f, violation: f64::INFINITY, index }
         }
     }
 }
@@ -243,30 +246,53 @@ impl Nsga2 {
     }
 }
 
+impl Nsga2 {
+    /// Run as [`Optimizer::run`] does, and also return the history indices of the last
+    /// population (after its last complete generation's survival; the offspring of a
+    /// generation cut short by the budget are not in it). The non-dominated part of that
+    /// population is what NSGA-II itself reports, as pymoo's `result.F`; [`front`] of the
+    /// history is at least as good.
+    ///
+    /// [`front`]: super::pareto::front
+    pub fn run_with_population(&self, driver: &Driver) -> (Result<(), Stop>, Vec<usize>) {
+        let mut last = Vec::new();
+        let r = self.run_impl(driver, &mut last);
+        (r, last)
+    }
+
+    fn run_impl(&self, driver: &Driver, last: &mut Vec<usize>) -> Result<(), Stop> {
+        let settings = driver.settings();
+        let bounds = driver.bounds().to_vec();
+        let m = driver.problem().n_objectives();
+        let n = self.population.max(4);
+        let mut rng = rng(settings.seed, STREAM);
+        let evaluate = |xs: &[Vec<f64>]| -> Result<Vec<Member>, Stop> {
+            let base = driver.with_history(|h| h.records.len());
+            let recs = driver.evaluate_batch(xs)?;
+            Ok(recs.iter().enumerate().map(|(k, r)| Member::from_record(r, m, base + k)).collect())
+        };
+        // Initial population: the user's points, then a Latin hypercube.
+        let mut init: Vec<Vec<f64>> =
+            settings.initial_points.iter().take(n).map(|x| driver.clamp(x)).collect();
+        let lhs = latin_hypercube(n - init.len(), bounds.len(), &mut rng);
+        init.extend(lhs.iter().map(|u| to_bounds(u, &bounds)));
+        let mut pop = evaluate(&init)?;
+        loop {
+            *last = pop.iter().map(|p| p.index).collect();
+            let kids = self.offspring(&pop, &bounds, n, &mut rng);
+            pop.extend(evaluate(&kids)?);
+            pop = survive(pop, n);
+        }
+    }
+}
+
 impl Optimizer for Nsga2 {
     fn name(&self) -> String {
         format!("NSGA-II (pop {})", self.population)
     }
 
     fn run(&self, driver: &Driver) -> Result<(), Stop> {
-        let settings = driver.settings();
-        let bounds = driver.bounds().to_vec();
-        let m = driver.problem().n_objectives();
-        let n = self.population.max(4);
-        let mut rng = rng(settings.seed, STREAM);
-        // Initial population: the user's points, then a Latin hypercube.
-        let mut init: Vec<Vec<f64>> =
-            settings.initial_points.iter().take(n).map(|x| driver.clamp(x)).collect();
-        let lhs = latin_hypercube(n - init.len(), bounds.len(), &mut rng);
-        init.extend(lhs.iter().map(|u| to_bounds(u, &bounds)));
-        let mut pop: Vec<Member> =
-            driver.evaluate_batch(&init)?.iter().map(|r| Member::from_record(r, m)).collect();
-        loop {
-            let kids = self.offspring(&pop, &bounds, n, &mut rng);
-            let recs = driver.evaluate_batch(&kids)?;
-            pop.extend(recs.iter().map(|r| Member::from_record(r, m)));
-            pop = survive(pop, n);
-        }
+        self.run_impl(driver, &mut Vec::new())
     }
 }
 
