@@ -210,13 +210,13 @@ fn cases(with_minimal_parego: bool) -> Vec<Case> {
 
 /// Run the multi-objective benchmark over `seeds` (the peers used 1-5): one row per
 /// (problem, optimiser, budget), 14 rows. Seeds run in parallel; each run is
-/// deterministic. About 85 s on 2 cores for 5 seeds, most of it ParEGO.
+/// deterministic. About 100 s on 2 cores for 5 seeds, most of it ParEGO.
 pub fn run_mo_benchmarks(seeds: &[u64]) -> Vec<MoRow> {
     run_cases(cases(false), seeds)
 }
 
 /// [`run_mo_benchmarks`] plus the rows of ParEGO with its minimal private GP
-/// ([`ParEgo::minimal`]) on ZDT1-6d: 16 rows, about 120 s on 2 cores for 5 seeds.
+/// ([`ParEgo::minimal`]) on ZDT1-6d: 16 rows, about 140 s on 2 cores for 5 seeds.
 pub fn run_mo_benchmarks_extended(seeds: &[u64]) -> Vec<MoRow> {
     run_cases(cases(true), seeds)
 }
@@ -358,5 +358,29 @@ mod tests {
         println!("{}", format_table(&rows));
         println!("total {:.1} s", t0.elapsed().as_secs_f64());
         assert_eq!(rows.len(), 16);
+    }
+
+    /// The standard benchmark (about 100 s on 2 cores): run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn standard_benchmark() {
+        let t0 = std::time::Instant::now();
+        let rows = run_mo_benchmarks(&[1, 2, 3, 4, 5]);
+        println!("total {:.1} s", t0.elapsed().as_secs_f64());
+        assert_eq!(rows.len(), 14);
+        // NSGA-II within 0.01 of pymoo on every row, ParEGO above NSGA-II and random.
+        for r in &rows {
+            if let (Some(p), Some((_, v))) = (r.median_hv_ratio_population, &r.peer) {
+                assert!(p >= v - 0.01, "{} {} {}: {p} vs {v}", r.problem, r.optimizer, r.budget);
+            }
+        }
+        let at = |o: &str, b: usize| {
+            rows.iter()
+                .find(|r| r.optimizer.starts_with(o) && r.budget == b)
+                .unwrap()
+                .median_hv_ratio
+        };
+        assert!(at("ParEGO", 100) > at("NSGA-II (pop 20)", 100) + 0.5);
+        assert!(at("ParEGO", 200) > at("random", 200) + 0.5);
     }
 }
