@@ -1,0 +1,386 @@
+//! The multi-objective benchmark: hypervolume ratios of catcher's optimisers on the test
+//! problems of [`super::mo_problems`], beside the numbers the peers measured
+//! (`/work/shared/peers.md`: pymoo NSGA-II, egobox ParEGO, random sampling).
+//!
+//! The hypervolume ratio of a run after `n` evaluations is the hypervolume of the feasible
+//! non-dominated records among its first `n` evaluations (all evaluations so far, as the
+//! peers' expensive-budget table), against the peers' reference point, divided by the
+//! true-front hypervolume. Each optimiser runs once per seed at the largest budget of its
+//! row group; the smaller budget is read off the same history (every optimiser here decides
+//! nothing from its budget, so the first `n` evaluations of the long run are exactly a run
+//! with budget `n`).
+//!
+//! pymoo's NSGA-II numbers are of its final population (`result.F`), so the NSGA-II rows
+//! against pymoo also give that measure ([`MoRow::median_hv_ratio_population`], from a
+//! separate run with exactly the row's budget) and compare on it.
+//!
+//! Cases: ZDT1/2/3 with 30 variables, NSGA-II pop 100, at 1 000 and 10 000 evaluations;
+//! BNH, NSGA-II pop 100, at 500 and 2 000; ZDT1 with 6 variables at 100 and 200 for
+//! ParEGO (shared Kriging and with the minimal GP), NSGA-II pop 20 and random sampling.
+
+use rand::Rng as _;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::mo_problems::{Bnh, KnownFront, Zdt};
+use super::nsga2::Nsga2;
+use super::parego::ParEgo;
+use std::sync::Mutex;
+
+use super::pareto::{front_objectives, hypervolume, igd, non_dominated};
+use super::{optimize, Driver, Optimizer, RunSettings, Stop};
+
+/// Uniform random sampling of the box in batches of 10: the baseline.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RandomSampling;
+
+impl Optimizer for RandomSampling {
+    fn name(&self) -> String {
+        "random sampling".into()
+    }
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let mut rng = crate::util::rng(driver.settings().seed, 0x5241_4e44);
+        let b = driver.bounds().to_vec();
+        loop {
+            let xs: Vec<Vec<f64>> = (0..10)
+                .map(|_| b.iter().map(|(lo, hi)| lo + (hi - lo) * rng.random::<f64>()).collect())
+                .collect();
+            driver.evaluate_batch(&xs)?;
+        }
+    }
+}
+
+/// One row of the benchmark: one (problem, optimiser, budget).
+#[derive(Debug, Clone, Serialize)]
+pub struct MoRow {
+    /// Problem name, e.g. `ZDT1-30d`.
+    pub problem: String,
+    /// Optimiser name, e.g. `NSGA-II (pop 100)`.
+    pub optimizer: String,
+    /// Evaluations counted.
+    pub budget: usize,
+    /// The seeds run.
+    pub seeds: Vec<u64>,
+    /// Hypervolume ratio (HV / true-front HV) per seed, in the order of `seeds`.
+    pub per_seed_hv_ratio: Vec<f64>,
+    /// Median of `per_seed_hv_ratio`.
+    pub median_hv_ratio: f64,
+    /// Median IGD of the front to 1000 points of the true front.
+    pub median_igd: f64,
+    /// For NSGA-II against pymoo: the hypervolume ratio of the feasible non-dominated
+    /// members of the final population of a run with exactly this budget (what pymoo
+    /// reports as `result.F`, and what the peer's number measures), per seed.
+    pub per_seed_hv_ratio_population: Option<Vec<f64>>,
+    /// Median of `per_seed_hv_ratio_population`.
+    pub median_hv_ratio_population: Option<f64>,
+    /// Median optimiser overhead (wall time outside the objective) per evaluation, ms,
+    /// of the whole run the row was read from. The seeds run in parallel, so on a machine
+    /// with fewer cores than seeds this is an upper bound.
+    pub overhead_ms_per_eval: f64,
+    /// The peer's name and median ratio at this budget, when peers.md gives one.
+    pub peer: Option<(String, f64)>,
+}
+
+impl MoRow {
+    /// The row in the shape of the `catcher benchmark optimisers` output: the common keys
+    /// (the single-objective ones are `null` here) plus `budget` and `median_hv_ratio`.
+    pub fn to_benchmark_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "problem": self.problem,
+            "optimizer": self.optimizer,
+            "seeds": self.seeds,
+            "reached": null,
+            "median_evals_to_target": null,
+            "per_seed_evals_to_target": null,
+            "median_best_at_50": null,
+            "median_best_at_100": null,
+            "overhead_ms_per_eval": self.overhead_ms_per_eval,
+            "budget": self.budget,
+            "median_hv_ratio": self.median_hv_ratio,
+            "per_seed_hv_ratio": self.per_seed_hv_ratio,
+            "median_hv_ratio_population": self.median_hv_ratio_population,
+            "peer": self.peer.as_ref().map(|(n, v)| serde_json::json!({"name": n, "median_hv_ratio": v})),
+        })
+    }
+}
+
+fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+/// One row group: a problem, an optimiser, the budgets to report, and each budget's peer.
+struct Case {
+    problem: Box<dyn KnownFront>,
+    optimizer: Box<dyn Optimizer>,
+    budgets: Vec<(usize, Option<(&'static str, f64)>)>,
+    /// For NSGA-II whose peer (pymoo) reports its final population: the settings, so that
+    /// each budget is also run on its own to read that population.
+    population_peer: Option<Nsga2>,
+}
+
+/// NSGA-II that keeps its last population.
+struct Recorder<'a>(&'a Nsga2, Mutex<Vec<usize>>);
+
+impl Optimizer for Recorder<'_> {
+    fn name(&self) -> String {
+        self.0.name()
+    }
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        let (r, last) = self.0.run_with_population(driver);
+        *self.1.lock().expect("recorder lock") = last;
+        r
+    }
+}
+
+/// Hypervolume ratio of the feasible non-dominated members of NSGA-II's final population.
+fn population_ratio(p: &dyn KnownFront, nsga: &Nsga2, budget: usize, seed: u64) -> f64 {
+    let rec = Recorder(nsga, Mutex::new(Vec::new()));
+    let s = RunSettings { budget, seed, ..Default::default() };
+    let r = optimize(p, &rec, s);
+    let last = rec.1.into_inner().expect("recorder lock");
+    let pts: Vec<Vec<f64>> = last
+        .iter()
+        .map(|&i| &r.history.records[i])
+        .filter(|r| r.feasible)
+        .map(|r| r.objectives().to_vec())
+        .collect();
+    let nd: Vec<Vec<f64>> = non_dominated(&pts).into_iter().map(|i| pts[i].clone()).collect();
+    hypervolume(&nd, &p.reference_point()) / p.true_hypervolume()
+}
+
+fn cases(with_minimal_parego: bool) -> Vec<Case> {
+    let pymoo = "pymoo NSGA-II (pop 100)";
+    let mut out = Vec::new();
+    for (p, lo, hi) in [
+        (Zdt::zdt1(30), 0.000, 0.969),
+        (Zdt::zdt2(30), 0.000, 0.910),
+        (Zdt::zdt3(30), 0.041, 0.976),
+    ] {
+        out.push(Case {
+            problem: Box::new(p),
+            optimizer: Box::new(Nsga2::default()),
+            budgets: vec![(1000, Some((pymoo, lo))), (10_000, Some((pymoo, hi)))],
+            population_peer: Some(Nsga2::default()),
+        });
+    }
+    out.push(Case {
+        problem: Box::new(Bnh),
+        optimizer: Box::new(Nsga2::default()),
+        budgets: vec![(500, Some((pymoo, 0.991))), (2000, Some((pymoo, 0.995)))],
+        population_peer: Some(Nsga2::default()),
+    });
+    let six = [
+        (
+            Box::new(ParEgo::default()) as Box<dyn Optimizer>,
+            ("egobox ParEGO", 0.953),
+            ("egobox ParEGO", 0.961),
+        ),
+        (
+            Box::new(Nsga2::with_population(20)),
+            ("NSGA-II pop 20", 0.000),
+            ("NSGA-II pop 20", 0.159),
+        ),
+        (Box::new(RandomSampling), ("random sampling", 0.000), ("random sampling", 0.000)),
+    ];
+    let mut six: Vec<_> = six.into_iter().collect();
+    if with_minimal_parego {
+        let egobox = (("egobox ParEGO", 0.953), ("egobox ParEGO", 0.961));
+        six.insert(1, (Box::new(ParEgo::minimal()) as Box<dyn Optimizer>, egobox.0, egobox.1));
+    }
+    for (opt, p100, p200) in six {
+        out.push(Case {
+            problem: Box::new(Zdt::zdt1(6)),
+            optimizer: opt,
+            budgets: vec![(100, Some(p100)), (200, Some(p200))],
+            population_peer: None,
+        });
+    }
+    out
+}
+
+/// Run the multi-objective benchmark over `seeds` (the peers used 1-5): one row per
+/// (problem, optimiser, budget), 14 rows. Seeds run in parallel; each run is
+/// deterministic. About 100 s on 2 cores for 5 seeds, most of it ParEGO.
+pub fn run_mo_benchmarks(seeds: &[u64]) -> Vec<MoRow> {
+    run_cases(cases(false), seeds)
+}
+
+/// [`run_mo_benchmarks`] plus the rows of ParEGO with its minimal private GP
+/// ([`ParEgo::minimal`]) on ZDT1-6d: 16 rows, about 140 s on 2 cores for 5 seeds.
+pub fn run_mo_benchmarks_extended(seeds: &[u64]) -> Vec<MoRow> {
+    run_cases(cases(true), seeds)
+}
+
+fn run_cases(cases: Vec<Case>, seeds: &[u64]) -> Vec<MoRow> {
+    let mut rows = Vec::new();
+    for case in cases {
+        let p = case.problem.as_ref();
+        let max_budget = case.budgets.iter().map(|b| b.0).max().unwrap_or(0);
+        let truth = p.true_front(1000);
+        let runs: Vec<_> = seeds
+            .par_iter()
+            .map(|&seed| {
+                let s = RunSettings { budget: max_budget, seed, ..Default::default() };
+                optimize(p, case.optimizer.as_ref(), s)
+            })
+            .collect();
+        let overhead = median(
+            &runs
+                .iter()
+                .map(|r| 1e3 * r.overhead_seconds / r.history.records.len().max(1) as f64)
+                .collect::<Vec<_>>(),
+        );
+        for (budget, peer) in &case.budgets {
+            let fronts: Vec<Vec<Vec<f64>>> =
+                runs.iter().map(|r| front_objectives(&r.history, *budget)).collect();
+            let ratios: Vec<f64> = fronts
+                .iter()
+                .map(|f| hypervolume(f, &p.reference_point()) / p.true_hypervolume())
+                .collect();
+            let igds: Vec<f64> = fronts.iter().map(|f| igd(f, &truth)).collect();
+            let pop: Option<Vec<f64>> = case.population_peer.as_ref().map(|nsga| {
+                seeds.par_iter().map(|&seed| population_ratio(p, nsga, *budget, seed)).collect()
+            });
+            rows.push(MoRow {
+                problem: p.name(),
+                optimizer: case.optimizer.name(),
+                budget: *budget,
+                seeds: seeds.to_vec(),
+                median_hv_ratio: median(&ratios),
+                per_seed_hv_ratio: ratios,
+                median_igd: median(&igds),
+                median_hv_ratio_population: pop.as_deref().map(median),
+                per_seed_hv_ratio_population: pop,
+                overhead_ms_per_eval: overhead,
+                peer: peer.map(|(n, v)| (n.to_string(), v)),
+            });
+        }
+    }
+    rows
+}
+
+/// A markdown table of the rows, ours beside the peer's number and the difference. The
+/// difference uses the measure the peer used: the final population for pymoo's NSGA-II
+/// rows, all evaluations so far for the others.
+pub fn format_table(rows: &[MoRow]) -> String {
+    let mut s = String::from(
+        "| problem | optimiser | budget | HV ratio, all evals (median) | per seed | HV ratio, final pop | median IGD | peer | peer HV ratio | ours - peer | overhead ms/eval |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let per: Vec<String> = r.per_seed_hv_ratio.iter().map(|v| format!("{v:.3}")).collect();
+        let ours = r.median_hv_ratio_population.unwrap_or(r.median_hv_ratio);
+        let (pn, pv, diff) = match &r.peer {
+            Some((n, v)) => {
+                // Round first so that a tiny negative difference does not print as -0.000.
+                let d = ((ours - v) * 1e3).round() / 1e3 + 0.0;
+                (n.clone(), format!("{v:.3}"), format!("{d:+.3}"))
+            }
+            None => ("-".into(), "-".into(), "-".into()),
+        };
+        let popv = r.median_hv_ratio_population.map_or("-".into(), |v| format!("{v:.3}"));
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.3} | {} | {} | {:.4} | {} | {} | {} | {:.3} |\n",
+            r.problem,
+            r.optimizer,
+            r.budget,
+            r.median_hv_ratio,
+            per.join(" "),
+            popv,
+            r.median_igd,
+            pn,
+            pv,
+            diff,
+            r.overhead_ms_per_eval
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_and_json_shape() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+        let row = MoRow {
+            problem: "ZDT1-6d".into(),
+            optimizer: "ParEGO".into(),
+            budget: 100,
+            seeds: vec![1, 2],
+            per_seed_hv_ratio: vec![0.9, 0.8],
+            median_hv_ratio: 0.85,
+            median_igd: 0.01,
+            per_seed_hv_ratio_population: None,
+            median_hv_ratio_population: None,
+            overhead_ms_per_eval: 1.0,
+            peer: Some(("egobox ParEGO".into(), 0.953)),
+        };
+        let j = row.to_benchmark_json();
+        for k in [
+            "problem",
+            "optimizer",
+            "seeds",
+            "reached",
+            "median_evals_to_target",
+            "per_seed_evals_to_target",
+            "median_best_at_50",
+            "median_best_at_100",
+            "overhead_ms_per_eval",
+            "budget",
+            "median_hv_ratio",
+        ] {
+            assert!(j.get(k).is_some(), "missing {k}");
+        }
+        assert!(j["reached"].is_null());
+        assert_eq!(j["budget"], 100);
+        let t = format_table(&[row]);
+        assert!(t.contains("| ZDT1-6d | ParEGO | 100 | 0.850 |") && t.contains("-0.103"), "{t}");
+    }
+
+    /// The extended benchmark (about 2 minutes on 2 cores): run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn full_benchmark() {
+        let t0 = std::time::Instant::now();
+        let rows = run_mo_benchmarks_extended(&[1, 2, 3, 4, 5]);
+        println!("{}", format_table(&rows));
+        println!("total {:.1} s", t0.elapsed().as_secs_f64());
+        assert_eq!(rows.len(), 16);
+    }
+
+    /// The standard benchmark (about 100 s on 2 cores): run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn standard_benchmark() {
+        let t0 = std::time::Instant::now();
+        let rows = run_mo_benchmarks(&[1, 2, 3, 4, 5]);
+        println!("total {:.1} s", t0.elapsed().as_secs_f64());
+        assert_eq!(rows.len(), 14);
+        // NSGA-II within 0.01 of pymoo on every row, ParEGO above NSGA-II and random.
+        for r in &rows {
+            if let (Some(p), Some((_, v))) = (r.median_hv_ratio_population, &r.peer) {
+                assert!(p >= v - 0.01, "{} {} {}: {p} vs {v}", r.problem, r.optimizer, r.budget);
+            }
+        }
+        let at = |o: &str, b: usize| {
+            rows.iter()
+                .find(|r| r.optimizer.starts_with(o) && r.budget == b)
+                .unwrap()
+                .median_hv_ratio
+        };
+        assert!(at("ParEGO", 100) > at("NSGA-II (pop 20)", 100) + 0.5);
+        assert!(at("ParEGO", 200) > at("random", 200) + 0.5);
+    }
+}
