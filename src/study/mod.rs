@@ -1,1 +1,101 @@
-//! study (to be written).
+//! Parameter studies: many drops in parallel, resumable, one CSV row per case.
+//!
+//! A study file (TOML, see `studies/paper.toml`) names a base machine and a set of cases,
+//! one of
+//!
+//! * an explicit list (`[[case]]`: a name, an optional case `file`, a `set` table of dotted
+//!   key overrides),
+//! * a full-factorial `[grid]` over machine keys (values listed, or
+//!   `{ from, to, count, scale = "linear" | "log" }`),
+//! * a space-filling `[sample]` (`method = "lhs" | "sobol"`, `count`, `seed`, `ranges`),
+//!
+//! plus study-wide fixed overrides (`set`), extra columns to record (`record`) and an
+//! optional `t_end`. [`StudySpec::load`] validates the file once (unknown keys, bad values:
+//! errors name the file, the key and the value); [`StudySpec::resolve`] validates every
+//! case's machine before anything runs, and a case whose machine is invalid becomes a failed
+//! row, never a study-wide error.
+//!
+//! [`run_study`] runs the cases on a rayon pool, appends each finished row to
+//! `DIR/indices.csv` (flushed, so an interrupted study keeps what it finished), skips cases
+//! finished before (same case name and same [`machine_hash`]), and when every case has a row
+//! rewrites the CSV atomically in study order, so the file does not depend on the thread
+//! count or finishing order. It also writes `DIR/study.toml` (the resolved study) and
+//! `DIR/run.json` (what this run did and how long it took).
+//!
+//! * [`spec`]: the study file, expansion of grids and samples, resolution of cases.
+//! * [`sobol`]: the Sobol sequence (Joe and Kuo direction numbers).
+//! * [`table`]: the CSV table (columns, reading, atomic writing).
+//! * [`runner`]: the parallel, resumable driver.
+
+pub mod runner;
+pub mod sobol;
+pub mod spec;
+pub mod table;
+
+pub use runner::{bench_parallel, run_study, Progress, RunConfig, StudyOutcome};
+pub use spec::{machine_hash, CaseSpec, Range, ResolvedCase, SampleMethod, Scale, StudySpec};
+pub use table::StudyTable;
+
+use std::path::PathBuf;
+
+/// A problem with a study file or its output folder. A bad case machine is not an error:
+/// it is a failed row.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// The study file could not be read.
+    #[error("{file}: cannot read: {message}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The OS error.
+        message: String,
+    },
+    /// TOML syntax.
+    #[error("{file}: invalid TOML: {message}")]
+    Syntax {
+        /// The file.
+        file: PathBuf,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// A key's value is wrong, unknown or missing.
+    #[error("{file}: {key} = {value}: {message}")]
+    Field {
+        /// The study file.
+        file: PathBuf,
+        /// Dotted key path in the study file.
+        key: String,
+        /// The offending value as written (or `(missing)`).
+        value: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// Writing or reading the output folder failed.
+    #[error("{path}: {message}")]
+    Output {
+        /// The file or folder.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+impl StudyError {
+    pub(crate) fn field(
+        file: &std::path::Path,
+        key: &str,
+        value: impl ToString,
+        message: impl Into<String>,
+    ) -> Self {
+        StudyError::Field {
+            file: file.to_path_buf(),
+            key: key.to_string(),
+            value: value.to_string(),
+            message: message.into(),
+        }
+    }
+
+    pub(crate) fn output(path: &std::path::Path, e: impl ToString) -> Self {
+        StudyError::Output { path: path.to_path_buf(), message: e.to_string() }
+    }
+}

@@ -1,0 +1,40 @@
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Subcommand};
+
+use catcher::report::paper;
+
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    #[command(subcommand)]
+    which: Which,
+}
+
+#[derive(Subcommand, Debug)]
+enum Which {
+    /// The paper's parameter studies: Tables 4-6 beside ours, Figs. 23-30, the trends.
+    ///
+    /// Reads DIR/indices.csv (from `catcher study studies/paper.toml`) and, if present,
+    /// the sensitivity study's CSV; writes DIR/README.md and DIR/fig23.svg ... fig30.svg.
+    Paper {
+        /// Folder of the paper study.
+        #[arg(long = "study-dir", default_value = "reports/paper")]
+        study_dir: PathBuf,
+        /// Folder of the sensitivity study (studies/paper-sensitivity.toml); skipped if absent.
+        #[arg(long = "sensitivity-dir", default_value = "reports/paper-sensitivity")]
+        sensitivity_dir: PathBuf,
+    },
+}
+
+pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
+    match a.which {
+        Which::Paper { study_dir, sensitivity_dir } => {
+            let files = paper::write_report(&study_dir, &sensitivity_dir)?;
+            for f in files {
+                println!("wrote {}", f.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

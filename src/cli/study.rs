@@ -1,0 +1,97 @@
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use catcher::study::{bench_parallel, run_study, Progress, RunConfig, StudySpec};
+
+#[derive(Args, Debug)]
+pub struct StudyArgs {
+    /// Study file (TOML), e.g. studies/paper.toml.
+    study: PathBuf,
+    /// Output folder (default reports/<study name>/). A rerun on the same folder skips the
+    /// cases finished before (same case name and machine hash).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Print the rows as a JSON array on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Simulate at most N new cases, then stop (resume later by running again).
+    #[arg(long)]
+    limit: Option<usize>,
+    /// Benchmark instead: run the whole study from scratch with each thread count (e.g.
+    /// --bench 1,2) in temporary folders and print the wall times and the speed-up.
+    #[arg(long, value_delimiter = ',')]
+    bench: Vec<usize>,
+}
+
+pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
+    let spec = StudySpec::load(&a.study).map_err(|e| e.to_string())?;
+    if a.jobs == Some(0) {
+        return Err("--jobs 0: need at least one thread".into());
+    }
+    if !a.bench.is_empty() {
+        let t = bench_parallel(&spec, &a.bench).map_err(|e| e.to_string())?;
+        for (j, s) in &t {
+            println!("{} cases, --jobs {j}: {s:.2} s", spec.cases.len());
+        }
+        if let (Some(first), Some(last)) = (t.first(), t.last()) {
+            println!("speed-up --jobs {} over --jobs {}: {:.2}", last.0, first.0, first.1 / last.1);
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let out = a.out.clone().unwrap_or_else(|| super::default_out(&spec.name));
+    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::new(0);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cases, {msg}, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap(),
+        );
+        b.set_message("0 failed");
+        b
+    });
+    let progress = |p: &Progress| {
+        if let Some(b) = &bar {
+            match p {
+                Progress::Started { to_run, .. } => b.set_length(*to_run as u64),
+                Progress::Finished { done, failed, .. } => {
+                    b.set_position(*done as u64);
+                    b.set_message(format!("{failed} failed"));
+                }
+            }
+        }
+    };
+    let config = RunConfig { jobs: a.jobs, limit: a.limit, progress: Some(&progress) };
+    let o = run_study(&spec, &out, &config).map_err(|e| e.to_string())?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if a.json {
+        println!("{:#}", o.table.to_json());
+    } else {
+        println!(
+            "study {}: {} cases, {} run now, {} finished before, {} failed; {:.1} s on {} threads",
+            spec.name, o.total, o.ran, o.skipped, o.failed, o.wall_seconds, o.threads
+        );
+        let st = o.table.column("status").expect("status column");
+        for r in o.table.rows.iter().filter(|r| r[st] != "ok") {
+            println!("  {}: {}", r[0], r[st]);
+        }
+        if !o.complete {
+            println!(
+                "incomplete ({} of {} cases): run again to resume",
+                o.table.rows.len(),
+                o.total
+            );
+        }
+        println!("wrote {}", o.csv.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,357 @@
+//! The driver: resolve, resume, run in parallel, append, sort.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::Write;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::spec::{ResolvedCase, StudySpec};
+use super::table::{csv_line, header, StudyTable};
+use super::StudyError;
+use crate::drop::{simulate, RunOptions, RunStatus, PI_NAMES};
+
+/// What the runner reports while it works (for progress bars).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Progress<'a> {
+    /// Before the first case: how many cases, how many were finished before, how many run now.
+    Started {
+        /// Cases in the study.
+        total: usize,
+        /// Cases with a row from an earlier run (skipped).
+        skipped: usize,
+        /// Cases this run will simulate.
+        to_run: usize,
+    },
+    /// A case finished (its row is on disk).
+    Finished {
+        /// Case name.
+        case: &'a str,
+        /// Whether it completed without error.
+        ok: bool,
+        /// Cases finished by this run so far.
+        done: usize,
+        /// Of those, failed ones.
+        failed: usize,
+    },
+}
+
+/// How to run a study.
+#[derive(Default)]
+pub struct RunConfig<'a> {
+    /// Worker threads (default: all cores).
+    pub jobs: Option<usize>,
+    /// Simulate at most this many new cases, then stop (the study stays incomplete and can
+    /// be resumed): for tests and for splitting a long study.
+    pub limit: Option<usize>,
+    /// Called after each case, from worker threads.
+    pub progress: Option<&'a (dyn Fn(&Progress) + Sync)>,
+}
+
+/// What a run did.
+#[derive(Debug, Clone)]
+pub struct StudyOutcome {
+    /// The rows present now, in study order.
+    pub table: StudyTable,
+    /// Cases in the study.
+    pub total: usize,
+    /// Cases simulated (or found invalid) by this run.
+    pub ran: usize,
+    /// Cases skipped because an earlier run finished them.
+    pub skipped: usize,
+    /// Rows whose status is not `ok` (this run and earlier ones).
+    pub failed: usize,
+    /// Whether every case has a row (the CSV is then sorted in study order).
+    pub complete: bool,
+    /// The CSV file.
+    pub csv: PathBuf,
+    /// Wall time of this run, s.
+    pub wall_seconds: f64,
+    /// Worker threads used.
+    pub threads: usize,
+}
+
+/// Flatten a TOML table to dotted keys and displayed values.
+fn flat(t: &toml::Table, prefix: &str, out: &mut BTreeMap<String, String>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+        match v {
+            toml::Value::Table(sub) => flat(sub, &key, out),
+            _ => {
+                out.insert(key, v.to_string());
+            }
+        }
+    }
+}
+
+/// The varied-key columns: keys overridden per case (in order of first appearance), then
+/// `record`, then every other key whose resolved value differs between valid cases
+/// (alphabetical). `name` and `description` are never columns.
+fn varied_columns(spec: &StudySpec, flats: &[Option<BTreeMap<String, String>>]) -> Vec<String> {
+    let mut keys: Vec<String> = Vec::new();
+    let push = |k: &str, keys: &mut Vec<String>| {
+        if !keys.iter().any(|x| x == k) && k != "name" && k != "description" {
+            keys.push(k.to_string());
+        }
+    };
+    for c in &spec.cases {
+        for (k, _) in &c.set {
+            push(k, &mut keys);
+        }
+    }
+    for k in &spec.record {
+        push(k, &mut keys);
+    }
+    let valid: Vec<&BTreeMap<String, String>> = flats.iter().flatten().collect();
+    let all: BTreeSet<&String> = valid.iter().flat_map(|m| m.keys()).collect();
+    for k in all {
+        let first = valid[0].get(k);
+        if valid.iter().any(|m| m.get(k) != first) {
+            push(k, &mut keys);
+        }
+    }
+    keys
+}
+
+fn values_of(
+    case: &ResolvedCase,
+    flat: Option<&BTreeMap<String, String>>,
+    keys: &[String],
+) -> Vec<String> {
+    keys.iter()
+        .map(|k| {
+            flat.and_then(|m| m.get(k).cloned())
+                .or_else(|| {
+                    case.overrides.0.iter().rev().find(|(kk, _)| kk == k).map(|(_, v)| v.clone())
+                })
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_string()
+    }
+}
+
+/// Simulate one case into its row (after the varied-key values).
+fn run_case(case: &ResolvedCase, mut row: Vec<String>) -> (Vec<String>, bool) {
+    let blank = PI_NAMES.len() + 3;
+    match &case.machine {
+        Err(e) => {
+            row.extend(std::iter::repeat_n(String::new(), blank));
+            row.push(format!("invalid machine: {e}"));
+            row.push(String::new());
+            (row, false)
+        }
+        Ok(m) => {
+            let start = Instant::now();
+            let opts = RunOptions { t_end: Some(case.t_end), ..Default::default() };
+            let r = catch_unwind(AssertUnwindSafe(|| simulate(m, &opts)));
+            let wall = start.elapsed().as_secs_f64();
+            match r {
+                Err(p) => {
+                    row.extend(std::iter::repeat_n(String::new(), blank - 1));
+                    row.push(format!("{wall}"));
+                    row.push(format!("simulator panicked: {}", panic_message(&*p)));
+                    row.push(case.hash.clone());
+                    (row, false)
+                }
+                Ok(r) => {
+                    for (_, v) in r.indices.pis() {
+                        row.push(format!("{v}"));
+                    }
+                    row.push(format!("{}", r.indices.backward_whirl_rpm));
+                    row.push(format!("{}", r.energy.residual_percent));
+                    row.push(format!("{wall}"));
+                    let ok = r.status == RunStatus::Completed;
+                    row.push(match &r.status {
+                        RunStatus::Completed => "ok".to_string(),
+                        RunStatus::Failed { t, reason } => {
+                            format!("simulation failed at t = {t} s: {reason}")
+                        }
+                    });
+                    row.push(case.hash.clone());
+                    (row, ok)
+                }
+            }
+        }
+    }
+}
+
+/// Run a study into `out`: resume from `out/indices.csv`, simulate the missing cases in
+/// parallel, append each row as it finishes, and when every case has a row rewrite the CSV
+/// in study order. Errors only for the output folder; a failed case is a row.
+pub fn run_study(
+    spec: &StudySpec,
+    out: &Path,
+    config: &RunConfig,
+) -> Result<StudyOutcome, StudyError> {
+    let start = Instant::now();
+    let cases = spec.resolve();
+    let flats: Vec<Option<BTreeMap<String, String>>> = cases
+        .iter()
+        .map(|c| {
+            c.machine.as_ref().ok().map(|m| {
+                let t: toml::Table = m.to_toml().parse().expect("own TOML parses");
+                let mut f = BTreeMap::new();
+                flat(&t, "", &mut f);
+                f
+            })
+        })
+        .collect();
+    let keys = varied_columns(spec, &flats);
+    let head = header(&keys);
+    let n_head = head.len();
+    std::fs::create_dir_all(out).map_err(|e| StudyError::output(out, e))?;
+    let study_toml = out.join("study.toml");
+    std::fs::write(&study_toml, spec.to_toml(out))
+        .map_err(|e| StudyError::output(&study_toml, e))?;
+    let csv_path = out.join("indices.csv");
+
+    // Resume: rows of an earlier run with the same case name and machine hash.
+    let mut rows: Vec<Option<Vec<String>>> = vec![None; cases.len()];
+    if csv_path.exists() {
+        let old = StudyTable::read(&csv_path)?;
+        let (Some(ci), Some(hi)) = (old.column("case"), old.column("machine_hash")) else {
+            return Err(StudyError::output(
+                &csv_path,
+                "exists but has no case or machine_hash column: not a study table",
+            ));
+        };
+        for r in &old.rows {
+            let Some(c) = cases.iter().find(|c| c.name == r[ci]) else { continue };
+            if c.hash.is_empty() || c.hash != r[hi] || rows[c.index].is_some() {
+                continue;
+            }
+            let mut row = vec![c.name.clone()];
+            row.extend(values_of(c, flats[c.index].as_ref(), &keys));
+            for h in &head[1 + keys.len()..] {
+                row.push(old.column(h).map(|j| r[j].clone()).unwrap_or_default());
+            }
+            rows[c.index] = Some(row);
+        }
+    }
+    let skipped = rows.iter().filter(|r| r.is_some()).count();
+    let kept = StudyTable { header: head.clone(), rows: rows.iter().flatten().cloned().collect() };
+    kept.write_atomic(&csv_path)?;
+
+    let mut pending: Vec<&ResolvedCase> =
+        cases.iter().filter(|c| rows[c.index].is_none()).collect();
+    if let Some(l) = config.limit {
+        pending.truncate(l);
+    }
+    if let Some(p) = config.progress {
+        p(&Progress::Started { total: cases.len(), skipped, to_run: pending.len() });
+    }
+
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&csv_path)
+        .map_err(|e| StudyError::output(&csv_path, e))?;
+    let file = Mutex::new(file);
+    let done = AtomicUsize::new(0);
+    let failed = AtomicUsize::new(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| StudyError::output(out, format!("thread pool: {e}")))?;
+    let threads = pool.current_num_threads();
+    let results: Vec<Result<(usize, Vec<String>), StudyError>> = pool.install(|| {
+        pending
+            .par_iter()
+            .with_max_len(1)
+            .map(|c| {
+                let mut row = vec![c.name.clone()];
+                row.extend(values_of(c, flats[c.index].as_ref(), &keys));
+                let (row, ok) = run_case(c, row);
+                debug_assert_eq!(row.len(), n_head);
+                {
+                    let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+                    f.write_all(&csv_line(&row))
+                        .and_then(|_| f.flush())
+                        .map_err(|e| StudyError::output(&csv_path, e))?;
+                }
+                let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+                let fl = failed.fetch_add(usize::from(!ok), Ordering::SeqCst) + usize::from(!ok);
+                if let Some(p) = config.progress {
+                    p(&Progress::Finished { case: &c.name, ok, done: d, failed: fl });
+                }
+                Ok((c.index, row))
+            })
+            .collect()
+    });
+    let ran = results.len();
+    for r in results {
+        let (i, row) = r?;
+        rows[i] = Some(row);
+    }
+    let complete = rows.iter().all(|r| r.is_some());
+    let status = head.iter().position(|h| h == "status").expect("status column");
+    let table = StudyTable { header: head, rows: rows.into_iter().flatten().collect() };
+    if complete {
+        table.write_atomic(&csv_path)?;
+    }
+    let n_failed = table.rows.iter().filter(|r| r[status] != "ok").count();
+    let wall_seconds = start.elapsed().as_secs_f64();
+    let summary = serde_json::json!({
+        "study": spec.name,
+        "cases": cases.len(),
+        "ran": ran,
+        "skipped": skipped,
+        "failed": n_failed,
+        "complete": complete,
+        "threads": threads,
+        "wall_seconds": wall_seconds,
+        "load_average_at_end": std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" ")),
+        "sum_case_wall_seconds": table
+            .rows
+            .iter()
+            .filter_map(|r| r[n_head - 3].parse::<f64>().ok())
+            .sum::<f64>(),
+    });
+    let run_json = out.join("run.json");
+    std::fs::write(&run_json, format!("{summary:#}\n"))
+        .map_err(|e| StudyError::output(&run_json, e))?;
+    Ok(StudyOutcome {
+        table,
+        total: cases.len(),
+        ran,
+        skipped,
+        failed: n_failed,
+        complete,
+        csv: csv_path,
+        wall_seconds,
+        threads,
+    })
+}
+
+/// Benchmark: run the whole study from scratch once per entry of `jobs` (each into a fresh
+/// temporary folder) and return (jobs, wall seconds). The speed-up of 2 jobs over 1 is
+/// `t[1] / t[2]`; `catcher study STUDY --bench 1,2` prints it.
+pub fn bench_parallel(spec: &StudySpec, jobs: &[usize]) -> Result<Vec<(usize, f64)>, StudyError> {
+    let mut out = Vec::new();
+    for &j in jobs {
+        let dir = std::env::temp_dir().join(format!(
+            "catcher-bench-{}-{}-{j}",
+            spec.name,
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        let o = run_study(spec, &dir, &RunConfig { jobs: Some(j), ..Default::default() })?;
+        out.push((j, o.wall_seconds));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    Ok(out)
+}
