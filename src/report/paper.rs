@@ -730,14 +730,14 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                 };
                 let base = name.trim_end_matches(factor).trim_end_matches('-');
                 let _ = write!(md, "| {name} | {label} |");
-                for pi in 1..=15 {
+                for (pi, moved_pi) in moved.iter_mut().enumerate().skip(1) {
                     let (Some(a), Some(b)) = (s.value(name, pi_col(pi)), ours(base, pi)) else {
                         let _ = write!(md, " - |");
                         continue;
                     };
                     let rel = if b != 0.0 { a / b - 1.0 } else { f64::NAN };
                     if rel.abs() > 0.1 {
-                        moved[pi].push((format!("{label} ({base})"), rel));
+                        moved_pi.push((format!("{label} ({base})"), rel));
                         let _ = write!(md, " **{:+.0}%** |", 100.0 * rel);
                     } else {
                         let _ = write!(md, " {:+.0}% |", 100.0 * rel);

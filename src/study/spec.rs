@@ -70,6 +70,12 @@ pub struct Range {
 impl Range {
     /// The value at `u` in `[0, 1]` (0 gives `from`, 1 gives `to`).
     pub fn at(&self, u: f64) -> f64 {
+        if u == 0.0 {
+            return self.from;
+        }
+        if u == 1.0 {
+            return self.to;
+        }
         match self.scale {
             Scale::Linear => self.from + u * (self.to - self.from),
             Scale::Log => (self.from.ln() + u * (self.to.ln() - self.from.ln())).exp(),
@@ -81,9 +87,7 @@ impl Range {
         match count {
             0 => Vec::new(),
             1 => vec![self.from],
-            n => (0..n)
-                .map(|i| if i + 1 == n { self.to } else { self.at(i as f64 / (n - 1) as f64) })
-                .collect(),
+            n => (0..n).map(|i| self.at(i as f64 / (n - 1) as f64)).collect(),
         }
     }
 
@@ -369,8 +373,18 @@ impl StudySpec {
         })?;
         let f: StudyFile = serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
             .map_err(|e| {
-                let key = e.path().to_string();
+                let mut key = e.path().to_string();
                 let msg = e.into_inner().to_string();
+                // For an unknown field the path names the parent: name the field itself.
+                if let Some(f) =
+                    msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next())
+                {
+                    key = if key == "." || key.is_empty() {
+                        f.to_string()
+                    } else {
+                        format!("{key}.{f}")
+                    };
+                }
                 let value = lookup(&table, &key).map(|v| v.to_string()).unwrap_or_default();
                 StudyError::field(path, &key, value, msg)
             })?;
