@@ -205,6 +205,9 @@ fn resume_after_interruption_runs_each_case_once() {
     assert_eq!(again.cases.len(), 4);
     let fifth = run_study(&again, &d, &RunConfig::default()).unwrap();
     assert_eq!(fifth.ran, 0, "study.toml resolves to the same machines");
+    let fresh = run_study(&again, &d, &RunConfig { fresh: true, ..Default::default() }).unwrap();
+    assert_eq!((fresh.ran, fresh.skipped), (4, 0), "--fresh reruns every case");
+    assert_eq!(StudyTable::read(&d.join("indices.csv")).unwrap().rows.len(), 4);
 }
 
 #[test]

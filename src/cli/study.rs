@@ -24,6 +24,10 @@ pub struct StudyArgs {
     /// Simulate at most N new cases, then stop (resume later by running again).
     #[arg(long)]
     limit: Option<usize>,
+    /// Rerun every case, ignoring the rows of an earlier run (needed after a change of the
+    /// simulator: the resume key is the machine and t_end, not the simulator version).
+    #[arg(long)]
+    fresh: bool,
     /// Benchmark instead: run the whole study from scratch with each thread count (e.g.
     /// --bench 1,2) in temporary folders and print the wall times and the speed-up.
     #[arg(long, value_delimiter = ',')]
@@ -68,7 +72,8 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
             }
         }
     };
-    let config = RunConfig { jobs: a.jobs, limit: a.limit, progress: Some(&progress) };
+    let config =
+        RunConfig { jobs: a.jobs, limit: a.limit, fresh: a.fresh, progress: Some(&progress) };
     let o = run_study(&spec, &out, &config).map_err(|e| e.to_string())?;
     if let Some(b) = &bar {
         b.finish_and_clear();

@@ -482,7 +482,7 @@ pub fn trends(ours: &Lookup, ours_bw: &Lookup) -> Vec<Trend> {
 /// None for a hypothesis).
 const REASONS: [(&[usize], &str); 8] = [
     (&[1, 3], "the placeholder constant CB stiffness (2e7 N/m radial) instead of the speed- and preload-dependent table of the bearing model (Fig. 8): the peak force and how long the rotor rides on the race follow the CB stiffness"),
-    (&[2], "the axial support damper C_sa acting at the 0.086 m/s impact (reference-machine.md expects about 2.2 kN with it, 1.27 kN without)"),
+    (&[2], "the peak is the short impact spike of the light inner race (0.104 kg) on the stiff face contact, shaped by the placeholder axial CB stiffness (1e7 N/m), not the quasi-static spring-mass peak of all 31.75 kg on K_sa (1.27 kN); reference-machine.md puts the known difference on the axial support damper C_sa, which the sensitivity run tests"),
     (&[4], "(none expected: the axial impulse is weight x time)"),
     (&[5, 6], "the race spin-up depends on the friction torque, the Palmgren drag (f0, f1 assumed, not in the paper) and the race inertia; the slow race of the side-load cases rolls at a lower speed"),
     (&[7, 10], "Palmgren factors f0 = 2.0 and f1 = 0.0004 are assumed (the paper does not give them), and F_beta is our reading; drag scales with race speed to the 2/3"),
@@ -554,15 +554,17 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
     let _ = writeln!(md, "## Regenerate\n");
     let _ = writeln!(
         md,
-        "```sh\ncargo run --release -- study studies/paper.toml --out reports/paper \\\n  && \
-         cargo run --release -- study studies/paper-sensitivity.toml \\\n  && cargo run \
+        "```sh\ncargo run --release -- study studies/paper.toml --fresh \\\n  && \
+         cargo run --release -- study studies/paper-sensitivity.toml --fresh \\\n  && cargo run \
          --release -- report paper\n```\n"
     );
     let _ = writeln!(
         md,
-        "The study resumes: cases whose resolved machine (hash in `machine_hash`) is unchanged \
-         are not run again. Delete `reports/paper/indices.csv` to force a full rerun (needed \
-         after a simulator change that does not change the machine files)."
+        "`--fresh` reruns every case. Without it the study resumes: cases whose resolved \
+         machine and t_end (hash in `machine_hash`) are unchanged are not run again, which is \
+         right after an interruption but wrong after a change of the simulator itself. The \
+         benchmark of 1 vs 2 threads: `cargo run --release -- study studies/paper.toml --bench \
+         1,2`."
     );
     if let Some(r) = &run {
         let _ = writeln!(
@@ -625,6 +627,13 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             x.detail
         );
     }
+    let _ = writeln!(
+        md,
+        "\nTrend 10 fails on the paper's own numbers too: at mu_d = 0.1, I-2 (with side load) \
+         has PI 1 = 3264 N and IV-1 (= III-7, without) 2012.6 N; the paper's Fig. 29(a) text \
+         says the peak force with side loads is almost constant before the backward whirl, \
+         so the claim holds only at higher friction."
+    );
     let _ = writeln!(
         md,
         "\nThe CB stiffness rising with preload (Fig. 8) is not an output of a drop; with the \
@@ -722,7 +731,7 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                 let _ = write!(md, "---:|");
             }
             let _ = writeln!(md);
-            let mut moved: Vec<Vec<(String, f64)>> = vec![Vec::new(); 16];
+            let mut moved: Vec<Vec<(String, f64, Option<bool>)>> = vec![Vec::new(); 16];
             for r in &s.rows {
                 let name = &r[0];
                 let Some((factor, label)) = FACTORS.iter().find(|f| name.ends_with(f.0)) else {
@@ -737,7 +746,9 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                     };
                     let rel = if b != 0.0 { a / b - 1.0 } else { f64::NAN };
                     if rel.abs() > 0.1 {
-                        moved_pi.push((format!("{label} ({base})"), rel));
+                        // Toward the paper: closer to its value for the same case.
+                        let toward = paper_value(base, pi).map(|p| (a - p).abs() < (b - p).abs());
+                        moved_pi.push((format!("{label} ({base})"), rel, toward));
                         let _ = write!(md, " **{:+.0}%** |", 100.0 * rel);
                     } else {
                         let _ = write!(md, " {:+.0}% |", 100.0 * rel);
@@ -755,9 +766,28 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                      as the main reason; the reason above stays a **hypothesis**"
                         .to_string()
                 } else {
-                    let list: Vec<String> =
-                        moved[pi].iter().map(|(l, r)| format!("{l}: {:+.0}%", 100.0 * r)).collect();
-                    format!("**checked**: it moves with {}", list.join("; "))
+                    let list: Vec<String> = moved[pi]
+                        .iter()
+                        .map(|(l, r, toward)| {
+                            let dir = match toward {
+                                Some(true) => "toward the paper",
+                                Some(false) => "away from the paper",
+                                None => "no paper value",
+                            };
+                            format!("{l}: {:+.0}%, {dir}", 100.0 * r)
+                        })
+                        .collect();
+                    let any_toward = moved[pi].iter().any(|m| m.2 == Some(true));
+                    format!(
+                        "**checked**: it moves with {}{}",
+                        list.join("; "),
+                        if any_toward {
+                            ""
+                        } else {
+                            ". Every checked change moves it away from the paper: that factor \
+                             is not the reason; the reason above stays a **hypothesis**"
+                        }
+                    )
                 };
                 let _ = writeln!(md, "* PI {pi} ({}): {checked}.", PI_LABELS[pi - 1]);
             }

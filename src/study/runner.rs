@@ -48,6 +48,9 @@ pub struct RunConfig<'a> {
     /// Simulate at most this many new cases, then stop (the study stays incomplete and can
     /// be resumed): for tests and for splitting a long study.
     pub limit: Option<usize>,
+    /// Ignore the rows of an earlier run and simulate every case again (after a change of
+    /// the simulator itself, which the machine hash does not see).
+    pub fresh: bool,
     /// Called after each case, from worker threads.
     pub progress: Option<&'a (dyn Fn(&Progress) + Sync)>,
 }
@@ -220,7 +223,7 @@ pub fn run_study(
 
     // Resume: rows of an earlier run with the same case name and machine hash.
     let mut rows: Vec<Option<Vec<String>>> = vec![None; cases.len()];
-    if csv_path.exists() {
+    if csv_path.exists() && !config.fresh {
         let old = StudyTable::read(&csv_path)?;
         let (Some(ci), Some(hi)) = (old.column("case"), old.column("machine_hash")) else {
             return Err(StudyError::output(
