@@ -261,3 +261,16 @@ fn one_and_two_threads_give_identical_tables() {
     };
     assert_eq!(bytes(&d1), bytes(&d2));
 }
+
+#[test]
+fn constant_cb_stiffness_changes_the_hash_and_is_validated() {
+    let plain = catcher::study::CaseSpec::new("a");
+    let stiff = catcher::study::CaseSpec::new("b").cb_stiffness(5e7, 1e7);
+    let r = StudySpec::new("h", base()).case(plain).case(stiff).resolve();
+    assert!(r[0].machine.is_ok() && r[1].machine.is_ok());
+    assert_ne!(r[0].hash, r[1].hash, "the stiffness is part of the resume key");
+    assert_eq!(r[1].cb_stiffness, Some((5e7, 1e7)));
+    let d = tmp("cb");
+    let e = study(&d, "[[case]]\nname = \"a\"\ncb_stiffness = [-1.0, 1e7]\n").unwrap_err();
+    assert!(e.contains("case[0].cb_stiffness") && e.contains("-1"), "{e}");
+}

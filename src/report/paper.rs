@@ -480,24 +480,32 @@ pub fn trends(ours: &Lookup, ours_bw: &Lookup) -> Vec<Trend> {
 
 /// Why a PI may differ from the paper: (PI numbers, reason, sensitivity factor checked or
 /// None for a hypothesis).
-const REASONS: [(&[usize], &str); 8] = [
-    (&[1, 3], "the placeholder constant CB stiffness (2e7 N/m radial) instead of the speed- and preload-dependent table of the bearing model (Fig. 8): the peak force and how long the rotor rides on the race follow the CB stiffness"),
-    (&[2], "the peak is the short impact spike of the light inner race (0.104 kg) on the stiff face contact, shaped by the placeholder axial CB stiffness (1e7 N/m), not the quasi-static spring-mass peak of all 31.75 kg on K_sa (1.27 kN); reference-machine.md puts the known difference on the axial support damper C_sa, which the sensitivity run tests"),
-    (&[4], "(none expected: the axial impulse is weight x time)"),
-    (&[5, 6], "the race spin-up depends on the friction torque, the Palmgren drag (f0, f1 assumed, not in the paper) and the race inertia; the slow race of the side-load cases rolls at a lower speed"),
-    (&[7, 10], "Palmgren factors f0 = 2.0 and f1 = 0.0004 are assumed (the paper does not give them), and F_beta is our reading; drag scales with race speed to the 2/3"),
-    (&[8, 9], "the maximum power is a short spike (friction force x slip speed at the first hits); it follows the peak force, hence the CB stiffness"),
-    (&[11, 12], "heat integrates the slip power; it follows how long the contact slides before the race catches up"),
-    (&[13, 14, 15], "final whirl rates are 50 ms means of an oscillating orbit (sign changes between neighbouring cases in the paper too); the air gap follows the whirl amplitude, hence the support and CB stiffness"),
+const REASONS: [(&[usize], &str, Option<&str>); 9] = [
+    (&[1, 3], "the placeholder constant CB stiffness (2e7 N/m radial) instead of the speed- and preload-dependent table of the bearing model (Fig. 8): the peak force and how long the rotor rides on the race follow the CB stiffness", Some("cb-radial")),
+    (&[2], "the peak is the short impact spike of the light inner race (0.104 kg) on the stiff face contact, shaped by the placeholder axial CB stiffness (1e7 N/m), not the quasi-static spring-mass peak of all 31.75 kg on K_sa (1.27 kN); reference-machine.md puts the known difference on the axial support damper C_sa (tested too: removing it raises the peak)", Some("cb-axial")),
+    (&[4], "(none expected: the axial impulse is weight x time)", None),
+    (&[5, 6], "the race spin-up depends on the friction torque, the Palmgren drag (f0, f1 assumed, not in the paper) and the race inertia; the slow race of the side-load cases rolls at a lower speed", None),
+    (&[7, 10], "Palmgren factors f0 = 2.0 and f1 = 0.0004 are assumed (the paper does not give them), and F_beta is our reading; drag scales with race speed to the 2/3", None),
+    (&[8, 9], "the maximum power is a short spike (friction force x slip speed at the first hits); it follows the peak force, hence the CB stiffness", Some("cb-radial")),
+    (&[11, 12], "heat integrates the slip power; it follows how long the contact slides before the race catches up", None),
+    (&[13, 14], "final whirl rates are 50 ms means of an oscillating orbit (their sign changes between neighbouring cases in the paper too); the orbit follows the support and CB stiffness", Some("cb-radial")),
+    (&[15], "the air gap follows the whirl amplitude, hence the support and CB stiffness", Some("cb-radial")),
 ];
 
 fn reason_of(pi: usize) -> &'static str {
-    REASONS.iter().find(|(p, _)| p.contains(&pi)).map(|(_, r)| *r).unwrap_or("")
+    REASONS.iter().find(|(p, _, _)| p.contains(&pi)).map(|(_, r, _)| *r).unwrap_or("")
+}
+
+/// The sensitivity factor (case-name suffix prefix) that tests a PI's stated reason.
+fn reason_factor(pi: usize) -> Option<&'static str> {
+    REASONS.iter().find(|(p, _, _)| p.contains(&pi)).and_then(|(_, _, f)| *f)
 }
 
 /// One sensitivity factor: the suffix of its case names in the sensitivity study and a
 /// label.
-const FACTORS: [(&str, &str); 3] = [
+const FACTORS: [(&str, &str); 5] = [
+    ("cb-radial-5e7", "constant CB stiffness radial 2e7 -> 5e7 N/m"),
+    ("cb-axial-5e7", "constant CB stiffness axial 1e7 -> 5e7 N/m"),
     ("band-1e-3", "rolling band 1e-4 -> 1e-3 m/s"),
     ("rtol-1e-7", "relative tolerance 1e-6 -> 1e-7"),
     ("no-axial-damping", "axial support damping 1.75e4 -> 0 N s/m"),
@@ -732,6 +740,8 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             }
             let _ = writeln!(md);
             let mut moved: Vec<Vec<(String, f64, Option<bool>)>> = vec![Vec::new(); 16];
+            // Per PI: (factor, moved toward the paper) of every sensitivity run.
+            let mut tested: Vec<Vec<(&str, bool)>> = vec![Vec::new(); 16];
             for r in &s.rows {
                 let name = &r[0];
                 let Some((factor, label)) = FACTORS.iter().find(|f| name.ends_with(f.0)) else {
@@ -745,6 +755,10 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                         continue;
                     };
                     let rel = if b != 0.0 { a / b - 1.0 } else { f64::NAN };
+                    // Toward the paper by a tenth of the change or more.
+                    let closer = paper_value(base, pi)
+                        .is_some_and(|p| (a - p).abs() < (b - p).abs() && rel.abs() > 0.1);
+                    tested[pi].push((factor, closer));
                     if rel.abs() > 0.1 {
                         // Toward the paper: closer to its value for the same case.
                         let toward = paper_value(base, pi).map(|p| (a - p).abs() < (b - p).abs());
@@ -761,40 +775,45 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                 if !big.iter().any(|b| b.0 == pi) {
                     continue;
                 }
-                let checked = if moved[pi].is_empty() {
-                    "no checked factor moves it by more than 10%: those factors are ruled out \
-                     as the main reason; the reason above stays a **hypothesis**"
-                        .to_string()
+                let list: Vec<String> = moved[pi]
+                    .iter()
+                    .map(|(l, r, toward)| {
+                        let dir = match toward {
+                            Some(true) => "toward the paper",
+                            Some(false) => "away from the paper",
+                            None => "no paper value",
+                        };
+                        format!("{l}: {:+.0}%, {dir}", 100.0 * r)
+                    })
+                    .collect();
+                let moves = if list.is_empty() {
+                    "no sensitivity run moves it by more than 10%".to_string()
                 } else {
-                    let list: Vec<String> = moved[pi]
-                        .iter()
-                        .map(|(l, r, toward)| {
-                            let dir = match toward {
-                                Some(true) => "toward the paper",
-                                Some(false) => "away from the paper",
-                                None => "no paper value",
-                            };
-                            format!("{l}: {:+.0}%, {dir}", 100.0 * r)
-                        })
-                        .collect();
-                    let any_toward = moved[pi].iter().any(|m| m.2 == Some(true));
-                    format!(
-                        "**checked**: it moves with {}{}",
-                        list.join("; "),
-                        if any_toward {
-                            ""
-                        } else {
-                            ". Every checked change moves it away from the paper: that factor \
-                             is not the reason; the reason above stays a **hypothesis**"
-                        }
-                    )
+                    format!("moves with {}", list.join("; "))
                 };
+                let runs: Vec<bool> = reason_factor(pi)
+                    .map(|f| {
+                        tested[pi].iter().filter(|(g, _)| g.starts_with(f)).map(|x| x.1).collect()
+                    })
+                    .unwrap_or_default();
+                let verdict = if runs.is_empty() {
+                    "The stated reason was not tested: a **hypothesis**"
+                } else if runs.iter().any(|x| *x) {
+                    "The stated reason is **supported by a sensitivity run** (that change moves \
+                     it toward the paper)"
+                } else {
+                    "The stated reason was tested and is **not supported** (that change does \
+                     not move it toward the paper): the cause is open"
+                };
+                let checked = format!("{moves}. {verdict}");
                 let _ = writeln!(md, "* PI {pi} ({}): {checked}.", PI_LABELS[pi - 1]);
             }
             let _ = writeln!(
                 md,
-                "\nThe CB stiffness reason (PIs 1, 3, 8, 9, 15) cannot be checked until the \
-                 bearing table lands (the placeholder is not a machine key): a hypothesis."
+                "\nThe `cb-*` runs replace the placeholder constant CB stiffness by a stiffer \
+                 constant (`cb_stiffness` in the study file): they test whether a PI follows the \
+                 CB stiffness at all; the speed- and preload-dependent table itself is tested \
+                 only when it lands."
             );
         }
     }

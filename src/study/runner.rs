@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use super::spec::{ResolvedCase, StudySpec};
 use super::table::{csv_line, header, StudyTable};
 use super::StudyError;
-use crate::drop::{simulate, RunOptions, RunStatus, PI_NAMES};
+use crate::drop::{simulate, simulate_with, ConstantStiffness, RunOptions, RunStatus, PI_NAMES};
 
 /// What the runner reports while it works (for progress bars).
 #[derive(Debug, Clone, PartialEq)]
@@ -78,6 +78,10 @@ pub struct StudyOutcome {
     pub threads: usize,
 }
 
+/// Column of a case's constant CB stiffness (`radial axial`, N/m), present only when a case
+/// sets one.
+pub const CB_COLUMN: &str = "cb_stiffness_n_per_m";
+
 /// Flatten a TOML table to dotted keys and displayed values.
 fn flat(t: &toml::Table, prefix: &str, out: &mut BTreeMap<String, String>) {
     for (k, v) in t {
@@ -127,6 +131,9 @@ fn values_of(
 ) -> Vec<String> {
     keys.iter()
         .map(|k| {
+            if k == CB_COLUMN {
+                return case.cb_stiffness.map(|(a, b)| format!("{a:e} {b:e}")).unwrap_or_default();
+            }
             flat.and_then(|m| m.get(k).cloned())
                 .or_else(|| {
                     case.overrides.0.iter().rev().find(|(kk, _)| kk == k).map(|(_, v)| v.clone())
@@ -159,7 +166,10 @@ fn run_case(case: &ResolvedCase, mut row: Vec<String>) -> (Vec<String>, bool) {
         Ok(m) => {
             let start = Instant::now();
             let opts = RunOptions { t_end: Some(case.t_end), ..Default::default() };
-            let r = catch_unwind(AssertUnwindSafe(|| simulate(m, &opts)));
+            let r = catch_unwind(AssertUnwindSafe(|| match case.cb_stiffness {
+                Some((kr, ka)) => simulate_with(m, Box::new(ConstantStiffness(kr, ka)), &opts),
+                None => simulate(m, &opts),
+            }));
             let wall = start.elapsed().as_secs_f64();
             match r {
                 Err(p) => {
@@ -212,7 +222,10 @@ pub fn run_study(
             })
         })
         .collect();
-    let keys = varied_columns(spec, &flats);
+    let mut keys = varied_columns(spec, &flats);
+    if cases.iter().any(|c| c.cb_stiffness.is_some()) {
+        keys.push(CB_COLUMN.to_string());
+    }
     let head = header(&keys);
     let n_head = head.len();
     std::fs::create_dir_all(out).map_err(|e| StudyError::output(out, e))?;

@@ -137,17 +137,26 @@ pub struct CaseSpec {
     pub file: Option<PathBuf>,
     /// Dotted-key overrides, applied after the study's fixed overrides.
     pub set: Vec<(String, toml::Value)>,
+    /// A constant CB stiffness (radial, axial; N/m) instead of the simulator's own
+    /// speed-dependent model: a sensitivity hook (`cb_stiffness = [K_b, K_ba]` in a case).
+    pub cb_stiffness: Option<(f64, f64)>,
 }
 
 impl CaseSpec {
     /// A case on the study's base machine with no overrides.
     pub fn new(name: impl Into<String>) -> Self {
-        CaseSpec { name: name.into(), file: None, set: Vec::new() }
+        CaseSpec { name: name.into(), file: None, set: Vec::new(), cb_stiffness: None }
     }
 
     /// Add an override (`key` a dotted machine key).
     pub fn set(mut self, key: impl Into<String>, value: impl Into<toml::Value>) -> Self {
         self.set.push((key.into(), value.into()));
+        self
+    }
+
+    /// Simulate with a constant CB stiffness (radial, axial; N/m).
+    pub fn cb_stiffness(mut self, radial: f64, axial: f64) -> Self {
+        self.cb_stiffness = Some((radial, axial));
         self
     }
 
@@ -192,8 +201,11 @@ pub struct ResolvedCase {
     pub machine: Result<Machine, String>,
     /// Simulated time, s (for an invalid machine: the study's `t_end` or 0).
     pub t_end: f64,
-    /// [`machine_hash`] of a valid machine, else empty.
+    /// [`machine_hash`] of a valid machine (with the constant CB stiffness, if any), else
+    /// empty.
     pub hash: String,
+    /// The case's constant CB stiffness, if any.
+    pub cb_stiffness: Option<(f64, f64)>,
 }
 
 /// Hash of a resolved case: FNV-1a 64 of the machine's TOML and the simulated time, as 16
@@ -235,6 +247,8 @@ struct CaseEntry {
     file: Option<String>,
     #[serde(default)]
     set: toml::Table,
+    #[serde(default)]
+    cb_stiffness: Option<[f64; 2]>,
 }
 
 #[derive(Deserialize)]
@@ -335,7 +349,10 @@ impl StudySpec {
         cases: Vec<(String, Vec<(String, toml::Value)>)>,
     ) -> Self {
         let mut s = StudySpec::new(name, base);
-        s.cases = cases.into_iter().map(|(name, set)| CaseSpec { name, file: None, set }).collect();
+        s.cases = cases
+            .into_iter()
+            .map(|(name, set)| CaseSpec { name, file: None, set, cb_stiffness: None })
+            .collect();
         s
     }
 
@@ -460,7 +477,18 @@ impl StudySpec {
                 }
             };
             let set = overrides_of(path, &c.set, &format!("{at}.set"))?;
-            cases.push(CaseSpec { name, file, set });
+            if let Some([a, b]) = c.cb_stiffness {
+                if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
+                    return Err(StudyError::field(
+                        path,
+                        &format!("{at}.cb_stiffness"),
+                        format!("[{a}, {b}]"),
+                        "radial and axial stiffness must be positive numbers in N/m",
+                    ));
+                }
+            }
+            let cb_stiffness = c.cb_stiffness.map(|[a, b]| (a, b));
+            cases.push(CaseSpec { name, file, set, cb_stiffness });
         }
         if let Some(g) = &f.grid {
             let mut axes: Vec<(String, Vec<toml::Value>)> = Vec::new();
@@ -502,7 +530,12 @@ impl StudySpec {
             cases = points
                 .into_iter()
                 .enumerate()
-                .map(|(i, set)| CaseSpec { name: format!("grid-{i:0w$}"), file: None, set })
+                .map(|(i, set)| CaseSpec {
+                    name: format!("grid-{i:0w$}"),
+                    file: None,
+                    set,
+                    cb_stiffness: None,
+                })
                 .collect();
         }
         if let Some(s) = &f.sample {
@@ -545,7 +578,12 @@ impl StudySpec {
             cases = pts
                 .into_iter()
                 .enumerate()
-                .map(|(i, set)| CaseSpec { name: format!("{prefix}-{i:0w$}"), file: None, set })
+                .map(|(i, set)| CaseSpec {
+                    name: format!("{prefix}-{i:0w$}"),
+                    file: None,
+                    set,
+                    cb_stiffness: None,
+                })
                 .collect();
         }
         let mut seen = BTreeMap::new();
@@ -601,7 +639,11 @@ impl StudySpec {
                 });
                 match machine {
                     Ok((m, t_end)) => {
-                        let hash = machine_hash(&m, t_end);
+                        let mut hash = machine_hash(&m, t_end);
+                        if let Some((a, b)) = c.cb_stiffness {
+                            let text = format!("{hash} cb_stiffness {a:e} {b:e}");
+                            hash = format!("{:016x}", crate::util::fnv1a64(text.as_bytes()));
+                        }
                         ResolvedCase {
                             index,
                             name: c.name.clone(),
@@ -609,6 +651,7 @@ impl StudySpec {
                             machine: Ok(m),
                             t_end,
                             hash,
+                            cb_stiffness: c.cb_stiffness,
                         }
                     }
                     Err(e) => ResolvedCase {
@@ -618,6 +661,7 @@ impl StudySpec {
                         machine: Err(e),
                         t_end: self.t_end.unwrap_or(0.0),
                         hash: String::new(),
+                        cb_stiffness: c.cb_stiffness,
                     },
                 }
             })
@@ -664,6 +708,9 @@ impl StudySpec {
                 }
                 if !c.set.is_empty() {
                     t.insert("set".into(), toml::Value::Table(table_of(&c.set)));
+                }
+                if let Some((a, b)) = c.cb_stiffness {
+                    t.insert("cb_stiffness".into(), toml::Value::Array(vec![a.into(), b.into()]));
                 }
                 toml::Value::Table(t)
             })
