@@ -574,20 +574,31 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
          benchmark of 1 vs 2 threads: `cargo run --release -- study studies/paper.toml --bench \
          1,2`."
     );
-    if let Some(r) = &run {
-        let _ = writeln!(
-            md,
-            "\nLast run of the paper study: {} cases run, {} reused, {:.1} s wall on {} threads \
-             (sum of the cases' own wall times {:.1} s); load average at its end {} on a shared \
-             2-core machine.",
-            r["ran"],
-            r["skipped"],
-            r["wall_seconds"].as_f64().unwrap_or(f64::NAN),
-            r["threads"],
-            r["sum_case_wall_seconds"].as_f64().unwrap_or(f64::NAN),
-            r["load_average_at_end"].as_str().unwrap_or("unknown"),
-        );
+    let sens_run: Option<serde_json::Value> =
+        std::fs::read_to_string(sensitivity_dir.join("run.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str(&s).ok());
+    for (what, r) in [("paper study", &run), ("sensitivity study", &sens_run)] {
+        if let Some(r) = r {
+            let _ = writeln!(
+                md,
+                "\nLast run of the {what}: {} cases run, {} reused, {:.1} s wall on {} threads \
+                 (sum of the cases' own wall times {:.1} s); load average at its end {} on a \
+                 shared 2-core machine.",
+                r["ran"],
+                r["skipped"],
+                r["wall_seconds"].as_f64().unwrap_or(f64::NAN),
+                r["threads"],
+                r["sum_case_wall_seconds"].as_f64().unwrap_or(f64::NAN),
+                r["load_average_at_end"].as_str().unwrap_or("unknown"),
+            );
+        }
     }
+    let _ = writeln!(
+        md,
+        "\nThe report itself takes milliseconds; a release build from clean adds about 70 s \
+         (style.md). Both times are from `run.json`, written by `catcher study`."
+    );
     if failed.is_empty() {
         let _ = writeln!(md, "\nAll 19 cases completed.\n");
     } else {

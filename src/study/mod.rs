@@ -22,6 +22,22 @@
 //! count or finishing order. It also writes `DIR/study.toml` (the resolved study) and
 //! `DIR/run.json` (what this run did and how long it took).
 //!
+//! In code (the same runner, e.g. a dense damping sweep for a report):
+//!
+//! ```no_run
+//! use catcher::study::{run_study, CaseSpec, RunConfig, StudySpec};
+//!
+//! let mut spec = StudySpec::new("damping-sweep", "studies/reference-machine.toml")
+//!     .with_t_end(0.5)
+//!     .with_fixed("magnetic_bearing.side_load_x_n", 0.0);
+//! for (i, c) in [876.0, 3500.0, 17500.0, 87600.0].iter().enumerate() {
+//!     spec = spec.case(CaseSpec::new(format!("c{i}")).set("support.radial_damping_n_s_per_m", *c));
+//! }
+//! let out = run_study(&spec, "reports/damping-sweep".as_ref(), &RunConfig::default()).unwrap();
+//! let peak = out.table.value("c0", "peak_radial_force_n");
+//! # let _ = peak;
+//! ```
+//!
 //! * [`spec`]: the study file, expansion of grids and samples, resolution of cases.
 //! * [`sobol`]: the Sobol sequence (Joe and Kuo direction numbers).
 //! * [`table`]: the CSV table (columns, reading, atomic writing).
