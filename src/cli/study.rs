@@ -47,6 +47,20 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
         if let (Some(first), Some(last)) = (t.first(), t.last()) {
             println!("speed-up --jobs {} over --jobs {}: {:.2}", last.0, first.0, first.1 / last.1);
         }
+        // Keep the figures beside the study's results (the paper report quotes them).
+        let out = a.out.clone().unwrap_or_else(|| super::default_out(&spec.name));
+        std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+        let load = std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "));
+        let v = serde_json::json!({
+            "cases": spec.cases.len(),
+            "runs": t.iter().map(|(j, s)| serde_json::json!({"jobs": j, "wall_seconds": s})).collect::<Vec<_>>(),
+            "load_average_at_end": load,
+        });
+        let f = out.join("bench.json");
+        std::fs::write(&f, format!("{v:#}\n")).map_err(|e| format!("{}: {e}", f.display()))?;
+        println!("wrote {}", f.display());
         return Ok(ExitCode::SUCCESS);
     }
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&spec.name));

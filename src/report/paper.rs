@@ -594,6 +594,33 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             );
         }
     }
+    let bench: Option<serde_json::Value> = std::fs::read_to_string(study_dir.join("bench.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str(&s).ok());
+    if let Some(b) = bench {
+        let runs: Vec<(u64, f64)> = b["runs"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|r| Some((r["jobs"].as_u64()?, r["wall_seconds"].as_f64()?)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        if let (Some(first), Some(last)) = (runs.first(), runs.last()) {
+            let _ = writeln!(
+                md,
+                "\nBenchmark (`--bench {}`): {}; speed-up {:.2}; load average at its end {} \
+                 (other builds share the 2 cores, so this understates the speed-up).",
+                runs.iter().map(|r| r.0.to_string()).collect::<Vec<_>>().join(","),
+                runs.iter()
+                    .map(|r| format!("--jobs {} {:.1} s", r.0, r.1))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                first.1 / last.1,
+                b["load_average_at_end"].as_str().unwrap_or("unknown"),
+            );
+        }
+    }
     let _ = writeln!(
         md,
         "\nThe report itself takes milliseconds; a release build from clean adds about 70 s \

@@ -8,8 +8,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use super::spec::{ResolvedCase, StudySpec};
 use super::table::{csv_line, header, StudyTable};
 use super::StudyError;
@@ -81,6 +79,9 @@ pub struct StudyOutcome {
 /// Column of a case's constant CB stiffness (`radial axial`, N/m), present only when a case
 /// sets one.
 pub const CB_COLUMN: &str = "cb_stiffness_n_per_m";
+
+/// A finished case: its index and row, or the error writing the row.
+type CaseOutcome = Result<(usize, Vec<String>), StudyError>;
 
 /// Flatten a TOML table to dotted keys and displayed values.
 fn flat(t: &toml::Table, prefix: &str, out: &mut BTreeMap<String, String>) {
@@ -236,6 +237,18 @@ pub fn run_study(
 
     // Resume: rows of an earlier run with the same case name and machine hash.
     let mut rows: Vec<Option<Vec<String>>> = vec![None; cases.len()];
+    // Cost hints for scheduling: each case's wall time in the earlier table, if any (read
+    // even with `fresh`: they only order the work).
+    let mut cost: BTreeMap<String, f64> = BTreeMap::new();
+    if let Ok(old) = StudyTable::read(&csv_path) {
+        if let (Some(ci), Some(wi)) = (old.column("case"), old.column("wall_seconds")) {
+            for r in &old.rows {
+                if let Ok(w) = r[wi].parse::<f64>() {
+                    cost.insert(r[ci].clone(), w);
+                }
+            }
+        }
+    }
     if csv_path.exists() && !config.fresh {
         let old = StudyTable::read(&csv_path)?;
         let (Some(ci), Some(hi)) = (old.column("case"), old.column("machine_hash")) else {
@@ -266,6 +279,13 @@ pub fn run_study(
     if let Some(l) = config.limit {
         pending.truncate(l);
     }
+    // Longest first (list scheduling): cases of unknown cost first, then by the earlier run's
+    // wall time, descending. The order only affects speed: the final CSV is in study order.
+    pending.sort_by(|a, b| {
+        let ca = cost.get(&a.name).copied().unwrap_or(f64::INFINITY);
+        let cb = cost.get(&b.name).copied().unwrap_or(f64::INFINITY);
+        cb.total_cmp(&ca)
+    });
     if let Some(p) = config.progress {
         p(&Progress::Started { total: cases.len(), skipped, to_run: pending.len() });
     }
@@ -282,30 +302,31 @@ pub fn run_study(
         .build()
         .map_err(|e| StudyError::output(out, format!("thread pool: {e}")))?;
     let threads = pool.current_num_threads();
-    let results: Vec<Result<(usize, Vec<String>), StudyError>> = pool.install(|| {
-        pending
-            .par_iter()
-            .with_max_len(1)
-            .map(|c| {
-                let mut row = vec![c.name.clone()];
-                row.extend(values_of(c, flats[c.index].as_ref(), &keys));
-                let (row, ok) = run_case(c, row);
-                debug_assert_eq!(row.len(), n_head);
-                {
-                    let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
-                    f.write_all(&csv_line(&row))
-                        .and_then(|_| f.flush())
-                        .map_err(|e| StudyError::output(&csv_path, e))?;
-                }
-                let d = done.fetch_add(1, Ordering::SeqCst) + 1;
-                let fl = failed.fetch_add(usize::from(!ok), Ordering::SeqCst) + usize::from(!ok);
-                if let Some(p) = config.progress {
-                    p(&Progress::Finished { case: &c.name, ok, done: d, failed: fl });
-                }
-                Ok((c.index, row))
-            })
-            .collect()
+    // Each pool thread takes the next pending case from a shared counter, so the cases start
+    // in `pending` order (rayon's splitting of a parallel iterator would not keep it).
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<CaseOutcome>> = Mutex::new(Vec::new());
+    pool.broadcast(|_| loop {
+        let k = next.fetch_add(1, Ordering::SeqCst);
+        let Some(c) = pending.get(k) else { break };
+        let mut row = vec![c.name.clone()];
+        row.extend(values_of(c, flats[c.index].as_ref(), &keys));
+        let (row, ok) = run_case(c, row);
+        debug_assert_eq!(row.len(), n_head);
+        let written = {
+            let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+            f.write_all(&csv_line(&row))
+                .and_then(|_| f.flush())
+                .map_err(|e| StudyError::output(&csv_path, e))
+        };
+        let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+        let fl = failed.fetch_add(usize::from(!ok), Ordering::SeqCst) + usize::from(!ok);
+        if let Some(p) = config.progress {
+            p(&Progress::Finished { case: &c.name, ok, done: d, failed: fl });
+        }
+        results.lock().unwrap_or_else(|e| e.into_inner()).push(written.map(|_| (c.index, row)));
     });
+    let results = results.into_inner().unwrap_or_else(|e| e.into_inner());
     let ran = results.len();
     for r in results {
         let (i, row) = r?;
@@ -354,7 +375,8 @@ pub fn run_study(
 }
 
 /// Benchmark: run the whole study from scratch once per entry of `jobs` (each into a fresh
-/// temporary folder) and return (jobs, wall seconds). The speed-up of 2 jobs over 1 is
+/// temporary folder, so without cost hints: cases start in study order) and return (jobs,
+/// wall seconds). The speed-up of 2 jobs over 1 is
 /// `t[1] / t[2]`; `catcher study STUDY --bench 1,2` prints it.
 pub fn bench_parallel(spec: &StudySpec, jobs: &[usize]) -> Result<Vec<(usize, f64)>, StudyError> {
     let mut out = Vec::new();
