@@ -318,7 +318,7 @@ fn check_optimum(f: &Lookup, pi: usize, at: usize) -> Option<(bool, String)> {
     Some((
         interior && near,
         format!(
-            "minimum at {} (C_s = {} N s/mm) of {} (interior and within one step of {})",
+            "minimum at {} (C_s = {} N s/mm) of {} (needs: not at an end, within one step of {})",
             CASE_III[k],
             TABLE3[8 + k].damping_n_s_per_mm,
             fmt_list(&v),
@@ -624,7 +624,7 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
     let _ = writeln!(
         md,
         "\nThe report itself takes milliseconds; a release build from clean adds about 70 s \
-         (style.md). Both times are from `run.json`, written by `catcher study`."
+         (style.md). These times come from `run.json` and `bench.json`, written by `catcher study`."
     );
     if failed.is_empty() {
         let _ = writeln!(md, "\nAll 19 cases completed.\n");
