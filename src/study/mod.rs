@@ -22,6 +22,12 @@
 //! count or finishing order. It also writes `DIR/study.toml` (the resolved study) and
 //! `DIR/run.json` (what this run did and how long it took).
 //!
+//! Resume details: a row is reused when its case name and `machine_hash` match (the hash
+//! covers the resolved machine, `t_end` and a case's constant CB stiffness, not the
+//! simulator's version: use `fresh` after changing the simulator). Rows of invalid machines
+//! have no hash and are redone (instantly) on every run. Rows torn by a kill are dropped.
+//! Cases start longest first by the earlier table's `wall_seconds`, from a shared queue.
+//!
 //! In code (the same runner, e.g. a dense damping sweep for a report):
 //!
 //! ```no_run
