@@ -11,6 +11,8 @@ mod benchmark;
 mod drop;
 mod evaluate;
 mod optimise;
+mod report;
+mod study;
 
 /// catcher: design the catcher bearings of machines on active magnetic bearings.
 ///
@@ -55,6 +57,14 @@ enum Command {
     Benchmark(benchmark::BenchmarkArgs),
     /// Speed figures: the bearing model and a full 1-second drop (medians).
     Bench(bench::BenchArgs),
+    /// Run a parameter study: every case of a study file, in parallel, resumable.
+    ///
+    /// Writes DIR/indices.csv (one row per case: case, the varied keys, the 15 PIs,
+    /// backward_whirl_rpm, energy_residual_percent, wall_seconds, status, machine_hash),
+    /// DIR/study.toml (the resolved study) and DIR/run.json. Default DIR: reports/<study name>/.
+    Study(study::StudyArgs),
+    /// Write a report from results on disk (e.g. `report paper`).
+    Report(report::ReportArgs),
 }
 
 /// Run a parsed command line.
@@ -66,6 +76,8 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Optimise(a) => optimise::run(a),
         Command::Benchmark(a) => benchmark::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Study(a) => study::run(a),
+        Command::Report(a) => report::run(a),
     }
 }
 

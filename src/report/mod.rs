@@ -3,4 +3,5 @@
 pub mod bearing;
 pub mod drop;
 pub mod optimise;
+pub mod paper;
 pub mod plot;
