@@ -1,0 +1,98 @@
+//! The command line's contracts: JSON keys other tools depend on, and error messages.
+
+use std::process::Command;
+
+fn catcher(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_catcher"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn drop_json_has_the_documented_keys() {
+    let (code, out, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.01"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in catcher::drop::PI_NAMES {
+        assert!(v["indices"][k].is_number(), "indices.{k}");
+    }
+    for k in ["rotor_energy_drop_j", "accounted_j", "residual_j", "residual_percent"] {
+        assert!(v["energy"][k].is_number(), "energy.{k}");
+    }
+    for k in ["steps", "rejected_steps", "rhs_evaluations", "wall_seconds", "simulated_seconds"] {
+        assert!(v["solver"][k].is_number(), "solver.{k}");
+    }
+    assert!((v["solver"]["simulated_seconds"].as_f64().unwrap() - 0.01).abs() < 1e-12);
+}
+
+#[test]
+fn set_overrides_are_validated_like_the_file() {
+    let (code, _, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.01", "--set", "rotor.shaft.mass_kg=-2"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("case-I-2.toml") && err.contains("rotor.shaft.mass_kg = -2") && err.contains("positive"), "{err}");
+    let (code, _, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--set", "contact.frictoin=0.2"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("contact.frictoin") && err.contains("unknown field"), "{err}");
+    let (code, _, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--set", "nonsense"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("KEY=VALUE"), "{err}");
+}
+
+#[test]
+fn set_changes_the_result() {
+    let run = |mu: &str| {
+        let (code, out, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.02", "--set", &format!("contact.dynamic_friction={mu}")]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["indices"]["contact_heat_j"].as_f64().unwrap()
+    };
+    let (a, b) = (run("0.1"), run("0.2"));
+    assert!(b > 1.5 * a, "contact heat {a} -> {b}");
+}
+
+#[test]
+fn bearing_json_has_the_documented_keys() {
+    let (code, out, err) = catcher(&["bearing", "studies/reference-machine.toml", "--json", "--speeds", "0,40000", "--preloads", "88.96"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
+    assert_eq!(v.len(), 2);
+    for k in [
+        "speed_rpm",
+        "preload_n",
+        "row_radial_stiffness_n_per_m",
+        "row_axial_stiffness_n_per_m",
+        "cb_radial_stiffness_n_per_m",
+        "cb_axial_stiffness_n_per_m",
+        "contact_angle_inner_deg",
+        "contact_angle_outer_deg",
+        "max_ball_load_n",
+    ] {
+        assert!(v[0][k].is_number(), "{k}");
+    }
+    // CB = both rows; stiffness falls with speed (Fig. 8).
+    let kr = |i: usize| v[i]["cb_radial_stiffness_n_per_m"].as_f64().unwrap();
+    assert!((kr(0) / v[0]["row_radial_stiffness_n_per_m"].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!(kr(1) < kr(0));
+}
+
+#[test]
+fn evaluate_rejects_designs_outside_the_bounds() {
+    let (code, _, err) = catcher(&["evaluate", "objectives/peak-force.toml", "--x", "10"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("outside its bounds") && err.contains("support.radial_damping_n_s_per_m"), "{err}");
+    let (code, _, err) = catcher(&["evaluate", "objectives/peak-force.toml", "--x", "1000,2"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("2 values given"), "{err}");
+}
+
+#[test]
+fn help_explains_every_command() {
+    let (code, out, _) = catcher(&["--help"]);
+    assert_eq!(code, 0);
+    for c in ["drop", "bearing", "evaluate", "optimise", "study", "report", "benchmark", "bench"] {
+        assert!(out.contains(c), "{c} missing from --help");
+    }
+}
