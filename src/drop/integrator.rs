@@ -13,7 +13,7 @@
 /// A first-order system `y' = f(t, y)` of fixed size `N`.
 pub trait System<const N: usize> {
     /// Evaluate the right-hand side.
-    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+    fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
 }
 
 /// Integrator settings.
@@ -96,7 +96,8 @@ pub enum StepFailure {
     },
 }
 
-/// The stepper: holds the current state, the last step's dense output and the controller.
+/// The stepper: holds the current state, the last step's stages (its dense output) and the
+/// controller.
 pub struct Stepper<const N: usize> {
     /// Current time.
     pub t: f64,
@@ -109,21 +110,33 @@ pub struct Stepper<const N: usize> {
     /// Work counters.
     pub counters: Counters,
     settings: Settings<N>,
+    /// The controlled components (finite `atol`), `ctl[..n_ctl]`.
+    ctl: [usize; N],
+    n_ctl: usize,
     err_old: f64,
     rejected_last: bool,
-    // Dense output of the last accepted step [t_prev, t].
+    // The last accepted step [t_prev, t]: its start and its stages; the dense output is
+    // formed from them only when asked for (most steps never are).
     t_prev: f64,
     h_last: f64,
-    r: [[f64; N]; 5],
+    y_prev: [f64; N],
     k: [[f64; N]; 7],
 }
 
 impl<const N: usize> Stepper<N> {
     /// Start at `(t0, y0)`.
-    pub fn new<S: System<N>>(sys: &S, t0: f64, y0: [f64; N], settings: Settings<N>) -> Self {
+    pub fn new<S: System<N>>(sys: &mut S, t0: f64, y0: [f64; N], settings: Settings<N>) -> Self {
         let mut dy = [0.0; N];
         sys.rhs(t0, &y0, &mut dy);
         let h = settings.h0.min(settings.h_max);
+        let mut ctl = [0usize; N];
+        let mut n_ctl = 0;
+        for (i, a) in settings.atol.iter().enumerate() {
+            if a.is_finite() {
+                ctl[n_ctl] = i;
+                n_ctl += 1;
+            }
+        }
         Stepper {
             t: t0,
             y: y0,
@@ -131,11 +144,13 @@ impl<const N: usize> Stepper<N> {
             h,
             counters: Counters { rhs_evaluations: 1, ..Default::default() },
             settings,
+            ctl,
+            n_ctl,
             err_old: 1e-4,
             rejected_last: false,
             t_prev: t0,
             h_last: 0.0,
-            r: [[0.0; N]; 5],
+            y_prev: y0,
             k: [[0.0; N]; 7],
         }
     }
@@ -147,15 +162,16 @@ impl<const N: usize> Stepper<N> {
 
     /// Restart the derivative at the current state (after the state was changed from
     /// outside, e.g. at an event).
-    pub fn reset<S: System<N>>(&mut self, sys: &S) {
+    pub fn reset<S: System<N>>(&mut self, sys: &mut S) {
         sys.rhs(self.t, &self.y, &mut self.dy);
         self.counters.rhs_evaluations += 1;
     }
 
     /// Take one accepted step, not beyond `t_stop`. Rejected attempts are retried inside.
-    pub fn step<S: System<N>>(&mut self, sys: &S, t_stop: f64) -> Result<(), StepFailure> {
+    pub fn step<S: System<N>>(&mut self, sys: &mut S, t_stop: f64) -> Result<(), StepFailure> {
         let s = &self.settings;
         let mut tmp = [0.0; N];
+        let mut ynew = [0.0; N];
         loop {
             let mut h = self.h.min(s.h_max);
             let last = self.t + h >= t_stop - 1e-15 * t_stop.abs().max(1.0);
@@ -167,68 +183,46 @@ impl<const N: usize> Stepper<N> {
             }
             let t = self.t;
             let y = &self.y;
-            self.k[0] = self.dy;
-            let k = &mut self.k;
+            let k0 = &self.dy;
+            let [_, k1, k2, k3, k4, k5, k6] = &mut self.k;
             for i in 0..N {
-                tmp[i] = y[i] + h * A21 * k[0][i];
+                tmp[i] = y[i] + h * A21 * k0[i];
             }
-            sys.rhs(t + C2 * h, &tmp, &mut k[1]);
+            sys.rhs(t + C2 * h, &tmp, k1);
             for i in 0..N {
-                tmp[i] = y[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
+                tmp[i] = y[i] + h * (A31 * k0[i] + A32 * k1[i]);
             }
-            sys.rhs(t + C3 * h, &tmp, &mut k[2]);
+            sys.rhs(t + C3 * h, &tmp, k2);
             for i in 0..N {
-                tmp[i] = y[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
+                tmp[i] = y[i] + h * (A41 * k0[i] + A42 * k1[i] + A43 * k2[i]);
             }
-            sys.rhs(t + C4 * h, &tmp, &mut k[3]);
+            sys.rhs(t + C4 * h, &tmp, k3);
             for i in 0..N {
-                tmp[i] = y[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
+                tmp[i] = y[i] + h * (A51 * k0[i] + A52 * k1[i] + A53 * k2[i] + A54 * k3[i]);
             }
-            sys.rhs(t + C5 * h, &tmp, &mut k[4]);
+            sys.rhs(t + C5 * h, &tmp, k4);
             for i in 0..N {
                 tmp[i] = y[i]
-                    + h * (A61 * k[0][i]
-                        + A62 * k[1][i]
-                        + A63 * k[2][i]
-                        + A64 * k[3][i]
-                        + A65 * k[4][i]);
+                    + h * (A61 * k0[i] + A62 * k1[i] + A63 * k2[i] + A64 * k3[i] + A65 * k4[i]);
             }
-            sys.rhs(t + h, &tmp, &mut k[5]);
-            let mut ynew = [0.0; N];
-            for i in 0..N {
-                ynew[i] = y[i]
-                    + h * (A71 * k[0][i]
-                        + A73 * k[2][i]
-                        + A74 * k[3][i]
-                        + A75 * k[4][i]
-                        + A76 * k[5][i]);
-            }
-            sys.rhs(t + h, &ynew, &mut k[6]);
-            self.counters.rhs_evaluations += 6;
-            // Error estimate.
-            let mut sum = 0.0;
-            let mut n_ctl = 0usize;
+            sys.rhs(t + h, &tmp, k5);
             let mut finite = true;
             for i in 0..N {
-                if !ynew[i].is_finite() {
-                    finite = false;
-                }
-                let at = s.atol[i];
-                if at.is_infinite() {
-                    continue;
-                }
-                let e = h
-                    * (E1 * k[0][i]
-                        + E3 * k[2][i]
-                        + E4 * k[3][i]
-                        + E5 * k[4][i]
-                        + E6 * k[5][i]
-                        + E7 * k[6][i]);
-                let sc = at + s.rtol * y[i].abs().max(ynew[i].abs());
-                sum += (e / sc) * (e / sc);
-                n_ctl += 1;
+                ynew[i] = y[i]
+                    + h * (A71 * k0[i] + A73 * k2[i] + A74 * k3[i] + A75 * k4[i] + A76 * k5[i]);
+                finite &= ynew[i].is_finite();
             }
-            let err = (sum / n_ctl.max(1) as f64).sqrt();
+            sys.rhs(t + h, &ynew, k6);
+            self.counters.rhs_evaluations += 6;
+            // Error estimate over the controlled components.
+            let mut sum = 0.0;
+            for &i in &self.ctl[..self.n_ctl] {
+                let e = h
+                    * (E1 * k0[i] + E3 * k2[i] + E4 * k3[i] + E5 * k4[i] + E6 * k5[i] + E7 * k6[i]);
+                let sc = s.atol[i] + s.rtol * y[i].abs().max(ynew[i].abs());
+                sum += (e / sc) * (e / sc);
+            }
+            let err = (sum / self.n_ctl.max(1) as f64).sqrt();
             if !finite || !err.is_finite() {
                 // Retry smaller; a genuinely non-finite state ends at h_min.
                 self.counters.rejected_steps += 1;
@@ -245,27 +239,14 @@ impl<const N: usize> Stepper<N> {
                 let mut fac = err.max(1e-10).powf(-EXPO) * self.err_old.powf(BETA) * 0.9;
                 fac = fac.clamp(0.2, if self.rejected_last { 1.0 } else { 10.0 });
                 self.err_old = err.max(1e-4);
-                // Dense output coefficients.
-                for i in 0..N {
-                    let ydiff = ynew[i] - y[i];
-                    let bspl = h * k[0][i] - ydiff;
-                    self.r[0][i] = y[i];
-                    self.r[1][i] = ydiff;
-                    self.r[2][i] = bspl;
-                    self.r[3][i] = ydiff - h * k[6][i] - bspl;
-                    self.r[4][i] = h
-                        * (D1 * k[0][i]
-                            + D3 * k[2][i]
-                            + D4 * k[3][i]
-                            + D5 * k[4][i]
-                            + D6 * k[5][i]
-                            + D7 * k[6][i]);
-                }
                 self.t_prev = t;
                 self.h_last = h;
                 self.t = if last { t_stop } else { t + h };
+                // The step's start and stages stay for the dense output; FSAL.
+                std::mem::swap(&mut self.y_prev, &mut self.y);
                 self.y = ynew;
-                self.dy = k[6];
+                std::mem::swap(&mut self.k[0], &mut self.dy);
+                self.dy = self.k[6];
                 self.counters.steps += 1;
                 self.rejected_last = false;
                 // Keep the controller's proposal even when the last step was cut short.
@@ -279,16 +260,29 @@ impl<const N: usize> Stepper<N> {
         }
     }
 
-    /// Dense output of component `i` at time `t` inside the last accepted step.
+    /// Dense output of component `i` at time `t` inside the last accepted step (Hairer's
+    /// continuous extension of DOPRI5, formed from the stored stages on demand).
     #[inline]
     pub fn dense(&self, i: usize, t: f64) -> f64 {
         if self.h_last == 0.0 {
             return self.y[i];
         }
-        let th = (t - self.t_prev) / self.h_last;
+        let h = self.h_last;
+        let th = (t - self.t_prev) / h;
         let th1 = 1.0 - th;
-        let r = &self.r;
-        r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])))
+        let k = &self.k;
+        let y0 = self.y_prev[i];
+        let ydiff = self.y[i] - y0;
+        let bspl = h * k[0][i] - ydiff;
+        let r3 = ydiff - h * k[6][i] - bspl;
+        let r4 = h
+            * (D1 * k[0][i]
+                + D3 * k[2][i]
+                + D4 * k[3][i]
+                + D5 * k[4][i]
+                + D6 * k[5][i]
+                + D7 * k[6][i]);
+        y0 + th * (ydiff + th1 * (bspl + th * (r3 + th1 * r4)))
     }
 
     /// Dense output of the whole state at `t` inside the last accepted step.
@@ -305,7 +299,7 @@ mod tests {
 
     struct Osc;
     impl System<2> for Osc {
-        fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        fn rhs(&mut self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
             dy[0] = y[1];
             dy[1] = -y[0];
         }
@@ -313,10 +307,10 @@ mod tests {
 
     fn run(rtol: f64) -> (f64, Counters) {
         let s = Settings { rtol, atol: [rtol; 2], h_max: 1.0, h_min: 1e-12, h0: 1e-3 };
-        let mut st = Stepper::new(&Osc, 0.0, [1.0, 0.0], s);
+        let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let t_end = 10.0;
         while st.t < t_end {
-            st.step(&Osc, t_end).unwrap();
+            st.step(&mut Osc, t_end).unwrap();
         }
         ((st.y[0] - t_end.cos()).abs().max((st.y[1] + t_end.sin()).abs()), st.counters)
     }
@@ -336,10 +330,10 @@ mod tests {
     #[test]
     fn dense_output_is_accurate_inside_steps() {
         let s = Settings { rtol: 1e-8, atol: [1e-8; 2], h_max: 0.5, h_min: 1e-12, h0: 0.5 };
-        let mut st = Stepper::new(&Osc, 0.0, [1.0, 0.0], s);
+        let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let mut worst: f64 = 0.0;
         while st.t < 5.0 {
-            st.step(&Osc, 5.0).unwrap();
+            st.step(&mut Osc, 5.0).unwrap();
             for j in 1..4 {
                 let t = st.t_prev() + (st.t - st.t_prev()) * j as f64 / 4.0;
                 worst = worst.max((st.dense(0, t) - t.cos()).abs());
@@ -352,16 +346,16 @@ mod tests {
     fn uncontrolled_components_do_not_limit_the_step() {
         struct Q;
         impl System<2> for Q {
-            fn rhs(&self, t: f64, _y: &[f64; 2], dy: &mut [f64; 2]) {
+            fn rhs(&mut self, t: f64, _y: &[f64; 2], dy: &mut [f64; 2]) {
                 dy[0] = 1.0;
                 dy[1] = (1e4 * t).sin() * 1e6; // wild quadrature
             }
         }
         let s =
             Settings { rtol: 1e-6, atol: [1e-6, f64::INFINITY], h_max: 1.0, h_min: 1e-12, h0: 0.1 };
-        let mut st = Stepper::new(&Q, 0.0, [0.0, 0.0], s);
+        let mut st = Stepper::new(&mut Q, 0.0, [0.0, 0.0], s);
         while st.t < 10.0 {
-            st.step(&Q, 10.0).unwrap();
+            st.step(&mut Q, 10.0).unwrap();
         }
         assert!(st.counters.steps < 30, "{:?}", st.counters);
         assert!((st.y[0] - 10.0).abs() < 1e-9);

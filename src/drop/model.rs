@@ -275,6 +275,15 @@ impl Model {
 
     /// The right-hand side; returns the contact forces and powers.
     pub fn eval(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) -> Forces {
+        let mut f = Forces::default();
+        self.eval_into(t, y, dy, &mut f);
+        f
+    }
+
+    /// The right-hand side, writing the contact forces and powers into `out` (the
+    /// integrator's form: no copy of [`Forces`] per evaluation).
+    #[inline]
+    pub fn eval_into(&self, t: f64, y: &[f64; N], dy: &mut [f64; N], out: &mut Forces) {
         let w = self.spin_rate(y);
         let theta = y[SPIN] + self.w0 * t;
         let c = &self.contact;
@@ -430,7 +439,7 @@ impl Model {
         dy[Q_BW2] = (-g2.cross).max(0.0) / cc;
         dy[Q_TCONT] = if g1.fn_ > 0.0 || g2.fn_ > 0.0 { 1.0 } else { 0.0 };
 
-        Forces {
+        *out = Forces {
             fn_: [g1.fn_, g2.fn_],
             ft,
             dir: [(g1.ca, g1.sa), (g2.ca, g2.sa)],
@@ -444,7 +453,7 @@ impl Model {
             rolling,
             w,
             kb: [kb1, kb2, kba],
-        }
+        };
     }
 
     /// The energy account at a state (paper Fig. 18).

@@ -1,7 +1,6 @@
 //! Running a drop: initial state, the integration loop, divergence checks, index tracking,
 //! the time history and the energy account.
 
-use std::cell::Cell;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -210,13 +209,13 @@ impl DropResult {
 
 struct Sys<'a> {
     model: &'a Model,
-    last: Cell<Forces>,
+    last: Forces,
 }
 
 impl System<N> for Sys<'_> {
     #[inline]
-    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
-        self.last.set(self.model.eval(t, y, dy));
+    fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.model.eval_into(t, y, dy, &mut self.last);
     }
 }
 
@@ -278,10 +277,10 @@ pub fn simulate_with(
         h_min: sim.min_step_s,
         h0: 1e-6,
     };
-    let sys = Sys { model: &model, last: Cell::new(Forces::default()) };
+    let mut sys = Sys { model: &model, last: Forces::default() };
     let y0 = initial_state(m);
     let wall = Instant::now();
-    let mut st = Stepper::new(&sys, 0.0, y0, settings);
+    let mut st = Stepper::new(&mut sys, 0.0, y0, settings);
     let e0 = model.energy(&y0);
 
     let c = model.contact.c;
@@ -294,7 +293,10 @@ pub fn simulate_with(
     let t_whirl = t_end - whirl_window;
 
     let mut ix = Indices::default();
-    let mut max_exc: f64 = 0.0;
+    // Largest squared excursion at the MBs, and the penetration of the peak radial force so
+    // far (the Hertz law is monotonic: the force is evaluated only when the peak grows).
+    let mut max_exc2: f64 = 0.0;
+    let mut s_peak: f64 = 0.0;
     let mut alpha_prev = [0.0f64; 2];
     let mut alpha_acc = [0.0f64; 2];
     let mut in_window = t_whirl <= 0.0;
@@ -304,10 +306,10 @@ pub fn simulate_with(
     let mut status = RunStatus::Completed;
     let mut next_progress = 0.0;
 
-    let excursion = |y: &[f64; N]| -> f64 {
+    let excursion2 = |y: &[f64; N]| -> f64 {
         let (a, b, _, _) = model.rotor_at(y, zmb1);
         let (p, q, _, _) = model.rotor_at(y, zmb2);
-        a.hypot(b).max(p.hypot(q))
+        (a * a + b * b).max(p * p + q * q)
     };
     let alphas = |y: &[f64; N]| -> [f64; 2] {
         let (a, b, _, _) = model.rotor_at(y, z1);
@@ -365,9 +367,10 @@ pub fn simulate_with(
     let mut dscratch = [0.0; N];
     let mut events = Events::default();
     let gap = m.initial.axial_gap_m;
+    let kc = m.face_stiffness();
 
     while st.t < t_end {
-        if let Err(e) = st.step(&sys, t_end) {
+        if let Err(e) = st.step(&mut sys, t_end) {
             status = RunStatus::Failed {
                 t: st.t,
                 reason: match e {
@@ -382,8 +385,8 @@ pub fn simulate_with(
             break;
         }
         let y = &st.y;
-        let f = sys.last.get(); // forces at the step end (the FSAL stage)
-                                // Divergence: a penetration no real contact reaches.
+        let f = sys.last; // forces at the step end (the FSAL stage)
+                          // Divergence: a penetration no real contact reaches.
         let smax = f.s[0].max(f.s[1]).max(y[ZR] - y[ZI2] - m.initial.axial_gap_m);
         if smax > max_pen {
             status = RunStatus::Failed {
@@ -406,11 +409,13 @@ pub fn simulate_with(
             break;
         }
         // Peaks: the step end, and inside contact steps the dense output at 3 interior points.
-        let mut peak_r = f.fn_[0].max(f.fn_[1]);
+        // The radial peak is tracked by its penetration (F = K s^n is monotonic).
+        let mut s_step = f.s[0].max(f.s[1]);
         let mut peak_z = f.fcz;
-        max_exc = max_exc.max(excursion(y));
+        max_exc2 = max_exc2.max(excursion2(y));
         let (ta, tb) = (st.t_prev(), st.t);
-        if peak_r > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
+        if s_step > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
+            let mut r2max: f64 = 0.0;
             for j in 1..4 {
                 let t = ta + (tb - ta) * j as f64 / 4.0;
                 for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2] {
@@ -418,26 +423,28 @@ pub fn simulate_with(
                 }
                 let (a, b, _, _) = model.rotor_at(&scratch, z1);
                 let (p, q, _, _) = model.rotor_at(&scratch, z2);
-                for s in [
-                    (a - scratch[XI1]).hypot(b - scratch[YI1]) - c,
-                    (p - scratch[XI2]).hypot(q - scratch[YI2]) - c,
-                ] {
-                    if s > 0.0 {
-                        peak_r = peak_r.max(hertz(model.contact.k, model.contact.n, s));
-                    }
-                }
-                let d = scratch[ZR] - scratch[ZI2] - m.initial.axial_gap_m;
+                let (u1, v1) = (a - scratch[XI1], b - scratch[YI1]);
+                let (u2, v2) = (p - scratch[XI2], q - scratch[YI2]);
+                r2max = r2max.max(u1 * u1 + v1 * v1).max(u2 * u2 + v2 * v2);
+                let d = scratch[ZR] - scratch[ZI2] - gap;
                 if d > 0.0 {
-                    peak_z = peak_z.max(m.face_stiffness() * d);
+                    peak_z = peak_z.max(kc * d);
                 }
-                max_exc = max_exc.max(excursion(&scratch));
+                max_exc2 = max_exc2.max(excursion2(&scratch));
             }
+            s_step = s_step.max(r2max.sqrt() - c);
+        }
+        let radial_contact = s_step > 0.0;
+        if radial_contact && s_step > s_peak {
+            s_peak = s_step;
+            ix.peak_radial_force_n =
+                ix.peak_radial_force_n.max(hertz(model.contact.k, model.contact.n, s_step));
         }
         if events.first_axial_contact_s.is_none() && y[ZR] - y[ZI2] - gap > 0.0 {
             events.first_axial_contact_s =
                 Some(bisect(ta, tb, |t| st.dense(ZR, t) - st.dense(ZI2, t) - gap));
         }
-        if events.first_radial_contact_s.is_none() && peak_r > 0.0 {
+        if events.first_radial_contact_s.is_none() && radial_contact {
             let pen = |t: f64| {
                 let mut q = [0.0; N];
                 for i in [XR, YR, TXR, TYR, XI1, YI1, XI2, YI2] {
@@ -450,7 +457,6 @@ pub fn simulate_with(
             events.first_radial_contact_s =
                 Some(if pen(ta) > 0.0 { ta } else { bisect(ta, tb, pen) });
         }
-        ix.peak_radial_force_n = ix.peak_radial_force_n.max(peak_r);
         ix.peak_axial_force_n = ix.peak_axial_force_n.max(peak_z);
         let p1 = f.pl1[0] + f.pl1[1];
         let p2 = f.pl2[0] + f.pl2[1];
@@ -500,7 +506,7 @@ pub fn simulate_with(
     let win = (t_done - t_whirl).max(1e-12).min(whirl_window);
     ix.final_whirl_top_rpm = alpha_acc[0] / win / RPM;
     ix.final_whirl_bottom_rpm = alpha_acc[1] / win / RPM;
-    ix.min_air_gap_mm = (mbc - max_exc) * 1e3;
+    ix.min_air_gap_mm = (mbc - max_exc2.sqrt()) * 1e3;
     ix.backward_whirl_rpm = 0.5 * (y[Q_BW1] + y[Q_BW2]) / t_done.max(1e-12) / RPM;
     ix.contact_time_fraction = y[Q_TCONT] / t_done.max(1e-12);
 
