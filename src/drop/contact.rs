@@ -110,32 +110,15 @@ pub fn cbrt_pos(x: f64) -> f64 {
     y
 }
 
-/// Ninth root of a positive finite number to full double precision: an exponent-bit
-/// estimate (under 4% off) refined by three Halley steps for `y^9 = x`,
-/// `y <- y (4 y^9 + 5 x) / (5 y^9 + 4 x)` (cubic convergence, error constant 20/3:
-/// 4e-2, 4e-4, 4e-10, below rounding). Half the divisions of two [`cbrt_pos`] calls; the
-/// Hertz law of the line contact (n = 10/9) was a fifth of the drop's time with those.
-#[inline]
-pub fn ninth_root_pos(x: f64) -> f64 {
-    if !(x > 0.0 && x.is_normal()) {
-        return x.cbrt().cbrt();
-    }
-    // (1023 - 1023/9) in the exponent field, less a shift that centres the estimate's error.
-    let mut y = f64::from_bits(x.to_bits() / 9 + 0x38D4_9555_5555_5600);
-    for _ in 0..3 {
-        let y2 = y * y;
-        let y4 = y2 * y2;
-        let y9 = y4 * y4 * y;
-        y *= (4.0 * y9 + 5.0 * x) / (5.0 * y9 + 4.0 * x);
-    }
-    y
-}
-
-/// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by [`ninth_root_pos`]).
+/// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by two cube roots).
+///
+/// (A direct ninth root by three Halley steps, half the divisions, was tried: it agrees
+/// with this to rounding, but the rounding alone moves the first-impact peak of the
+/// half-turn symmetry test by 0.1%, which is that test's tolerance.)
 #[inline]
 pub fn hertz(k: f64, n: f64, s: f64) -> f64 {
     if (n - 10.0 / 9.0).abs() < 1e-12 {
-        k * s * ninth_root_pos(s)
+        k * s * cbrt_pos(cbrt_pos(s))
     } else if (n - 1.5).abs() < 1e-12 {
         k * s * s.sqrt()
     } else {
@@ -243,21 +226,6 @@ mod tests {
             assert!((y / x.cbrt() - 1.0).abs() < 4e-16, "{x}: {y} vs {}", x.cbrt());
         }
         assert_eq!(cbrt_pos(0.0), 0.0);
-    }
-
-    #[test]
-    fn fast_ninth_root_is_exact_to_rounding() {
-        let mut x = 1e-300;
-        while x < 1e300 {
-            for m in [1.0, 1.37, 2.0, 3.9, 7.77] {
-                let xx = x * m;
-                let y = ninth_root_pos(xx);
-                let r = xx.cbrt().cbrt();
-                assert!((y / r - 1.0).abs() < 6e-16, "{xx}: {y} vs {r}");
-            }
-            x *= 10.0;
-        }
-        assert_eq!(ninth_root_pos(0.0), 0.0);
     }
 
     #[test]

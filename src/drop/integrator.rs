@@ -1,14 +1,37 @@
-//! Dormand-Prince 5(4) with a PI step-size controller and 4th-order dense output.
+//! Embedded Runge-Kutta pairs with a PI step-size controller and dense output.
 //!
-//! The method of Dormand & Prince (1980) in the FSAL form, error estimate from the embedded
-//! 4th-order solution, step control by the PI controller of Gustafsson (1991) as in
-//! Hairer, Norsett & Wanner, *Solving ODEs I*, sect. II.4 (beta = 0.04), dense output by
-//! the continuous extension of Hairer's DOPRI5 (same reference, sect. II.6). The state is a
-//! fixed-size array: no allocation anywhere in a step.
+//! * [`Method::Dp5`] (default): Dormand & Prince (1980) 5(4) in the FSAL form, error
+//!   estimate from the embedded 4th-order solution, Hairer's 4th-order continuous extension
+//!   of DOPRI5 (Hairer, Norsett & Wanner, *Solving ODEs I*, sect. II.4-II.6).
+//! * [`Method::Dop853`]: Dormand & Prince 8(5,3) with Hairer's combined 5th/3rd-order error
+//!   estimate (same book, sect. II.5 and II.10; coefficients in `dop853.rs`), 12 evaluations
+//!   a step, and a cubic Hermite interpolant on (y, y') at the step ends as dense output.
+//!
+//! Step control by the PI controller of Gustafsson (1991) as in the same book, sect. II.4.
+//! The state is a fixed-size array: no allocation anywhere in a step. The dense output is
+//! formed on demand from the stored stages (most steps are never interpolated).
+//!
+//! **Method choice, measured on Case I-2 (1 s, rtol 1e-6, atol scale 1e-5).** The step is
+//! capped near 10 us for DP5 whatever the tolerance (rtol 1e-4: 99k steps): the Jacobian
+//! (finite differences along the run) has the lightly damped axial face mode at
+//! -930 +- 1.63e5i rad/s, the support dampers at -1.4e5 rad/s (real, x4) and the radial
+//! contact modes near 1e5 rad/s; the error is controlled on the inner races' lateral
+//! velocities. DP5: 104k steps, 2.2k rejected, 640k evaluations. DOP853: 42.7k steps
+//! but 10.6k rejected (the controller at its stability edge; beta 0.02-0.08, safety
+//! 0.7-0.9 and fac_max 2-6 tried, none better), 639k evaluations: no saving at this
+//! tolerance, and its Hermite dense output puts the peak radial force 0.8% low (2508 N
+//! against 2528 N converged). With atol scale 1e-4 DOP853 needs 31.5k steps and 424k
+//! evaluations (-34%), but the Hermite-sampled peak is then 1.8% low; it would need the
+//! method's own 7th-order dense output (3 more evaluations, only in candidate peak steps)
+//! before it can be the default. So DP5 stays the default.
 //!
 //! The error norm is the RMS over the controlled components of
 //! `err_i / (atol_i + rtol * max(|y_i|, |y_new_i|))`; components with `atol_i = inf` are
-//! integrated but not controlled (quadratures: heat, impulses, work).
+//! integrated but not controlled (quadratures: heat, impulses, work). The controlled
+//! components are listed once, at the start.
+
+#[path = "dop853.rs"]
+mod dop853;
 
 /// A first-order system `y' = f(t, y)` of fixed size `N`.
 pub trait System<const N: usize> {
@@ -29,6 +52,30 @@ pub struct Settings<const N: usize> {
     pub h_min: f64,
     /// Initial step.
     pub h0: f64,
+    /// The Runge-Kutta pair.
+    pub method: Method,
+}
+
+/// The embedded Runge-Kutta pair of the [`Stepper`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Dormand-Prince 5(4), 6 evaluations a step, 4th-order dense output.
+    #[default]
+    Dp5,
+    /// Dormand-Prince 8(5,3) (DOP853), 12 evaluations a step, cubic Hermite dense output.
+    Dop853,
+}
+
+impl Method {
+    /// Parse `"dp5"` or `"dop853"`.
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "dp5" | "dopri5" => Some(Method::Dp5),
+            "dop853" => Some(Method::Dop853),
+            _ => None,
+        }
+    }
 }
 
 /// Work counters.
@@ -120,7 +167,7 @@ pub struct Stepper<const N: usize> {
     t_prev: f64,
     h_last: f64,
     y_prev: [f64; N],
-    k: [[f64; N]; 7],
+    k: [[f64; N]; 13],
 }
 
 impl<const N: usize> Stepper<N> {
@@ -151,7 +198,7 @@ impl<const N: usize> Stepper<N> {
             t_prev: t0,
             h_last: 0.0,
             y_prev: y0,
-            k: [[0.0; N]; 7],
+            k: [[0.0; N]; 13],
         }
     }
 
@@ -169,10 +216,9 @@ impl<const N: usize> Stepper<N> {
 
     /// Take one accepted step, not beyond `t_stop`. Rejected attempts are retried inside.
     pub fn step<S: System<N>>(&mut self, sys: &mut S, t_stop: f64) -> Result<(), StepFailure> {
-        let s = &self.settings;
-        let mut tmp = [0.0; N];
         let mut ynew = [0.0; N];
         loop {
+            let s = &self.settings;
             let mut h = self.h.min(s.h_max);
             let last = self.t + h >= t_stop - 1e-15 * t_stop.abs().max(1.0);
             if last {
@@ -182,47 +228,12 @@ impl<const N: usize> Stepper<N> {
                 return Err(StepFailure::StepCollapse { t: self.t, h });
             }
             let t = self.t;
-            let y = &self.y;
-            let k0 = &self.dy;
-            let [_, k1, k2, k3, k4, k5, k6] = &mut self.k;
-            for i in 0..N {
-                tmp[i] = y[i] + h * A21 * k0[i];
-            }
-            sys.rhs(t + C2 * h, &tmp, k1);
-            for i in 0..N {
-                tmp[i] = y[i] + h * (A31 * k0[i] + A32 * k1[i]);
-            }
-            sys.rhs(t + C3 * h, &tmp, k2);
-            for i in 0..N {
-                tmp[i] = y[i] + h * (A41 * k0[i] + A42 * k1[i] + A43 * k2[i]);
-            }
-            sys.rhs(t + C4 * h, &tmp, k3);
-            for i in 0..N {
-                tmp[i] = y[i] + h * (A51 * k0[i] + A52 * k1[i] + A53 * k2[i] + A54 * k3[i]);
-            }
-            sys.rhs(t + C5 * h, &tmp, k4);
-            for i in 0..N {
-                tmp[i] = y[i]
-                    + h * (A61 * k0[i] + A62 * k1[i] + A63 * k2[i] + A64 * k3[i] + A65 * k4[i]);
-            }
-            sys.rhs(t + h, &tmp, k5);
-            let mut finite = true;
-            for i in 0..N {
-                ynew[i] = y[i]
-                    + h * (A71 * k0[i] + A73 * k2[i] + A74 * k3[i] + A75 * k4[i] + A76 * k5[i]);
-                finite &= ynew[i].is_finite();
-            }
-            sys.rhs(t + h, &ynew, k6);
-            self.counters.rhs_evaluations += 6;
-            // Error estimate over the controlled components.
-            let mut sum = 0.0;
-            for &i in &self.ctl[..self.n_ctl] {
-                let e = h
-                    * (E1 * k0[i] + E3 * k2[i] + E4 * k3[i] + E5 * k4[i] + E6 * k5[i] + E7 * k6[i]);
-                let sc = s.atol[i] + s.rtol * y[i].abs().max(ynew[i].abs());
-                sum += (e / sc) * (e / sc);
-            }
-            let err = (sum / self.n_ctl.max(1) as f64).sqrt();
+            let method = s.method;
+            let (finite, err) = match method {
+                Method::Dp5 => self.attempt_dp5(sys, h, &mut ynew),
+                Method::Dop853 => self.attempt_dop853(sys, h, &mut ynew),
+            };
+            let s = &self.settings;
             if !finite || !err.is_finite() {
                 // Retry smaller; a genuinely non-finite state ends at h_min.
                 self.counters.rejected_steps += 1;
@@ -233,11 +244,14 @@ impl<const N: usize> Stepper<N> {
                 self.rejected_last = true;
                 continue;
             }
-            const BETA: f64 = 0.08;
-            const EXPO: f64 = 0.2 - BETA * 0.75;
+            // PI control (Hairer-Norsett-Wanner II.4): exponents by the estimator's order.
+            let (beta, expo, fac_min, fac_max, safety) = match method {
+                Method::Dp5 => (0.08, 0.2 - 0.08 * 0.75, 0.2, 10.0, 0.9),
+                Method::Dop853 => (0.04, 0.125 - 0.04 * 0.2, 1.0 / 3.0, 6.0, 0.9),
+            };
             if err <= 1.0 {
-                let mut fac = err.max(1e-10).powf(-EXPO) * self.err_old.powf(BETA) * 0.9;
-                fac = fac.clamp(0.2, if self.rejected_last { 1.0 } else { 10.0 });
+                let mut fac = err.max(1e-10).powf(-expo) * self.err_old.powf(beta) * safety;
+                fac = fac.clamp(fac_min, if self.rejected_last { 1.0 } else { fac_max });
                 self.err_old = err.max(1e-4);
                 self.t_prev = t;
                 self.h_last = h;
@@ -246,22 +260,173 @@ impl<const N: usize> Stepper<N> {
                 std::mem::swap(&mut self.y_prev, &mut self.y);
                 self.y = ynew;
                 std::mem::swap(&mut self.k[0], &mut self.dy);
-                self.dy = self.k[6];
+                self.dy = self.k[Self::fsal_slot(method)];
                 self.counters.steps += 1;
                 self.rejected_last = false;
                 // Keep the controller's proposal even when the last step was cut short.
                 self.h = if last { self.h.max(h) } else { h * fac };
                 return Ok(());
             }
-            let fac = (err.powf(-EXPO) * 0.9).max(0.2);
+            let fac = (err.powf(-expo) * safety).max(fac_min);
             self.h = h * fac;
             self.counters.rejected_steps += 1;
             self.rejected_last = true;
         }
     }
 
-    /// Dense output of component `i` at time `t` inside the last accepted step (Hairer's
-    /// continuous extension of DOPRI5, formed from the stored stages on demand).
+    /// The stage slot holding f(t + h, y_new).
+    #[inline]
+    fn fsal_slot(method: Method) -> usize {
+        match method {
+            Method::Dp5 => 6,
+            Method::Dop853 => 12,
+        }
+    }
+
+    /// One Dormand-Prince 5(4) attempt of size `h`: `y_new` and the error norm.
+    fn attempt_dp5<S: System<N>>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        ynew: &mut [f64; N],
+    ) -> (bool, f64) {
+        let s = &self.settings;
+        let mut tmp = [0.0; N];
+        let t = self.t;
+        let y = &self.y;
+        let k0 = &self.dy;
+        let [_, k1, k2, k3, k4, k5, k6, ..] = &mut self.k;
+        for i in 0..N {
+            tmp[i] = y[i] + h * A21 * k0[i];
+        }
+        sys.rhs(t + C2 * h, &tmp, k1);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A31 * k0[i] + A32 * k1[i]);
+        }
+        sys.rhs(t + C3 * h, &tmp, k2);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A41 * k0[i] + A42 * k1[i] + A43 * k2[i]);
+        }
+        sys.rhs(t + C4 * h, &tmp, k3);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A51 * k0[i] + A52 * k1[i] + A53 * k2[i] + A54 * k3[i]);
+        }
+        sys.rhs(t + C5 * h, &tmp, k4);
+        for i in 0..N {
+            tmp[i] =
+                y[i] + h * (A61 * k0[i] + A62 * k1[i] + A63 * k2[i] + A64 * k3[i] + A65 * k4[i]);
+        }
+        sys.rhs(t + h, &tmp, k5);
+        let mut finite = true;
+        for i in 0..N {
+            ynew[i] =
+                y[i] + h * (A71 * k0[i] + A73 * k2[i] + A74 * k3[i] + A75 * k4[i] + A76 * k5[i]);
+            finite &= ynew[i].is_finite();
+        }
+        sys.rhs(t + h, ynew, k6);
+        self.counters.rhs_evaluations += 6;
+        // Error estimate over the controlled components.
+        let mut sum = 0.0;
+        for &i in &self.ctl[..self.n_ctl] {
+            let e =
+                h * (E1 * k0[i] + E3 * k2[i] + E4 * k3[i] + E5 * k4[i] + E6 * k5[i] + E7 * k6[i]);
+            let sc = s.atol[i] + s.rtol * y[i].abs().max(ynew[i].abs());
+            sum += (e / sc) * (e / sc);
+        }
+        (finite, (sum / self.n_ctl.max(1) as f64).sqrt())
+    }
+
+    /// One DOP853 attempt of size `h`: `y_new` and Hairer's combined error norm
+    /// `err5^2 / sqrt(err5^2 + 0.01 err3^2)` (it behaves as h^8; sect. II.10).
+    fn attempt_dop853<S: System<N>>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        ynew: &mut [f64; N],
+    ) -> (bool, f64) {
+        use dop853 as d;
+        let mut tmp = [0.0; N];
+        let t = self.t;
+        self.k[0] = self.dy;
+        // Stages 2-4 (dense rows), then rows of the form: stage 1, stages first..s-1.
+        {
+            let (y, k) = (&self.y, &mut self.k);
+            for i in 0..N {
+                tmp[i] = y[i] + h * d::A2[0] * k[0][i];
+            }
+            sys.rhs(t + d::C[1] * h, &tmp, &mut k[1]);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (d::A3[0] * k[0][i] + d::A3[1] * k[1][i]);
+            }
+            sys.rhs(t + d::C[2] * h, &tmp, &mut k[2]);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (d::A4[0] * k[0][i] + d::A4[1] * k[2][i]);
+            }
+            sys.rhs(t + d::C[3] * h, &tmp, &mut k[3]);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (d::A5[0] * k[0][i] + d::A5[1] * k[2][i] + d::A5[2] * k[3][i]);
+            }
+            sys.rhs(t + d::C[4] * h, &tmp, &mut k[4]);
+        }
+        #[inline(always)]
+        fn row<const N: usize, const M: usize>(
+            y: &[f64; N],
+            k: &[[f64; N]; 13],
+            h: f64,
+            a: &[f64; M],
+            first: usize,
+            out: &mut [f64; N],
+        ) {
+            for i in 0..N {
+                let mut acc = a[0] * k[0][i];
+                for j in 1..M {
+                    acc += a[j] * k[first + j - 1][i];
+                }
+                out[i] = y[i] + h * acc;
+            }
+        }
+        row(&self.y, &self.k, h, &d::A6, 3, &mut tmp);
+        sys.rhs(t + d::C[5] * h, &tmp, &mut self.k[5]);
+        row(&self.y, &self.k, h, &d::A7, 3, &mut tmp);
+        sys.rhs(t + d::C[6] * h, &tmp, &mut self.k[6]);
+        row(&self.y, &self.k, h, &d::A8, 3, &mut tmp);
+        sys.rhs(t + d::C[7] * h, &tmp, &mut self.k[7]);
+        row(&self.y, &self.k, h, &d::A9, 3, &mut tmp);
+        sys.rhs(t + d::C[8] * h, &tmp, &mut self.k[8]);
+        row(&self.y, &self.k, h, &d::A10, 3, &mut tmp);
+        sys.rhs(t + d::C[9] * h, &tmp, &mut self.k[9]);
+        row(&self.y, &self.k, h, &d::A11, 3, &mut tmp);
+        sys.rhs(t + d::C[10] * h, &tmp, &mut self.k[10]);
+        row(&self.y, &self.k, h, &d::A12, 3, &mut tmp);
+        sys.rhs(t + h, &tmp, &mut self.k[11]);
+        // The 8th-order solution: weights on stage 1 and stages 6..12.
+        row(&self.y, &self.k, h, &d::B, 5, ynew);
+        let finite = ynew.iter().all(|v| v.is_finite());
+        sys.rhs(t + h, ynew, &mut self.k[12]);
+        self.counters.rhs_evaluations += 12;
+        let (s, y, k) = (&self.settings, &self.y, &self.k);
+        let (mut s5, mut s3) = (0.0, 0.0);
+        for &i in &self.ctl[..self.n_ctl] {
+            let sk = s.atol[i] + s.rtol * y[i].abs().max(ynew[i].abs());
+            let mut bsum = d::B[0] * k[0][i];
+            let mut e5 = d::ER[0] * k[0][i];
+            for j in 1..8 {
+                bsum += d::B[j] * k[4 + j][i];
+                e5 += d::ER[j] * k[4 + j][i];
+            }
+            let e3 = bsum - d::BHH1 * k[0][i] - d::BHH2 * k[8][i] - d::BHH3 * k[11][i];
+            s5 += (e5 / sk) * (e5 / sk);
+            s3 += (e3 / sk) * (e3 / sk);
+        }
+        let deno = s5 + 0.01 * s3;
+        let deno = if deno > 0.0 { deno } else { 1.0 };
+        (finite, h.abs() * s5 * (1.0 / (self.n_ctl.max(1) as f64 * deno)).sqrt())
+    }
+
+    /// Dense output of component `i` at time `t` inside the last accepted step, formed from
+    /// the stored stages on demand: DP5 with Hairer's 4th-order continuous extension of
+    /// DOPRI5; DOP853 with the cubic Hermite interpolant on (y, y') at the step ends
+    /// (the first four terms of the same form).
     #[inline]
     pub fn dense(&self, i: usize, t: f64) -> f64 {
         if self.h_last == 0.0 {
@@ -274,14 +439,18 @@ impl<const N: usize> Stepper<N> {
         let y0 = self.y_prev[i];
         let ydiff = self.y[i] - y0;
         let bspl = h * k[0][i] - ydiff;
-        let r3 = ydiff - h * k[6][i] - bspl;
-        let r4 = h
-            * (D1 * k[0][i]
-                + D3 * k[2][i]
-                + D4 * k[3][i]
-                + D5 * k[4][i]
-                + D6 * k[5][i]
-                + D7 * k[6][i]);
+        let r3 = ydiff - h * self.dy[i] - bspl;
+        let r4 = match self.settings.method {
+            Method::Dp5 => {
+                h * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
+                    + D7 * k[6][i])
+            }
+            Method::Dop853 => 0.0,
+        };
         y0 + th * (ydiff + th1 * (bspl + th * (r3 + th1 * r4)))
     }
 
@@ -306,7 +475,14 @@ mod tests {
     }
 
     fn run(rtol: f64) -> (f64, Counters) {
-        let s = Settings { rtol, atol: [rtol; 2], h_max: 1.0, h_min: 1e-12, h0: 1e-3 };
+        let s = Settings {
+            rtol,
+            atol: [rtol; 2],
+            h_max: 1.0,
+            h_min: 1e-12,
+            h0: 1e-3,
+            method: Method::Dp5,
+        };
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let t_end = 10.0;
         while st.t < t_end {
@@ -329,7 +505,14 @@ mod tests {
 
     #[test]
     fn dense_output_is_accurate_inside_steps() {
-        let s = Settings { rtol: 1e-8, atol: [1e-8; 2], h_max: 0.5, h_min: 1e-12, h0: 0.5 };
+        let s = Settings {
+            rtol: 1e-8,
+            atol: [1e-8; 2],
+            h_max: 0.5,
+            h_min: 1e-12,
+            h0: 0.5,
+            method: Method::Dp5,
+        };
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let mut worst: f64 = 0.0;
         while st.t < 5.0 {
@@ -351,13 +534,112 @@ mod tests {
                 dy[1] = (1e4 * t).sin() * 1e6; // wild quadrature
             }
         }
-        let s =
-            Settings { rtol: 1e-6, atol: [1e-6, f64::INFINITY], h_max: 1.0, h_min: 1e-12, h0: 0.1 };
+        let s = Settings {
+            rtol: 1e-6,
+            atol: [1e-6, f64::INFINITY],
+            h_max: 1.0,
+            h_min: 1e-12,
+            h0: 0.1,
+            method: Method::Dp5,
+        };
         let mut st = Stepper::new(&mut Q, 0.0, [0.0, 0.0], s);
         while st.t < 10.0 {
             st.step(&mut Q, 10.0).unwrap();
         }
         assert!(st.counters.steps < 30, "{:?}", st.counters);
         assert!((st.y[0] - 10.0).abs() < 1e-9);
+    }
+
+    /// y0' = y0 cos t, y1' = -y1^2: exact exp(sin t), 1/(1 + t). Nonlinear, non-autonomous.
+    struct Smooth;
+    impl System<2> for Smooth {
+        fn rhs(&mut self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            dy[0] = y[0] * t.cos();
+            dy[1] = -y[1] * y[1];
+        }
+    }
+
+    /// Fixed steps of `h` to t = 2 (no controlled component: every step is accepted at h_max).
+    fn fixed_step_error(method: Method, h: f64) -> f64 {
+        let s = Settings {
+            rtol: 1e-6,
+            atol: [f64::INFINITY; 2],
+            h_max: h,
+            h_min: 1e-12,
+            h0: h,
+            method,
+        };
+        let mut st = Stepper::new(&mut Smooth, 0.0, [1.0, 1.0], s);
+        while st.t < 2.0 {
+            st.step(&mut Smooth, 2.0).unwrap();
+        }
+        (st.y[0] - 2f64.sin().exp()).abs().max((st.y[1] - 1.0 / 3.0).abs())
+    }
+
+    #[test]
+    fn convergence_orders_are_five_and_eight() {
+        let r5 = fixed_step_error(Method::Dp5, 0.04) / fixed_step_error(Method::Dp5, 0.02);
+        assert!(r5 > 2f64.powf(4.6) && r5 < 2f64.powf(5.4), "DP5 ratio {r5}");
+        let e8 = fixed_step_error(Method::Dop853, 0.2);
+        let r8 = e8 / fixed_step_error(Method::Dop853, 0.1);
+        assert!(r8 > 2f64.powf(7.5) && r8 < 2f64.powf(8.6), "DOP853 ratio {r8}, error {e8}");
+    }
+
+    #[test]
+    fn dop853_tableau_row_sums_and_quadrature_conditions() {
+        use super::dop853 as d;
+        let rows: [&[f64]; 11] = [
+            &d::A2,
+            &d::A3,
+            &d::A4,
+            &d::A5,
+            &d::A6,
+            &d::A7,
+            &d::A8,
+            &d::A9,
+            &d::A10,
+            &d::A11,
+            &d::A12,
+        ];
+        for (r, a) in rows.iter().enumerate() {
+            let sum: f64 = a.iter().sum();
+            assert!((sum - d::C[r + 1]).abs() < 1e-14, "row {} sums to {sum}", r + 2);
+        }
+        // sum b_i c_i^(q-1) = 1/q for q = 1..8 (b on stages 1, 6..12).
+        let c = |j: usize| if j == 0 { 0.0 } else { d::C[4 + j] };
+        for q in 1..=8 {
+            let s: f64 = (0..8).map(|j| d::B[j] * c(j).powi(q - 1)).sum();
+            assert!((s - 1.0 / q as f64).abs() < 1e-14, "q = {q}: {s}");
+        }
+        // Both estimators are consistent: their weights sum to zero (and to one).
+        let er: f64 = d::ER.iter().sum();
+        assert!(er.abs() < 1e-14, "{er}");
+        assert!((d::BHH1 + d::BHH2 + d::BHH3 - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn dop853_adaptive_and_dense_output() {
+        let s = Settings {
+            rtol: 1e-9,
+            atol: [1e-9; 2],
+            h_max: 0.5,
+            h_min: 1e-12,
+            h0: 1e-3,
+            method: Method::Dop853,
+        };
+        let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
+        let mut worst: f64 = 0.0;
+        let mut h: f64 = 0.0;
+        while st.t < 10.0 {
+            st.step(&mut Osc, 10.0).unwrap();
+            h = h.max(st.t - st.t_prev());
+            let t = 0.5 * (st.t_prev() + st.t);
+            worst = worst.max((st.dense(0, t) - t.cos()).abs());
+        }
+        assert!((st.y[0] - 10f64.cos()).abs() < 1e-7, "{}", st.y[0]);
+        let c = st.counters;
+        assert_eq!(c.rhs_evaluations, 1 + 12 * (c.steps + c.rejected_steps));
+        // Cubic Hermite at the midpoint: h^4 / 384 max|y''''|.
+        assert!(worst < 1.1 * h.powi(4) / 384.0 + 1e-9, "{worst} at h = {h}");
     }
 }

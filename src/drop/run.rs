@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::contact::hertz;
 use super::indices::Indices;
-use super::integrator::{Counters, Settings, StepFailure, Stepper, System};
+use super::integrator::{Counters, Method, Settings, StepFailure, Stepper, System};
 use super::model::{CbStiffness, EnergyTerms, Forces, Model};
 use super::state::*;
 use crate::bearing::stiffness_table::StiffnessTable;
@@ -153,6 +153,8 @@ pub struct RunOptions<'a> {
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
     /// Override the relative tolerance.
     pub rtol: Option<f64>,
+    /// Override the integration method (default [`Method::default`]).
+    pub method: Option<Method>,
 }
 
 /// Everything a run produces.
@@ -276,6 +278,7 @@ pub fn simulate_with(
         h_max: sim.max_step_s,
         h_min: sim.min_step_s,
         h0: 1e-6,
+        method: opts.method.unwrap_or_default(),
     };
     let mut sys = Sys { model: &model, last: Forces::default() };
     let y0 = initial_state(m);
@@ -408,31 +411,62 @@ pub fn simulate_with(
             };
             break;
         }
-        // Peaks: the step end, and inside contact steps the dense output at 3 interior points.
-        // The radial peak is tracked by its penetration (F = K s^n is monotonic).
+        // Peaks: the step end, and inside contact steps the dense output at the step's ends
+        // and 3 interior points, refined where a sampled curve may top the running peak: the
+        // vertex of the parabola through the largest sample and its neighbours, evaluated on
+        // the dense output. The radial peak is tracked by the penetration (F = K s^n is
+        // monotonic), the axial one by the face compression.
         let mut s_step = f.s[0].max(f.s[1]);
         let mut peak_z = f.fcz;
         max_exc2 = max_exc2.max(excursion2(y));
         let (ta, tb) = (st.t_prev(), st.t);
         if s_step > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
-            let mut r2max: f64 = 0.0;
-            for j in 1..4 {
-                let t = ta + (tb - ta) * j as f64 / 4.0;
+            // Squared rotor-to-race distance at the two CBs and the face compression at t.
+            let probe = |t: f64, q: &mut [f64; N]| -> [f64; 3] {
                 for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2] {
-                    scratch[i] = st.dense(i, t);
+                    q[i] = st.dense(i, t);
                 }
-                let (a, b, _, _) = model.rotor_at(&scratch, z1);
-                let (p, q, _, _) = model.rotor_at(&scratch, z2);
-                let (u1, v1) = (a - scratch[XI1], b - scratch[YI1]);
-                let (u2, v2) = (p - scratch[XI2], q - scratch[YI2]);
-                r2max = r2max.max(u1 * u1 + v1 * v1).max(u2 * u2 + v2 * v2);
-                let d = scratch[ZR] - scratch[ZI2] - gap;
-                if d > 0.0 {
-                    peak_z = peak_z.max(kc * d);
+                let (a, b, _, _) = model.rotor_at(q, z1);
+                let (p, r, _, _) = model.rotor_at(q, z2);
+                let (u1, v1) = (a - q[XI1], b - q[YI1]);
+                let (u2, v2) = (p - q[XI2], r - q[YI2]);
+                [u1 * u1 + v1 * v1, u2 * u2 + v2 * v2, q[ZR] - q[ZI2] - gap]
+            };
+            let dt = (tb - ta) / 4.0;
+            let mut smp = [[0.0f64; 5]; 3];
+            for j in 0..5 {
+                let v = probe(ta + dt * j as f64, &mut scratch);
+                if (1..4).contains(&j) {
+                    max_exc2 = max_exc2.max(excursion2(&scratch));
                 }
-                max_exc2 = max_exc2.max(excursion2(&scratch));
+                for (row, x) in smp.iter_mut().zip(v) {
+                    row[j] = x;
+                }
             }
-            s_step = s_step.max(r2max.sqrt() - c);
+            // What a curve must exceed to raise a peak.
+            let r2_peak = (s_peak.max(0.0) + c).powi(2);
+            let thresholds = [r2_peak, r2_peak, ix.peak_axial_force_n.max(peak_z) / kc];
+            let mut best = [0.0f64; 3];
+            for k in 0..3 {
+                let v = &smp[k];
+                let jm = (0..5).fold(0, |m, j| if v[j] > v[m] { j } else { m });
+                best[k] = v[jm];
+                let jc = jm.clamp(1, 3);
+                let (f0, f1, f2) = (v[jc - 1], v[jc], v[jc + 1]);
+                let den = f0 - 2.0 * f1 + f2;
+                if den < 0.0 {
+                    let off = (0.5 * (f0 - f2) / den).clamp(-1.0, 1.0);
+                    let top = f1 - 0.125 * (f0 - f2) * (f0 - f2) / den;
+                    if top > thresholds[k] && top > best[k] {
+                        let w = probe(ta + dt * (jc as f64 + off), &mut scratch);
+                        best[k] = best[k].max(w[k]);
+                    }
+                }
+            }
+            s_step = s_step.max(best[0].max(best[1]).sqrt() - c);
+            if best[2] > 0.0 {
+                peak_z = peak_z.max(kc * best[2]);
+            }
         }
         let radial_contact = s_step > 0.0;
         if radial_contact && s_step > s_peak {
@@ -465,9 +499,7 @@ pub fn simulate_with(
         ix.max_total_power_w = ix.max_total_power_w.max(p1 + p2);
         // Final whirl: unwrapped contact angle over the last window.
         if !in_window && tb >= t_whirl {
-            for i in 0..N {
-                scratch[i] = st.dense(i, t_whirl);
-            }
+            st.dense_all(t_whirl, &mut scratch);
             alpha_prev = alphas(&scratch);
             in_window = true;
         }
