@@ -366,6 +366,16 @@ pub fn simulate_with(
             rolling_bottom: f.rolling[1] as u8,
         });
     };
+    // The peak curves at a state: squared rotor-to-race distance at the two CBs and the
+    // face compression.
+    let curves = |q: &[f64; N]| -> [f64; 3] {
+        let (a, b, _, _) = model.rotor_at(q, z1);
+        let (p, r, _, _) = model.rotor_at(q, z2);
+        let (u1, v1) = (a - q[XI1], b - q[YI1]);
+        let (u2, v2) = (p - q[XI2], r - q[YI2]);
+        [u1 * u1 + v1 * v1, u2 * u2 + v2 * v2, q[ZR] - q[ZI2] - m.initial.axial_gap_m]
+    };
+    let mut last_end = curves(&y0);
     let mut scratch = [0.0; N];
     let mut dscratch = [0.0; N];
     let mut events = Events::default();
@@ -421,24 +431,24 @@ pub fn simulate_with(
         max_exc2 = max_exc2.max(excursion2(y));
         let (ta, tb) = (st.t_prev(), st.t);
         if s_step > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
-            // Squared rotor-to-race distance at the two CBs and the face compression at t.
+            // The dense output at t, then the peak curves there.
             let probe = |t: f64, q: &mut [f64; N]| -> [f64; 3] {
                 for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2] {
                     q[i] = st.dense(i, t);
                 }
-                let (a, b, _, _) = model.rotor_at(q, z1);
-                let (p, r, _, _) = model.rotor_at(q, z2);
-                let (u1, v1) = (a - q[XI1], b - q[YI1]);
-                let (u2, v2) = (p - q[XI2], r - q[YI2]);
-                [u1 * u1 + v1 * v1, u2 * u2 + v2 * v2, q[ZR] - q[ZI2] - gap]
+                curves(q)
             };
             let dt = (tb - ta) / 4.0;
             let mut smp = [[0.0f64; 5]; 3];
-            for j in 0..5 {
+            // The ends from the states themselves (the start is the last step's end).
+            let end = curves(y);
+            for (k, row) in smp.iter_mut().enumerate() {
+                row[0] = last_end[k];
+                row[4] = end[k];
+            }
+            for j in 1..4 {
                 let v = probe(ta + dt * j as f64, &mut scratch);
-                if (1..4).contains(&j) {
-                    max_exc2 = max_exc2.max(excursion2(&scratch));
-                }
+                max_exc2 = max_exc2.max(excursion2(&scratch));
                 for (row, x) in smp.iter_mut().zip(v) {
                     row[j] = x;
                 }
@@ -468,6 +478,7 @@ pub fn simulate_with(
                 peak_z = peak_z.max(kc * best[2]);
             }
         }
+        last_end = curves(y);
         let radial_contact = s_step > 0.0;
         if radial_contact && s_step > s_peak {
             s_peak = s_step;
