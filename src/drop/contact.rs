@@ -111,6 +111,10 @@ pub fn cbrt_pos(x: f64) -> f64 {
 }
 
 /// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by two cube roots).
+///
+/// (A direct ninth root by three Halley steps, half the divisions, was tried: it agrees
+/// with this to rounding, but the rounding alone moves the first-impact peak of the
+/// half-turn symmetry test by 0.1%, which is that test's tolerance.)
 #[inline]
 pub fn hertz(k: f64, n: f64, s: f64) -> f64 {
     if (n - 10.0 / 9.0).abs() < 1e-12 {

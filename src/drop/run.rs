@@ -1,14 +1,13 @@
 //! Running a drop: initial state, the integration loop, divergence checks, index tracking,
 //! the time history and the energy account.
 
-use std::cell::Cell;
 use std::time::Instant;
 
 use serde::Serialize;
 
 use super::contact::hertz;
 use super::indices::Indices;
-use super::integrator::{Counters, Settings, StepFailure, Stepper, System};
+use super::integrator::{Counters, Method, Settings, StepFailure, Stepper, System};
 use super::model::{CbStiffness, EnergyTerms, Forces, Model};
 use super::state::*;
 use crate::bearing::stiffness_table::StiffnessTable;
@@ -154,6 +153,8 @@ pub struct RunOptions<'a> {
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
     /// Override the relative tolerance.
     pub rtol: Option<f64>,
+    /// Override the integration method (default [`Method::default`]).
+    pub method: Option<Method>,
 }
 
 /// Everything a run produces.
@@ -210,13 +211,13 @@ impl DropResult {
 
 struct Sys<'a> {
     model: &'a Model,
-    last: Cell<Forces>,
+    last: Forces,
 }
 
 impl System<N> for Sys<'_> {
     #[inline]
-    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
-        self.last.set(self.model.eval(t, y, dy));
+    fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.model.eval_into(t, y, dy, &mut self.last);
     }
 }
 
@@ -277,11 +278,12 @@ pub fn simulate_with(
         h_max: sim.max_step_s,
         h_min: sim.min_step_s,
         h0: 1e-6,
+        method: opts.method.unwrap_or_default(),
     };
-    let sys = Sys { model: &model, last: Cell::new(Forces::default()) };
+    let mut sys = Sys { model: &model, last: Forces::default() };
     let y0 = initial_state(m);
     let wall = Instant::now();
-    let mut st = Stepper::new(&sys, 0.0, y0, settings);
+    let mut st = Stepper::new(&mut sys, 0.0, y0, settings);
     let e0 = model.energy(&y0);
 
     let c = model.contact.c;
@@ -294,7 +296,10 @@ pub fn simulate_with(
     let t_whirl = t_end - whirl_window;
 
     let mut ix = Indices::default();
-    let mut max_exc: f64 = 0.0;
+    // Largest squared excursion at the MBs, and the penetration of the peak radial force so
+    // far (the Hertz law is monotonic: the force is evaluated only when the peak grows).
+    let mut max_exc2: f64 = 0.0;
+    let mut s_peak: f64 = 0.0;
     let mut alpha_prev = [0.0f64; 2];
     let mut alpha_acc = [0.0f64; 2];
     let mut in_window = t_whirl <= 0.0;
@@ -304,10 +309,10 @@ pub fn simulate_with(
     let mut status = RunStatus::Completed;
     let mut next_progress = 0.0;
 
-    let excursion = |y: &[f64; N]| -> f64 {
+    let excursion2 = |y: &[f64; N]| -> f64 {
         let (a, b, _, _) = model.rotor_at(y, zmb1);
         let (p, q, _, _) = model.rotor_at(y, zmb2);
-        a.hypot(b).max(p.hypot(q))
+        (a * a + b * b).max(p * p + q * q)
     };
     let alphas = |y: &[f64; N]| -> [f64; 2] {
         let (a, b, _, _) = model.rotor_at(y, z1);
@@ -361,13 +366,24 @@ pub fn simulate_with(
             rolling_bottom: f.rolling[1] as u8,
         });
     };
+    // The peak curves at a state: squared rotor-to-race distance at the two CBs and the
+    // face compression.
+    let curves = |q: &[f64; N]| -> [f64; 3] {
+        let (a, b, _, _) = model.rotor_at(q, z1);
+        let (p, r, _, _) = model.rotor_at(q, z2);
+        let (u1, v1) = (a - q[XI1], b - q[YI1]);
+        let (u2, v2) = (p - q[XI2], r - q[YI2]);
+        [u1 * u1 + v1 * v1, u2 * u2 + v2 * v2, q[ZR] - q[ZI2] - m.initial.axial_gap_m]
+    };
+    let mut last_end = curves(&y0);
     let mut scratch = [0.0; N];
     let mut dscratch = [0.0; N];
     let mut events = Events::default();
     let gap = m.initial.axial_gap_m;
+    let kc = m.face_stiffness();
 
     while st.t < t_end {
-        if let Err(e) = st.step(&sys, t_end) {
+        if let Err(e) = st.step(&mut sys, t_end) {
             status = RunStatus::Failed {
                 t: st.t,
                 reason: match e {
@@ -382,8 +398,8 @@ pub fn simulate_with(
             break;
         }
         let y = &st.y;
-        let f = sys.last.get(); // forces at the step end (the FSAL stage)
-                                // Divergence: a penetration no real contact reaches.
+        let f = sys.last; // forces at the step end (the FSAL stage)
+                          // Divergence: a penetration no real contact reaches.
         let smax = f.s[0].max(f.s[1]).max(y[ZR] - y[ZI2] - m.initial.axial_gap_m);
         if smax > max_pen {
             status = RunStatus::Failed {
@@ -405,39 +421,75 @@ pub fn simulate_with(
             };
             break;
         }
-        // Peaks: the step end, and inside contact steps the dense output at 3 interior points.
-        let mut peak_r = f.fn_[0].max(f.fn_[1]);
+        // Peaks: the step end, and inside contact steps the dense output at the step's ends
+        // and 3 interior points, refined where a sampled curve may top the running peak: the
+        // vertex of the parabola through the largest sample and its neighbours, evaluated on
+        // the dense output. The radial peak is tracked by the penetration (F = K s^n is
+        // monotonic), the axial one by the face compression.
+        let mut s_step = f.s[0].max(f.s[1]);
         let mut peak_z = f.fcz;
-        max_exc = max_exc.max(excursion(y));
+        max_exc2 = max_exc2.max(excursion2(y));
         let (ta, tb) = (st.t_prev(), st.t);
-        if peak_r > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
-            for j in 1..4 {
-                let t = ta + (tb - ta) * j as f64 / 4.0;
+        if s_step > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
+            // The dense output at t, then the peak curves there.
+            let probe = |t: f64, q: &mut [f64; N]| -> [f64; 3] {
                 for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2] {
-                    scratch[i] = st.dense(i, t);
+                    q[i] = st.dense(i, t);
                 }
-                let (a, b, _, _) = model.rotor_at(&scratch, z1);
-                let (p, q, _, _) = model.rotor_at(&scratch, z2);
-                for s in [
-                    (a - scratch[XI1]).hypot(b - scratch[YI1]) - c,
-                    (p - scratch[XI2]).hypot(q - scratch[YI2]) - c,
-                ] {
-                    if s > 0.0 {
-                        peak_r = peak_r.max(hertz(model.contact.k, model.contact.n, s));
+                curves(q)
+            };
+            let dt = (tb - ta) / 4.0;
+            let mut smp = [[0.0f64; 5]; 3];
+            // The ends from the states themselves (the start is the last step's end).
+            let end = curves(y);
+            for (k, row) in smp.iter_mut().enumerate() {
+                row[0] = last_end[k];
+                row[4] = end[k];
+            }
+            for j in 1..4 {
+                let v = probe(ta + dt * j as f64, &mut scratch);
+                max_exc2 = max_exc2.max(excursion2(&scratch));
+                for (row, x) in smp.iter_mut().zip(v) {
+                    row[j] = x;
+                }
+            }
+            // What a curve must exceed to raise a peak.
+            let r2_peak = (s_peak.max(0.0) + c).powi(2);
+            let thresholds = [r2_peak, r2_peak, ix.peak_axial_force_n.max(peak_z) / kc];
+            let mut best = [0.0f64; 3];
+            for k in 0..3 {
+                let v = &smp[k];
+                let jm = (0..5).fold(0, |m, j| if v[j] > v[m] { j } else { m });
+                best[k] = v[jm];
+                let jc = jm.clamp(1, 3);
+                let (f0, f1, f2) = (v[jc - 1], v[jc], v[jc + 1]);
+                let den = f0 - 2.0 * f1 + f2;
+                if den < 0.0 {
+                    let off = (0.5 * (f0 - f2) / den).clamp(-1.0, 1.0);
+                    let top = f1 - 0.125 * (f0 - f2) * (f0 - f2) / den;
+                    if top > thresholds[k] && top > best[k] {
+                        let w = probe(ta + dt * (jc as f64 + off), &mut scratch);
+                        best[k] = best[k].max(w[k]);
                     }
                 }
-                let d = scratch[ZR] - scratch[ZI2] - m.initial.axial_gap_m;
-                if d > 0.0 {
-                    peak_z = peak_z.max(m.face_stiffness() * d);
-                }
-                max_exc = max_exc.max(excursion(&scratch));
             }
+            s_step = s_step.max(best[0].max(best[1]).sqrt() - c);
+            if best[2] > 0.0 {
+                peak_z = peak_z.max(kc * best[2]);
+            }
+        }
+        last_end = curves(y);
+        let radial_contact = s_step > 0.0;
+        if radial_contact && s_step > s_peak {
+            s_peak = s_step;
+            ix.peak_radial_force_n =
+                ix.peak_radial_force_n.max(hertz(model.contact.k, model.contact.n, s_step));
         }
         if events.first_axial_contact_s.is_none() && y[ZR] - y[ZI2] - gap > 0.0 {
             events.first_axial_contact_s =
                 Some(bisect(ta, tb, |t| st.dense(ZR, t) - st.dense(ZI2, t) - gap));
         }
-        if events.first_radial_contact_s.is_none() && peak_r > 0.0 {
+        if events.first_radial_contact_s.is_none() && radial_contact {
             let pen = |t: f64| {
                 let mut q = [0.0; N];
                 for i in [XR, YR, TXR, TYR, XI1, YI1, XI2, YI2] {
@@ -450,7 +502,6 @@ pub fn simulate_with(
             events.first_radial_contact_s =
                 Some(if pen(ta) > 0.0 { ta } else { bisect(ta, tb, pen) });
         }
-        ix.peak_radial_force_n = ix.peak_radial_force_n.max(peak_r);
         ix.peak_axial_force_n = ix.peak_axial_force_n.max(peak_z);
         let p1 = f.pl1[0] + f.pl1[1];
         let p2 = f.pl2[0] + f.pl2[1];
@@ -459,9 +510,7 @@ pub fn simulate_with(
         ix.max_total_power_w = ix.max_total_power_w.max(p1 + p2);
         // Final whirl: unwrapped contact angle over the last window.
         if !in_window && tb >= t_whirl {
-            for i in 0..N {
-                scratch[i] = st.dense(i, t_whirl);
-            }
+            st.dense_all(t_whirl, &mut scratch);
             alpha_prev = alphas(&scratch);
             in_window = true;
         }
@@ -500,7 +549,7 @@ pub fn simulate_with(
     let win = (t_done - t_whirl).max(1e-12).min(whirl_window);
     ix.final_whirl_top_rpm = alpha_acc[0] / win / RPM;
     ix.final_whirl_bottom_rpm = alpha_acc[1] / win / RPM;
-    ix.min_air_gap_mm = (mbc - max_exc) * 1e3;
+    ix.min_air_gap_mm = (mbc - max_exc2.sqrt()) * 1e3;
     ix.backward_whirl_rpm = 0.5 * (y[Q_BW1] + y[Q_BW2]) / t_done.max(1e-12) / RPM;
     ix.contact_time_fraction = y[Q_TCONT] / t_done.max(1e-12);
 
