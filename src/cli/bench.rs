@@ -29,7 +29,10 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         b.stiffness_table_s * 1e3
     );
     let (t, _) = catcher::surrogate::kriging::bench();
-    println!("kriging: one cold fit (5 likelihood starts) at 200 points in 6 dimensions {:.2} s", t);
+    println!(
+        "kriging: one cold fit (5 likelihood starts) at 200 points in 6 dimensions {:.2} s",
+        t
+    );
     let m = Machine::load(&a.case, &Overrides::none()).map_err(|e| e.to_string())?;
     let mut walls = Vec::new();
     let mut last = None;

@@ -53,7 +53,11 @@ pub fn run(a: BenchmarkArgs) -> Result<ExitCode, String> {
                 }
             }
             let rows = run_benchmarks(&cfg);
-            let mo = if a.single_only { Vec::new() } else { mo_benchmark::run_mo_benchmarks(&[1, 2, 3, 4, 5]) };
+            let mo = if a.single_only {
+                Vec::new()
+            } else {
+                mo_benchmark::run_mo_benchmarks(&[1, 2, 3, 4, 5])
+            };
             if a.json {
                 let mut all: Vec<serde_json::Value> =
                     rows.iter().map(|r| serde_json::to_value(r).expect("row serialises")).collect();

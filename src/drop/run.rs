@@ -278,7 +278,7 @@ pub fn simulate_with(
         h_max: sim.max_step_s,
         h_min: sim.min_step_s,
         h0: 1e-6,
-        method: opts.method.unwrap_or_default(),
+        method: opts.method.or_else(|| Method::parse(&sim.integrator)).unwrap_or_default(),
     };
     let mut sys = Sys { model: &model, last: Forces::default() };
     let y0 = initial_state(m);

@@ -317,6 +317,10 @@ pub struct SimulationSpec {
     /// The stiffness table spans 0 .. this factor x the initial spin.
     #[serde(default = "d_table")]
     pub stiffness_table_speed_factor: f64,
+    /// Integration method: `"dp5"` (Dormand-Prince 5(4), default) or `"dop853"` (8(5,3);
+    /// its dense output is cubic Hermite, so peak forces are located less precisely).
+    #[serde(default = "d_method")]
+    pub integrator: String,
     /// A penetration deeper than this many clearances is a divergence.
     #[serde(default = "d_pen")]
     pub max_penetration_clearances: f64,
@@ -348,6 +352,9 @@ fn d_maxsteps() -> usize {
 fn d_table() -> f64 {
     1.2
 }
+fn d_method() -> String {
+    "dp5".into()
+}
 fn d_pen() -> f64 {
     1.0
 }
@@ -363,6 +370,7 @@ impl Default for SimulationSpec {
             min_step_s: d_hmin(),
             max_steps: d_maxsteps(),
             stiffness_table_speed_factor: d_table(),
+            integrator: d_method(),
             max_penetration_clearances: d_pen(),
         }
     }

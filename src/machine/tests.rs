@@ -153,3 +153,11 @@ fn syntax_and_missing_files() {
     assert!(e.contains("base") && e.contains("missing.toml"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn integrator_must_be_known() {
+    let (key, value, msg) = err_of(&[("simulation.integrator", "\"rk4\"")]);
+    assert_eq!(key, "simulation.integrator");
+    assert!(value.contains("rk4") && msg.contains("dop853"), "{value} {msg}");
+    assert!(load_with(&[("simulation.integrator", "\"dop853\"")]).is_ok());
+}

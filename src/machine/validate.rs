@@ -240,5 +240,12 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
         )?;
     }
     c.positive("simulation.max_penetration_clearances", sim.max_penetration_clearances)?;
+    if crate::drop::integrator::Method::parse(&sim.integrator).is_none() {
+        c.fail(
+            "simulation.integrator",
+            format!("{:?}", sim.integrator),
+            "must be \"dp5\" or \"dop853\"",
+        )?;
+    }
     Ok(())
 }
