@@ -8,12 +8,17 @@ fn catcher(args: &[&str]) -> (i32, String, String) {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
 fn drop_json_has_the_documented_keys() {
-    let (code, out, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.01"]);
+    let (code, out, err) =
+        catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.01"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for k in catcher::drop::PI_NAMES {
@@ -30,10 +35,24 @@ fn drop_json_has_the_documented_keys() {
 
 #[test]
 fn set_overrides_are_validated_like_the_file() {
-    let (code, _, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.01", "--set", "rotor.shaft.mass_kg=-2"]);
+    let (code, _, err) = catcher(&[
+        "drop",
+        "studies/paper/case-I-2.toml",
+        "--json",
+        "--t-end",
+        "0.01",
+        "--set",
+        "rotor.shaft.mass_kg=-2",
+    ]);
     assert_ne!(code, 0);
-    assert!(err.contains("case-I-2.toml") && err.contains("rotor.shaft.mass_kg = -2") && err.contains("positive"), "{err}");
-    let (code, _, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--set", "contact.frictoin=0.2"]);
+    assert!(
+        err.contains("case-I-2.toml")
+            && err.contains("rotor.shaft.mass_kg = -2")
+            && err.contains("positive"),
+        "{err}"
+    );
+    let (code, _, err) =
+        catcher(&["drop", "studies/paper/case-I-2.toml", "--set", "contact.frictoin=0.2"]);
     assert_ne!(code, 0);
     assert!(err.contains("contact.frictoin") && err.contains("unknown field"), "{err}");
     let (code, _, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--set", "nonsense"]);
@@ -44,7 +63,15 @@ fn set_overrides_are_validated_like_the_file() {
 #[test]
 fn set_changes_the_result() {
     let run = |mu: &str| {
-        let (code, out, err) = catcher(&["drop", "studies/paper/case-I-2.toml", "--json", "--t-end", "0.02", "--set", &format!("contact.dynamic_friction={mu}")]);
+        let (code, out, err) = catcher(&[
+            "drop",
+            "studies/paper/case-I-2.toml",
+            "--json",
+            "--t-end",
+            "0.02",
+            "--set",
+            &format!("contact.dynamic_friction={mu}"),
+        ]);
         assert_eq!(code, 0, "{err}");
         let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         v["indices"]["contact_heat_j"].as_f64().unwrap()
@@ -55,7 +82,15 @@ fn set_changes_the_result() {
 
 #[test]
 fn bearing_json_has_the_documented_keys() {
-    let (code, out, err) = catcher(&["bearing", "studies/reference-machine.toml", "--json", "--speeds", "0,40000", "--preloads", "88.96"]);
+    let (code, out, err) = catcher(&[
+        "bearing",
+        "studies/reference-machine.toml",
+        "--json",
+        "--speeds",
+        "0,40000",
+        "--preloads",
+        "88.96",
+    ]);
     assert_eq!(code, 0, "{err}");
     let v: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
     assert_eq!(v.len(), 2);
@@ -82,7 +117,10 @@ fn bearing_json_has_the_documented_keys() {
 fn evaluate_rejects_designs_outside_the_bounds() {
     let (code, _, err) = catcher(&["evaluate", "objectives/peak-force.toml", "--x", "10"]);
     assert_ne!(code, 0);
-    assert!(err.contains("outside its bounds") && err.contains("support.radial_damping_n_s_per_m"), "{err}");
+    assert!(
+        err.contains("outside its bounds") && err.contains("support.radial_damping_n_s_per_m"),
+        "{err}"
+    );
     let (code, _, err) = catcher(&["evaluate", "objectives/peak-force.toml", "--x", "1000,2"]);
     assert_ne!(code, 0);
     assert!(err.contains("2 values given"), "{err}");
