@@ -166,3 +166,43 @@ fn first_impact_peak_force_converges_with_tolerance() {
     assert!(pa > 500.0);
     assert!((pa / pb - 1.0).abs() < 0.01, "peak {pa} vs {pb} at 10x tighter tolerance");
 }
+
+#[test]
+fn failures_are_reported_with_time_and_reason_not_panics() {
+    let cases = [
+        ("simulation.min_step_s", "1e-4", "step size collapsed"),
+        ("simulation.max_steps", "50", "more than 50 steps"),
+        ("simulation.max_penetration_clearances", "0.001", "diverged: contact penetration"),
+    ];
+    for (k, v, msg) in cases {
+        let m = machine(&[(k, v)]);
+        let r = simulate(&m, &RunOptions { t_end: Some(0.05), ..Default::default() });
+        match &r.status {
+            catcher::drop::RunStatus::Failed { t, reason } => {
+                assert!(reason.contains(msg), "{k}: {reason}");
+                assert!(*t >= 0.0 && *t < 0.05 && reason.contains("t = "), "{k}: {reason}");
+            }
+            s => panic!("{k} = {v} should fail, got {s:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_failed_drop_is_a_failed_evaluation_in_an_objective() {
+    use catcher::optim::Problem;
+    let dir = std::env::temp_dir().join(format!("catcher-failobj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("o.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"f\"\nmachine = \"{}/studies/reference-machine.toml\"\nt_end = 0.05\n[fixed]\n\"simulation.max_steps\" = 50\n[[variables]]\nkey = \"support.radial_damping_n_s_per_m\"\nlower = 1000.0\nupper = 2000.0\n[[objectives]]\noutput = \"peak_radial_force_n\"\n",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    )
+    .unwrap();
+    let o = catcher::objective::DesignProblem::load(&p).unwrap();
+    let e = o.evaluate(&[0.5]).unwrap_err();
+    assert!(e.contains("simulation failed") && e.contains("more than 50 steps"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
