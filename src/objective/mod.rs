@@ -173,7 +173,7 @@ impl DesignProblem {
                 let mpath = dir.join(m);
                 let mut base = load_table(&mpath)?;
                 for (k, v) in flatten(&spec.fixed, "") {
-                    require_key(&base, path, &format!("fixed.\"{k}\""), &k)?;
+                    require_key(&base, path, &format!("fixed.\"{k}\""), &k, &v.to_string())?;
                     set_value(&mut base, &mpath, &k, v)?;
                 }
                 Kind::Simulator { base }
@@ -238,7 +238,7 @@ impl DesignProblem {
                 ));
             }
             if let Kind::Simulator { base } = &kind {
-                require_key(base, path, &k("key"), &v.key)?;
+                require_key(base, path, &k("key"), &v.key, "1.0")?;
             }
             if variables.iter().any(|w: &Variable| w.key == v.key) {
                 return Err(ferr(path, &k("key"), &v.key, "design variable given twice"));
@@ -280,7 +280,7 @@ impl DesignProblem {
             }
             if let Kind::Simulator { base } = &kind {
                 for (i, k) in s.keys.iter().enumerate() {
-                    require_key(base, path, &format!("scenarios.keys[{i}]"), k)?;
+                    require_key(base, path, &format!("scenarios.keys[{i}]"), k, "1.0")?;
                 }
             }
         }
@@ -650,6 +650,7 @@ fn require_key(
     file: &Path,
     field: &str,
     key: &str,
+    probe_value: &str,
 ) -> Result<(), ObjectiveError> {
     // Optional keys of the machine (with defaults) may be absent from the file: accept them
     // when the machine validates with the key set.
@@ -657,7 +658,7 @@ fn require_key(
         return Ok(());
     }
     let mut t = base.clone();
-    let probe = crate::machine::apply_override(&mut t, file, key, "0.0")
+    let probe = crate::machine::apply_override(&mut t, file, key, probe_value)
         .ok()
         .and_then(|_| Machine::from_table(t, file).err());
     match probe {
