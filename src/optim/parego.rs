@@ -67,6 +67,8 @@ use crate::util::{rng, Rng};
 const STREAM: u64 = 0x5061_7245;
 
 /// Which Gaussian-process model ParEGO fits to the scalarised objective.
+// Built once per run: the size of the settings variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum ParEgoModel {
     /// The small private GP of this module (grid-searched anisotropic length scales,
