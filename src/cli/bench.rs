@@ -15,6 +15,18 @@ pub struct BenchArgs {
     case: std::path::PathBuf,
 }
 
+/// CPU time of this process (user + system), s, from /proc/self/stat (Linux; clock ticks
+/// of 1/100 s, the kernel's USER_HZ on every mainstream architecture). `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may hold spaces).
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = f.get(11)?.parse().ok()?;
+    let stime: f64 = f.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -35,9 +47,14 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
     );
     let m = Machine::load(&a.case, &Overrides::none()).map_err(|e| e.to_string())?;
     let mut walls = Vec::new();
+    let mut cpus = Vec::new();
     let mut last = None;
     for _ in 0..a.repeats.max(1) {
+        let c0 = cpu_seconds();
         let r = simulate(&m, &RunOptions::default());
+        if let (Some(a), Some(b)) = (c0, cpu_seconds()) {
+            cpus.push(b - a);
+        }
         if !r.completed() {
             return Err(format!("benchmark drop failed: {:?}", r.status));
         }
@@ -56,6 +73,12 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         walls.iter().cloned().fold(f64::INFINITY, f64::min) / sim,
         walls.iter().cloned().fold(0.0, f64::max) / sim
     );
+    if !cpus.is_empty() {
+        println!(
+            "     CPU time (load-independent, 10 ms resolution): median {:.3} s per simulated second",
+            median(cpus) / sim
+        );
+    }
     println!(
         "     {} steps, {} rejected, {} RHS evaluations, {:.0} ns per RHS evaluation (incl. integrator), energy residual {:.2e} %",
         r.solver.steps,
