@@ -5,6 +5,18 @@
 //! carries the name it has in the paper. The paper's typos are corrected as the reference
 //! fixes them: stiffness terms use tilt angles (not rates), the spin equation uses the
 //! total polar inertia I_pt, and Eq. 12 is re-derived from Eqs. 4-6.
+//!
+//! Choices where the paper is silent (each tested or visible in the energy account):
+//! * The races carry no gravity term, as Appendix A writes their axial equations: their
+//!   static sag on K_ba and K_sa is the reference position.
+//! * The MB side load acts at the shaft's mass centre (Appendix A adds F_sl to the x_r
+//!   equation only), so it puts no moment on the rotor.
+//! * The unbalance forces are applied rotating forces `M e w^2` at the actual spin angle, as
+//!   Appendix A prints them (their tangential `M e w'` part is neglected, as there); their
+//!   work enters the energy account as an input.
+//! * Drag torques reverse smoothly through zero race speed, `T_d tanh(w / w_r)` with
+//!   `w_r = contact.drag_reversal_rad_per_s`; the axial face torque likewise through zero
+//!   relative speed.
 
 use super::contact::{self, CbContact, Friction};
 use super::state::*;
