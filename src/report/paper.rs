@@ -10,8 +10,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::plot::{write_figure, Panel, Series};
+use crate::drop::run::stiffness_table;
 use crate::drop::PI_NAMES;
-use crate::study::StudyTable;
+use crate::study::{StudySpec, StudyTable};
 
 /// One row of the paper's Table 3 (simulation cases).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -269,31 +270,32 @@ fn check_friction_raises(f: &Lookup, _: Option<&Lookup>) -> Option<(bool, String
     ))
 }
 
+/// "Much higher": PI 1 of I-5 at least this many times the largest of I-1..I-4 (the paper's
+/// own ratio is 9387 / 3268 = 2.87).
+pub const MUCH_HIGHER: f64 = 1.5;
+
 fn check_backward_whirl(f: &Lookup, bw: Option<&Lookup>) -> Option<(bool, String)> {
     let p = series(f, &CASE_I, 1)?;
     let before = p[..4].iter().cloned().fold(f64::MIN, f64::max);
-    let force = p[4] >= 1.5 * before;
+    let at = CASE_I[p[..4].iter().position(|x| *x == before).unwrap_or(0)];
+    let ratio = p[4] / before;
     let mut detail = format!(
-        "peak force I-5 {} N vs at most {} N for I-1..I-4 (x{:.2}, needs >= 1.5)",
+        "peak force I-5 {} N vs at most {} N ({at}) for I-1..I-4: x{ratio:.3} (needs >= \
+         {MUCH_HIGHER})",
         fmt_num(p[4]),
         fmt_num(before),
-        p[4] / before
     );
-    let whirl = match bw {
-        Some(b) => {
-            let w = series(b, &CASE_I, 0)?;
-            let wb = w[..4].iter().cloned().fold(f64::MIN, f64::max);
-            let _ = write!(
-                detail,
-                "; backward_whirl_rpm I-5 {} vs at most {} for I-1..I-4 (needs x1.5)",
-                fmt_num(w[4]),
-                fmt_num(wb)
-            );
-            w[4] >= 1.5 * wb
-        }
-        None => true,
-    };
-    Some((force && whirl, detail))
+    // The whirl measure is not published: information only, not part of the verdict, so
+    // that the paper column runs the same check.
+    if let Some(w) = bw.and_then(|b| series(b, &CASE_I, 0)) {
+        let _ = write!(
+            detail,
+            "; backward-whirl measure (`backward_whirl_rpm`, not in the paper, not judged) {} \
+             rpm for I-1..I-5",
+            fmt_list(&w)
+        );
+    }
+    Some((ratio >= MUCH_HIGHER, detail))
 }
 
 fn check_preload(f: &Lookup, _: Option<&Lookup>) -> Option<(bool, String)> {
@@ -303,7 +305,7 @@ fn check_preload(f: &Lookup, _: Option<&Lookup>) -> Option<(bool, String)> {
     Some((
         up(&p1) && up(&p12),
         format!(
-            "peak force {} N; total heat {} J (II-1, II-2, II-3; both must rise)",
+            "peak force {} N; total heat {} J (II-1, II-2, II-3; both must rise at each step)",
             fmt_list(&p1),
             fmt_list(&p12)
         ),
@@ -415,22 +417,26 @@ fn check_friction_force_gap(f: &Lookup, _: Option<&Lookup>) -> Option<(bool, Str
 /// them), each as a computed check.
 const CHECKS: [(&str, &str, Check); 11] = [
     (
-        "Friction raises PIs 5-12 (speed drop, race speed, power losses, heat)",
+        "Friction raises PIs 5-12 (speed drop, race speed, power losses, heat): each higher \
+         at I-5 than at I-1",
         "Tables 4, Figs. 23-24",
         check_friction_raises,
     ),
     (
-        "As friction rises the peak force and impulse rise and the minimum air gap falls",
+        "As friction rises the peak force and impulse rise and the minimum air gap falls \
+         (I-5 against I-1)",
         "Conclusions",
         check_friction_force_gap,
     ),
     (
-        "mu_d = 0.3 brings a backward whirl with a much higher peak force (I-5)",
+        "mu_d = 0.3 brings a backward whirl with a much higher peak force (I-5: PI 1 at least \
+         1.5 x the largest of I-1..I-4)",
         "Table 4, Figs. 21-22",
         check_backward_whirl,
     ),
     (
-        "Preload raises the peak force and the heat (and the CB stiffness)",
+        "Preload raises the peak force and the heat (PIs 1 and 12 rise from II-1 to II-2 to \
+         II-3)",
         "Table 5, Figs. 25-26",
         check_preload,
     ),
@@ -449,14 +455,24 @@ const CHECKS: [(&str, &str, Check); 11] = [
         "Table 6, Fig. 27(c)",
         check_air_gap,
     ),
-    ("Total power loss is lowest near III-3", "Fig. 28(a)", check_power_optimum),
-    ("Heat energy is lowest near III-5", "Fig. 28(b)", check_heat_optimum),
     (
-        "Side loads lower the peak force, impulse and heat",
+        "Total power loss (PI 9) is lowest near III-3 (3.5 N s/mm)",
+        "Fig. 28(a)",
+        check_power_optimum,
+    ),
+    ("Heat energy (PI 12) is lowest near III-5 (17.5 N s/mm)", "Fig. 28(b)", check_heat_optimum),
+    (
+        "Side loads lower the peak force, impulse and heat (I-2..I-5 below IV-1..IV-4 at \
+         every mu_d compared)",
         "Figs. 29-30, Conclusions",
         check_side_load,
     ),
-    ("Side loads give less minimum air gap (soft support)", "Conclusions", check_side_load_gap),
+    (
+        "Side loads give less minimum air gap (I-2..I-5 below IV-1..IV-4 at every mu_d \
+         compared)",
+        "Conclusions",
+        check_side_load_gap,
+    ),
 ];
 
 /// Evaluate every trend on our numbers and on the paper's.
@@ -478,41 +494,353 @@ pub fn trends(ours: &Lookup, ours_bw: &Lookup) -> Vec<Trend> {
         .collect()
 }
 
-/// Why a PI may differ from the paper: (PI numbers, reason, sensitivity factor checked or
-/// None for a hypothesis).
-const REASONS: [(&[usize], &str, Option<&str>); 9] = [
-    (&[1, 3], "the placeholder constant CB stiffness (2e7 N/m radial) instead of the speed- and preload-dependent table of the bearing model (Fig. 8): the peak force and how long the rotor rides on the race follow the CB stiffness", Some("cb-radial")),
-    (&[2], "the peak is the short impact spike of the light inner race (0.104 kg) on the stiff face contact, shaped by the placeholder axial CB stiffness (1e7 N/m), not the quasi-static spring-mass peak of all 31.75 kg on K_sa (1.27 kN); reference-machine.md puts the known difference on the axial support damper C_sa (tested too: removing it raises the peak)", Some("cb-axial")),
-    (&[4], "(none expected: the axial impulse is weight x time)", None),
-    (&[5, 6], "the race spin-up depends on the friction torque, the Palmgren drag (f0, f1 assumed, not in the paper) and the race inertia; the slow race of the side-load cases rolls at a lower speed", None),
-    (&[7, 10], "Palmgren factors f0 = 2.0 and f1 = 0.0004 are assumed (the paper does not give them), and F_beta is our reading; drag scales with race speed to the 2/3", None),
-    (&[8, 9], "the maximum power is a short spike (friction force x slip speed at the first hits); it follows the peak force, hence the CB stiffness", Some("cb-radial")),
-    (&[11, 12], "heat integrates the slip power; it follows how long the contact slides before the race catches up", None),
-    (&[13, 14], "final whirl rates are 50 ms means of an oscillating orbit (their sign changes between neighbouring cases in the paper too); the orbit follows the support and CB stiffness", Some("cb-radial")),
-    (&[15], "the air gap follows the whirl amplitude, hence the support and CB stiffness", Some("cb-radial")),
+/// What a sensitivity run must show for a stated reason to be supported.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Claim {
+    /// "The difference comes from this choice": supported when a run changing it moves the PI
+    /// toward the paper by at least [`CLOSE_FRACTION`] of the gap, in a case that differs by
+    /// more than 30% (past the paper's value counts: a smaller change would do).
+    Closes,
+    /// "The PI hardly depends on this choice": supported when every run changing it moves the
+    /// PI by less than [`MOVE_FRACTION`] in the reason's cases.
+    Insensitive,
+    /// "The PI is not a robust number": supported when a purely numerical change (tolerance)
+    /// moves it by more than [`MOVE_FRACTION`] in the reason's cases.
+    Fragile,
+}
+
+/// Fraction of the gap to the paper a run must move a PI toward it to support a
+/// [`Claim::Closes`].
+pub const CLOSE_FRACTION: f64 = 0.25;
+/// Relative change of a PI that counts as "moves it".
+pub const MOVE_FRACTION: f64 = 0.10;
+
+/// Why a PI may differ from the paper, for some cases, and how each part is checked.
+#[derive(Debug, Clone, Copy)]
+pub struct Reason {
+    /// PI numbers (1-15).
+    pub pis: &'static [usize],
+    /// Cases it covers (empty: all).
+    pub cases: &'static [&'static str],
+    /// The reason, from the current model.
+    pub text: &'static str,
+    /// (sensitivity factor family, what the runs must show); empty: not checkable by a run.
+    pub tests: &'static [(&'static str, Claim)],
+}
+
+const CASE_III_1_6: [&str; 6] = ["III-1", "III-2", "III-3", "III-4", "III-5", "III-6"];
+
+/// The reasons, first match wins (so case-specific ones come before general ones).
+pub const REASONS: [Reason; 14] = [
+    Reason {
+        pis: &[1, 3],
+        cases: &["I-4"],
+        text: "our rotor falls into the violent backward whirl already at mu_d = 0.25 (I-4; the \
+               paper's only at 0.3, I-5); where the onset lies depends on the rotor's \
+               flexibility (hub stiffnesses, A values) and on the initial lateral velocity",
+        tests: &[("hubs-radial", Claim::Closes), ("v0", Claim::Closes)],
+    },
+    Reason {
+        pis: &[1, 3],
+        cases: &CASE_II,
+        text: "preload acts here through the CB stiffness (the bearing table: x1.8 from II-1 \
+               to II-3 at speed) and the drag; the CB is in series with the 3.5e6 N/m support, \
+               so a stiffer CB (x2) hardly changes the peak force or the impulse; other choices \
+               that could raise our values are tested too",
+        tests: &[
+            ("cb-radial-x2", Claim::Insensitive),
+            ("hubs-radial", Claim::Closes),
+            ("contact-k", Claim::Closes),
+            ("v0", Claim::Closes),
+        ],
+    },
+    Reason {
+        pis: &[1],
+        cases: &CASE_III_1_6,
+        text: "at low support damping the peak is a hit of the rotor on the race; its size \
+               follows the shaft-to-race contact constant K (an A value from Harris' line \
+               contact) and the hubs' flexibility (A values), not the CB radial stiffness (in \
+               series with the 3.5e6 N/m support)",
+        tests: &[
+            ("contact-k", Claim::Closes),
+            ("hubs-radial", Claim::Closes),
+            ("cb-radial", Claim::Insensitive),
+        ],
+    },
+    Reason {
+        pis: &[2],
+        cases: &[],
+        text: "the peak is the impact of the shaft on the bottom CB's inner race face, set by the \
+               axial face contact stiffness K_c (Timoshenko's formula with A radii, 2.6e9 N/m), \
+               not by the CB axial stiffness and not the spring-mass peak of all 31.75 kg on \
+               K_sa (1.27 kN); reference-machine.md instead expects the axial support damper \
+               C_sa to explain it (about 2.2 kN with it)",
+        tests: &[
+            ("no-axial-damping", Claim::Closes),
+            ("hubs-axial", Claim::Closes),
+            ("face-k", Claim::Closes),
+            ("cb-axial", Claim::Insensitive),
+        ],
+    },
+    Reason {
+        pis: &[3],
+        cases: &CASE_III,
+        text: "near the damping optimum the rotor leaves the race early; the small impulse \
+               (65-89 N s in the paper) follows how long it still touches, set by the initial \
+               lateral velocity, the hubs and the contact constant",
+        tests: &[
+            ("v0", Claim::Closes),
+            ("hubs-radial", Claim::Closes),
+            ("contact-k", Claim::Closes),
+        ],
+    },
+    Reason {
+        pis: &[4],
+        cases: &[],
+        text: "(none expected: the axial impulse is the weight times the time)",
+        tests: &[],
+    },
+    Reason {
+        pis: &[5, 6],
+        cases: &[],
+        text: "the race spin-up depends on the friction torque, the Palmgren drag (f0, f1 \
+               assumed) and the race inertia",
+        tests: &[("drag-f0", Claim::Closes)],
+    },
+    Reason {
+        pis: &[7, 10],
+        cases: &[],
+        text: "Palmgren factors f0 = 2.0 and f1 = 0.0004 are assumed (the paper does not give \
+               them), and F_beta is our reading; the viscous drag is proportional to f0",
+        tests: &[("drag-f0", Claim::Closes)],
+    },
+    Reason {
+        pis: &[8, 9],
+        cases: &CASE_III,
+        text: "with mu_d = 0.1 the maximum is the axial face friction at the axial impact, \
+               mu_d x 9.5 mm (Eq. 13's radius) x F_cz x shaft speed, so it follows the peak \
+               axial force (PI 2; with the paper's 1.31 kN the formula gives 5.2 kW, its Case \
+               III values) and the face contact stiffness",
+        tests: &[("face-k", Claim::Closes), ("no-axial-damping", Claim::Closes)],
+    },
+    Reason {
+        pis: &[8, 9],
+        cases: &[],
+        text: "the maximum is a spike at the first radial hits while the race is still at rest \
+               (slip about R_r w = 34.5 m/s): mu_d x first-hit force x slip speed; the \
+               first-hit force follows the lateral impact speed, the hubs and the contact \
+               constant",
+        tests: &[
+            ("v0", Claim::Closes),
+            ("hubs-radial", Claim::Closes),
+            ("contact-k", Claim::Closes),
+        ],
+    },
+    Reason {
+        pis: &[11, 12],
+        cases: &[],
+        text: "heat integrates the slip power; it follows how long the contact slides before the \
+               race catches up",
+        tests: &[("drag-f0", Claim::Closes)],
+    },
+    Reason {
+        pis: &[13, 14],
+        cases: &CASE_I,
+        text: "with the 445 N side load our rotor hardly whirls at the end (rates under 30 \
+               rpm, as if the side load held it on one side of the race), while the paper's \
+               keeps whirling at 600-1800 rpm",
+        tests: &[
+            ("hubs-radial", Claim::Closes),
+            ("v0", Claim::Closes),
+            ("slide-band", Claim::Closes),
+        ],
+    },
+    Reason {
+        pis: &[13, 14],
+        cases: &[],
+        text: "final whirl rates are 50 ms means of an oscillating orbit, not robust numbers \
+               (their sign changes between neighbouring cases in the paper too)",
+        tests: &[("rtol", Claim::Fragile), ("slide-band", Claim::Fragile)],
+    },
+    Reason {
+        pis: &[15],
+        cases: &[],
+        text: "at the lowest support damping the orbit exceeds the MB clearance (negative gap: \
+               the model has no MB contact); its amplitude follows the hubs and the contact \
+               constant",
+        tests: &[("hubs-radial", Claim::Closes), ("contact-k", Claim::Closes)],
+    },
 ];
 
-fn reason_of(pi: usize) -> &'static str {
-    REASONS.iter().find(|(p, _, _)| p.contains(&pi)).map(|(_, r, _)| *r).unwrap_or("")
+/// The first reason covering a PI in a case.
+pub fn reason_for(pi: usize, case: &str) -> Option<&'static Reason> {
+    REASONS.iter().find(|r| r.pis.contains(&pi) && (r.cases.is_empty() || r.cases.contains(&case)))
 }
 
-/// The sensitivity factor (case-name suffix prefix) that tests a PI's stated reason.
-fn reason_factor(pi: usize) -> Option<&'static str> {
-    REASONS.iter().find(|(p, _, _)| p.contains(&pi)).and_then(|(_, _, f)| *f)
-}
-
-/// One sensitivity factor: the suffix of its case names in the sensitivity study and a
-/// label.
-const FACTORS: [(&str, &str); 5] = [
-    ("cb-radial-5e7", "constant CB stiffness radial 2e7 -> 5e7 N/m"),
-    ("cb-axial-5e7", "constant CB stiffness axial 1e7 -> 5e7 N/m"),
-    ("band-1e-3", "rolling band 1e-4 -> 1e-3 m/s"),
+/// One sensitivity factor: the ending of its case names in the sensitivity study
+/// (`<paper case>-<ending>`) and a label. The family of a factor is the ending up to its last
+/// `-` (`cb-radial-x2` is in `cb-radial`); reasons name families.
+pub const FACTORS: [(&str, &str); 18] = [
+    ("cb-table-const", "CB stiffness constant at the table's 40 000 rpm value"),
+    ("cb-radial-x0.5", "CB radial stiffness constant, table value x0.5"),
+    ("cb-radial-x2", "CB radial stiffness constant, table value x2"),
+    ("cb-axial-x0.5", "CB axial stiffness constant, table value x0.5"),
+    ("cb-axial-x2", "CB axial stiffness constant, table value x2"),
+    ("contact-k-x0.5", "contact constant K x0.5"),
+    ("contact-k-x2", "contact constant K x2"),
+    ("slide-band-1e-4", "sliding band 1e-3 -> 1e-4 m/s"),
+    ("slide-band-1e-2", "sliding band 1e-3 -> 1e-2 m/s"),
+    ("roll-band-1e-3", "rolling band 1e-4 -> 1e-3 m/s"),
     ("rtol-1e-7", "relative tolerance 1e-6 -> 1e-7"),
     ("no-axial-damping", "axial support damping 1.75e4 -> 0 N s/m"),
+    ("hubs-radial-x5", "hub radial stiffnesses x5"),
+    ("hubs-axial-x5", "hub axial stiffnesses x5"),
+    ("hubs-axial-x0.2", "hub axial stiffnesses x0.2"),
+    ("face-k-x0.1", "axial face contact stiffness x0.1"),
+    ("v0-0.035", "initial lateral velocity 0.05 -> 0.0354 m/s in X and Y"),
+    ("drag-f0-3", "Palmgren f0 2.0 -> 3.0"),
 ];
+
+/// Split a sensitivity case name into (paper case, factor ending, label).
+pub fn parse_sensitivity_case(name: &str) -> Option<(&str, &'static str, &'static str)> {
+    FACTORS.iter().find_map(|(end, label)| {
+        let base = name.strip_suffix(end)?.strip_suffix('-')?;
+        TABLE3.iter().any(|c| c.name == base).then_some((base, *end, *label))
+    })
+}
+
+/// Does a factor ending belong to a family named by a reason?
+fn in_family(end: &str, family: &str) -> bool {
+    end.strip_prefix(family).is_some_and(|rest| rest.is_empty() || rest.starts_with('-'))
+}
+
+/// One sensitivity run's effect on one PI.
+#[derive(Debug, Clone)]
+pub struct Effect {
+    /// Paper case it changes.
+    pub base: String,
+    /// Factor ending.
+    pub factor: &'static str,
+    /// Relative change against the paper study's value for the base case.
+    pub rel: f64,
+    /// How far it moves the PI toward the paper's value, as a fraction of the gap (1: onto
+    /// it, above 1: past it, negative: away); None without a paper value or without a gap.
+    pub closes: Option<f64>,
+}
+
+/// The effect of a run (value `a`) against the base case (ours `b`, paper `p`).
+pub fn effect(a: f64, b: f64, p: Option<f64>) -> (f64, Option<f64>) {
+    let rel = if b != 0.0 { a / b - 1.0 } else { f64::NAN };
+    let closes = p.and_then(|p| (p != b).then(|| (a - b) / (p - b)));
+    (rel, closes)
+}
+
+/// Verdict of one test of a reason: `(Some(supported) or None when untested, evidence)`.
+pub fn judge(
+    claim: Claim,
+    family: &str,
+    effects: &[Effect],
+    cases: &[&str],
+    differing: &[&str],
+) -> (Option<bool>, String) {
+    let runs: Vec<&Effect> = effects
+        .iter()
+        .filter(|e| in_family(e.factor, family))
+        .filter(|e| match claim {
+            Claim::Closes => differing.contains(&e.base.as_str()),
+            _ => cases.is_empty() || cases.contains(&e.base.as_str()),
+        })
+        .filter(|e| e.rel.is_finite())
+        .collect();
+    if runs.is_empty() {
+        return (None, "no run in these cases".into());
+    }
+    let pct = |x: f64| format!("{:+.0}%", 100.0 * x);
+    match claim {
+        Claim::Closes => {
+            let best = runs
+                .iter()
+                .max_by(|a, b| {
+                    a.closes.unwrap_or(f64::MIN).total_cmp(&b.closes.unwrap_or(f64::MIN))
+                })
+                .expect("non-empty");
+            let c = best.closes.unwrap_or(f64::NAN);
+            (
+                Some(c >= CLOSE_FRACTION),
+                format!(
+                    "best of {} run(s): {} at {} moves it {}, {:.0}% of the gap toward the paper",
+                    runs.len(),
+                    best.factor,
+                    best.base,
+                    pct(best.rel),
+                    100.0 * c
+                ),
+            )
+        }
+        Claim::Insensitive | Claim::Fragile => {
+            let most =
+                runs.iter().max_by(|a, b| a.rel.abs().total_cmp(&b.rel.abs())).expect("non-empty");
+            let moved = most.rel.abs() > MOVE_FRACTION;
+            (
+                Some(if claim == Claim::Fragile { moved } else { !moved }),
+                format!(
+                    "largest change of {} run(s): {} at {}, {}",
+                    runs.len(),
+                    most.factor,
+                    most.base,
+                    pct(most.rel)
+                ),
+            )
+        }
+    }
+}
 
 fn pi_col(pi: usize) -> &'static str {
     PI_NAMES[pi - 1]
+}
+
+/// The simulator's CB stiffness and friction regularisation as the paper study's machines
+/// have them (from `study.toml` in the study folder, as `catcher study` wrote it): a
+/// paragraph for the report, so that it states what the runs used.
+fn model_state(study_dir: &Path) -> Result<String, String> {
+    let spec = StudySpec::load(study_dir.join("study.toml")).map_err(|e| e.to_string())?;
+    let cases = spec.resolve();
+    let machine = |name: &str| {
+        cases
+            .iter()
+            .find(|c| c.name == name)
+            .ok_or_else(|| format!("no case {name} in study.toml"))
+            .and_then(|c| c.machine.clone())
+    };
+    let mut stiff = Vec::new();
+    for name in CASE_II {
+        let m = machine(name)?;
+        let tab = stiffness_table(&m)?;
+        let (r0, a0) = tab.at(0.0);
+        let (r1, a1) = tab.at(m.initial_spin());
+        stiff.push(format!(
+            "{} N: radial {:.3e} N/m at rest, {:.3e} at {:.0} rpm; axial {:.3e}, {:.3e}",
+            fmt_num(m.catcher_bearing.preload_n),
+            r0,
+            r1,
+            m.initial_spin() * 60.0 / (2.0 * std::f64::consts::PI),
+            a0,
+            a1
+        ));
+    }
+    let m = machine("III-3")?;
+    Ok(format!(
+        "**Model state.** The CB stiffness is the speed- and preload-dependent table of the \
+         quasi-static ball bearing model (paper section 3; `catcher bearing \
+         studies/reference-machine.toml`), per CB at the preloads of Case II: {}. Friction \
+         (`src/drop/contact.rs`): a contact rolls while its spin slip is inside the rolling band \
+         {:.0e} m/s, otherwise it slides with mu_d F_n sat(v_rel / v_s), sliding band v_s = \
+         {:.0e} m/s. These numbers are read from the study's machines when the report is \
+         written.",
+        stiff.join("; "),
+        m.contact.rolling_band_m_per_s,
+        m.contact.sliding_band_m_per_s
+    ))
 }
 
 /// Write `README.md` and `fig23.svg` ... `fig30.svg` into `study_dir` from its
@@ -551,14 +879,14 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
          `indices.csv` by `catcher report paper`; nothing is typed in but the paper's own \
          numbers (`src/report/paper.rs`).\n"
     );
-    let _ = writeln!(
-        md,
-        "**Simulator state.** The drop simulator still uses a placeholder constant CB \
-         stiffness (radial 2e7 N/m, axial 1e7 N/m) instead of the speed- and \
-         preload-dependent table of the bearing model. Preload therefore acts only through \
-         the drag torque here, and every PI that follows the CB stiffness (peak force, \
-         impulse, air gap) is expected to move when the table lands.\n"
-    );
+    match model_state(study_dir) {
+        Ok(text) => {
+            let _ = writeln!(md, "{text}\n");
+        }
+        Err(e) => {
+            let _ = writeln!(md, "**Model state.** Could not be read from the study: {e}.\n");
+        }
+    }
     let _ = writeln!(md, "## Regenerate\n");
     let _ = writeln!(
         md,
@@ -682,10 +1010,34 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
     );
     let _ = writeln!(
         md,
-        "\nThe CB stiffness rising with preload (Fig. 8) is not an output of a drop; with the \
-         placeholder constant stiffness it cannot hold here, and trend 4 tests peak force and \
-         heat only.\n"
+        "\nThe CB stiffness rising with preload (Fig. 8) is not an output of a drop; it is in \
+         the bearing table (see Model state), and trend 4 tests peak force and heat only.\n"
     );
+    if let Some(s) = &sens {
+        let runs: Vec<String> = s
+            .rows
+            .iter()
+            .filter_map(|r| {
+                let (base, factor, label) = parse_sensitivity_case(&r[0])?;
+                (CASE_II.contains(&base) && factor.starts_with("cb-radial")).then_some(())?;
+                let (rel, _) = effect(s.value(&r[0], pi_col(1))?, ours(base, 1)?, None);
+                Some(format!("{label} at {base}: PI 1 {:+.1}%", 100.0 * rel))
+            })
+            .collect();
+        if !runs.is_empty() {
+            let _ = writeln!(
+                md,
+                "How much the CB stiffness can do for the peak force in Case II (sensitivity \
+                 runs): {}. The paper's II-1 to II-3 rise of PI 1 is {:+.0}%, ours {:+.0}%.",
+                runs.join("; "),
+                100.0 * (TABLE5.values[0][2] / TABLE5.values[0][0] - 1.0),
+                100.0
+                    * (ours("II-3", 1).unwrap_or(f64::NAN) / ours("II-1", 1).unwrap_or(f64::NAN)
+                        - 1.0)
+            );
+        }
+    }
+    let _ = writeln!(md);
 
     // ---- Tables -------------------------------------------------------------------------
     let mut big: Vec<(usize, String, f64, f64)> = Vec::new();
@@ -734,30 +1086,133 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
     }
 
     // ---- Differences and reasons -------------------------------------------------------
-    let _ = writeln!(md, "\n## Where ours differ from the paper by more than 30%\n");
-    let _ = writeln!(md, "| PI | cases (ours/paper) | most likely reason |\n|---|---|---|");
-    for pi in 1..=15 {
-        let cases: Vec<String> = big
-            .iter()
-            .filter(|b| b.0 == pi)
-            .map(|b| format!("{} ({:.2})", b.1, b.2 / b.3))
-            .collect();
-        if !cases.is_empty() {
-            let _ = writeln!(
-                md,
-                "| {pi} {} | {} | {} |",
-                PI_LABELS[pi - 1],
-                cases.join(", "),
-                reason_of(pi)
-            );
+    // Every sensitivity run's effect on every PI.
+    let mut effects: Vec<Vec<Effect>> = vec![Vec::new(); 16];
+    if let Some(s) = &sens {
+        for r in &s.rows {
+            let Some((base, factor, _)) = parse_sensitivity_case(&r[0]) else { continue };
+            for (pi, e) in effects.iter_mut().enumerate().skip(1) {
+                let (Some(a), Some(b)) = (s.value(&r[0], pi_col(pi)), ours(base, pi)) else {
+                    continue;
+                };
+                let (rel, closes) = effect(a, b, paper_value(base, pi));
+                e.push(Effect { base: base.to_string(), factor, rel, closes });
+            }
         }
     }
-    let _ = writeln!(md, "\n### Which reasons were checked by a sensitivity run\n");
+    let _ = writeln!(md, "\n## Where ours differ from the paper by more than 30%\n");
+    let _ = writeln!(
+        md,
+        "Each reason is a hypothesis from the current model; the `check` column tests it \
+         against `studies/paper-sensitivity.toml` (table below), computed by the report:\n\n\
+         * *closes the gap*: supported if a run changing that choice moves the PI toward the \
+         paper's value by at least {:.0}% of the gap in a case of the row (past it counts: a \
+         smaller change would do);\n\
+         * *insensitive*: supported if no run changing that choice moves the PI by more than \
+         {:.0}% in the reason's cases (so that choice cannot explain a > 30% difference);\n\
+         * *not robust*: supported if a numerical change (tolerance, friction regularisation) \
+         moves the PI by more than {:.0}%;\n\
+         * otherwise **refuted**, or **untested** when no run covers those cases.\n",
+        100.0 * CLOSE_FRACTION,
+        100.0 * MOVE_FRACTION,
+        100.0 * MOVE_FRACTION
+    );
+    let _ =
+        writeln!(md, "| PI | cases (ours/paper) | most likely reason | check |\n|---|---|---|---|");
+    // (pi, reason text) -> cases, to list other factors that close the gap afterwards.
+    let mut rows_out: Vec<(usize, Option<&Reason>, Vec<String>)> = Vec::new();
+    for pi in 1..=15 {
+        for b in big.iter().filter(|b| b.0 == pi) {
+            let r = reason_for(pi, &b.1);
+            match rows_out
+                .iter_mut()
+                .find(|x| x.0 == pi && x.1.map(|y| y.text) == r.map(|y| y.text))
+            {
+                Some(x) => x.2.push(b.1.clone()),
+                None => rows_out.push((pi, r, vec![b.1.clone()])),
+            }
+        }
+    }
+    for (pi, r, cases) in &rows_out {
+        let listed: Vec<String> = cases
+            .iter()
+            .filter_map(|c| big.iter().find(|b| b.0 == *pi && &b.1 == c))
+            .map(|b| format!("{} ({:.2})", b.1, b.2 / b.3))
+            .collect();
+        let differing: Vec<&str> = cases.iter().map(|c| c.as_str()).collect();
+        let (text, check) = match r {
+            None => ("(no reason stated)".to_string(), "untested".to_string()),
+            Some(r) => {
+                let mut parts = Vec::new();
+                for (family, claim) in r.tests {
+                    let (v, why) = judge(*claim, family, &effects[*pi], r.cases, &differing);
+                    let what = match claim {
+                        Claim::Closes => "closes the gap",
+                        Claim::Insensitive => "insensitive",
+                        Claim::Fragile => "not robust",
+                    };
+                    let v = match v {
+                        Some(true) => "**supported**",
+                        Some(false) => "**refuted**",
+                        None => "**untested**",
+                    };
+                    parts.push(format!("`{family}` {what}: {v} ({why})"));
+                }
+                if parts.is_empty() {
+                    parts.push("not checkable by a run".into());
+                }
+                (r.text.to_string(), parts.join("; "))
+            }
+        };
+        let _ = writeln!(
+            md,
+            "| {pi} {} | {} | {text} | {check} |",
+            PI_LABELS[pi - 1],
+            listed.join(", ")
+        );
+    }
+    // Factors outside a reason that close the gap anyway: the data may point elsewhere.
+    let mut others = Vec::new();
+    for (pi, r, cases) in &rows_out {
+        let named = |f: &str| r.is_some_and(|r| r.tests.iter().any(|(fam, _)| in_family(f, fam)));
+        let mut hits: Vec<String> = effects[*pi]
+            .iter()
+            .filter(|e| cases.contains(&e.base) && !named(e.factor))
+            .filter(|e| e.closes.is_some_and(|c| c >= CLOSE_FRACTION))
+            .map(|e| {
+                format!(
+                    "{} at {} ({:+.0}%, {:.0}% of the gap)",
+                    e.factor,
+                    e.base,
+                    100.0 * e.rel,
+                    100.0 * e.closes.unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        hits.dedup();
+        if !hits.is_empty() {
+            others.push(format!("* PI {pi} ({}): {}", cases.join(", "), hits.join("; ")));
+        }
+    }
+    if sens.is_some() {
+        let _ = writeln!(
+            md,
+            "\nRuns of choices the reason does not name that also move a PI toward the paper by \
+             at least {:.0}% of the gap:\n",
+            100.0 * CLOSE_FRACTION
+        );
+        if others.is_empty() {
+            let _ = writeln!(md, "none.");
+        } else {
+            let _ = writeln!(md, "{}", others.join("\n"));
+        }
+    }
+    let _ = writeln!(md, "\n### The sensitivity runs\n");
     match &sens {
         None => {
             let _ = writeln!(
                 md,
-                "No sensitivity study found in {}: every reason above is a hypothesis.",
+                "No sensitivity study found in {}: every reason above is untested.",
                 sensitivity_dir.display()
             );
         }
@@ -765,8 +1220,12 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             let _ = writeln!(
                 md,
                 "`studies/paper-sensitivity.toml` reruns paper cases with one modelling choice \
-                 changed. Relative change of each PI against the same case in the paper study \
-                 (PIs moving by more than 10% in bold):\n"
+                 changed (the file says why each). Relative change of each PI against the same \
+                 case in the paper study (moves of more than {:.0}% in bold). The `cb-*` runs \
+                 replace the bearing model's speed- and preload-dependent stiffness table by a \
+                 constant (`cb_stiffness` in the study file); `cb-table-const` holds it at the \
+                 table's own 40 000 rpm value, so it shows what the speed dependence does.\n",
+                100.0 * MOVE_FRACTION
             );
             let _ = write!(md, "| run | factor |");
             for pi in 1..=15 {
@@ -777,30 +1236,20 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                 let _ = write!(md, "---:|");
             }
             let _ = writeln!(md);
-            let mut moved: Vec<Vec<(String, f64, Option<bool>)>> = vec![Vec::new(); 16];
-            // Per PI: (factor, moved toward the paper) of every sensitivity run.
-            let mut tested: Vec<Vec<(&str, bool)>> = vec![Vec::new(); 16];
             for r in &s.rows {
                 let name = &r[0];
-                let Some((factor, label)) = FACTORS.iter().find(|f| name.ends_with(f.0)) else {
+                let Some((base, _, label)) = parse_sensitivity_case(name) else {
+                    let _ = writeln!(md, "| {name} | (unknown factor: not used) |");
                     continue;
                 };
-                let base = name.trim_end_matches(factor).trim_end_matches('-');
                 let _ = write!(md, "| {name} | {label} |");
-                for (pi, moved_pi) in moved.iter_mut().enumerate().skip(1) {
+                for pi in 1..=15 {
                     let (Some(a), Some(b)) = (s.value(name, pi_col(pi)), ours(base, pi)) else {
                         let _ = write!(md, " - |");
                         continue;
                     };
-                    let rel = if b != 0.0 { a / b - 1.0 } else { f64::NAN };
-                    // Toward the paper by a tenth of the change or more.
-                    let closer = paper_value(base, pi)
-                        .is_some_and(|p| (a - p).abs() < (b - p).abs() && rel.abs() > 0.1);
-                    tested[pi].push((factor, closer));
-                    if rel.abs() > 0.1 {
-                        // Toward the paper: closer to its value for the same case.
-                        let toward = paper_value(base, pi).map(|p| (a - p).abs() < (b - p).abs());
-                        moved_pi.push((format!("{label} ({base})"), rel, toward));
+                    let (rel, _) = effect(a, b, None);
+                    if rel.abs() > MOVE_FRACTION {
                         let _ = write!(md, " **{:+.0}%** |", 100.0 * rel);
                     } else {
                         let _ = write!(md, " {:+.0}% |", 100.0 * rel);
@@ -808,51 +1257,6 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
                 }
                 let _ = writeln!(md);
             }
-            let _ = writeln!(md, "\nFor each PI that differs from the paper:\n");
-            for pi in 1..=15 {
-                if !big.iter().any(|b| b.0 == pi) {
-                    continue;
-                }
-                let list: Vec<String> = moved[pi]
-                    .iter()
-                    .map(|(l, r, toward)| {
-                        let dir = match toward {
-                            Some(true) => "toward the paper",
-                            Some(false) => "away from the paper",
-                            None => "no paper value",
-                        };
-                        format!("{l}: {:+.0}%, {dir}", 100.0 * r)
-                    })
-                    .collect();
-                let moves = if list.is_empty() {
-                    "no sensitivity run moves it by more than 10%".to_string()
-                } else {
-                    format!("moves with {}", list.join("; "))
-                };
-                let runs: Vec<bool> = reason_factor(pi)
-                    .map(|f| {
-                        tested[pi].iter().filter(|(g, _)| g.starts_with(f)).map(|x| x.1).collect()
-                    })
-                    .unwrap_or_default();
-                let verdict = if runs.is_empty() {
-                    "The stated reason was not tested: a **hypothesis**"
-                } else if runs.iter().any(|x| *x) {
-                    "The stated reason is **supported by a sensitivity run** (that change moves \
-                     it toward the paper)"
-                } else {
-                    "The stated reason was tested and is **not supported** (that change does \
-                     not move it toward the paper): the cause is open"
-                };
-                let checked = format!("{moves}. {verdict}");
-                let _ = writeln!(md, "* PI {pi} ({}): {checked}.", PI_LABELS[pi - 1]);
-            }
-            let _ = writeln!(
-                md,
-                "\nThe `cb-*` runs replace the placeholder constant CB stiffness by a stiffer \
-                 constant (`cb_stiffness` in the study file): they test whether a PI follows the \
-                 CB stiffness at all; the speed- and preload-dependent table itself is tested \
-                 only when it lands."
-            );
         }
     }
 
@@ -962,5 +1366,89 @@ mod tests {
                 assert_ne!(t.paper, Some(false), "{}: {}", t.claim, t.detail);
             }
         }
+    }
+
+    #[test]
+    fn effect_measures_the_move_toward_the_paper() {
+        // ours 200, paper 100: a run at 150 moves half the gap, at 50 past it, at 250 away.
+        assert_eq!(effect(150.0, 200.0, Some(100.0)), (-0.25, Some(0.5)));
+        assert_eq!(effect(50.0, 200.0, Some(100.0)).1, Some(1.5));
+        assert_eq!(effect(250.0, 200.0, Some(100.0)).1, Some(-0.5));
+        assert_eq!(effect(250.0, 200.0, None).1, None);
+        assert_eq!(effect(250.0, 200.0, Some(200.0)).1, None);
+    }
+
+    #[test]
+    fn sensitivity_names_parse_into_case_and_factor() {
+        assert_eq!(
+            parse_sensitivity_case("III-3-cb-radial-x2"),
+            Some(("III-3", "cb-radial-x2", "CB radial stiffness constant, table value x2"))
+        );
+        assert_eq!(parse_sensitivity_case("I-5-roll-band-1e-3").map(|x| x.0), Some("I-5"));
+        assert_eq!(parse_sensitivity_case("I-5-unknown"), None);
+        assert!(in_family("cb-radial-x2", "cb-radial"));
+        assert!(in_family("cb-radial-x2", "cb-radial-x2"));
+        assert!(!in_family("cb-radial-x0.5", "cb-radial-x2"));
+        assert!(!in_family("contact-k-x2", "cb-radial"));
+    }
+
+    #[test]
+    fn every_sensitivity_case_and_reason_test_has_a_factor() {
+        // A case whose name the report cannot parse would be dropped silently, and a reason
+        // naming a family no factor has would stay untested forever.
+        let text = std::fs::read_to_string("studies/paper-sensitivity.toml").unwrap();
+        let t: toml::Table = text.parse().unwrap();
+        let cases = t["case"].as_array().unwrap();
+        assert!(!cases.is_empty());
+        for c in cases {
+            let name = c["name"].as_str().unwrap();
+            assert!(parse_sensitivity_case(name).is_some(), "{name}");
+        }
+        for r in REASONS {
+            for (family, _) in r.tests {
+                assert!(FACTORS.iter().any(|(end, _)| in_family(end, family)), "{family}");
+            }
+        }
+    }
+
+    #[test]
+    fn judge_supports_refutes_or_leaves_untested() {
+        let e = |base: &str, factor: &'static str, rel: f64, closes: Option<f64>| Effect {
+            base: base.into(),
+            factor,
+            rel,
+            closes,
+        };
+        let effects = [
+            e("III-3", "contact-k-x0.5", -0.3, Some(0.9)),
+            e("III-3", "contact-k-x2", 0.4, Some(-1.2)),
+            e("III-3", "cb-radial-x2", -0.03, Some(0.05)),
+            e("II-1", "rtol-1e-7", 0.2, None),
+        ];
+        let differing = ["III-3"];
+        assert_eq!(judge(Claim::Closes, "contact-k", &effects, &[], &differing).0, Some(true));
+        assert_eq!(judge(Claim::Closes, "cb-radial", &effects, &[], &differing).0, Some(false));
+        assert_eq!(judge(Claim::Closes, "v0", &effects, &[], &differing).0, None);
+        // Only runs in the differing cases count for a gap.
+        assert_eq!(judge(Claim::Closes, "contact-k", &effects, &[], &["II-1"]).0, None);
+        assert_eq!(judge(Claim::Insensitive, "cb-radial", &effects, &[], &differing).0, Some(true));
+        assert_eq!(
+            judge(Claim::Insensitive, "contact-k", &effects, &[], &differing).0,
+            Some(false)
+        );
+        assert_eq!(judge(Claim::Fragile, "rtol", &effects, &["II-1"], &[]).0, Some(true));
+        assert_eq!(judge(Claim::Fragile, "rtol", &effects, &["III-3"], &[]).0, None);
+    }
+
+    #[test]
+    fn backward_whirl_check_is_the_same_for_ours_and_the_paper() {
+        // The verdict uses PI 1 only; the unpublished whirl measure must not change it.
+        let paper = |c: &str, pi: usize| paper_value(c, pi);
+        let zero = |_: &str, _: usize| Some(0.0);
+        let a = check_backward_whirl(&paper, None).unwrap();
+        let b = check_backward_whirl(&paper, Some(&zero)).unwrap();
+        assert!(a.0 && b.0, "{} / {}", a.1, b.1);
+        // 9387 / 3268 = 2.87 >= MUCH_HIGHER.
+        assert!(a.1.contains("x2.872"), "{}", a.1);
     }
 }
