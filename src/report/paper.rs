@@ -646,9 +646,9 @@ pub const REASONS: [Reason; 14] = [
     Reason {
         pis: &[13, 14],
         cases: &CASE_I,
-        text: "with the 445 N side load our rotor hardly whirls at the end (rates under 30 \
-               rpm, as if the side load held it on one side of the race), while the paper's \
-               keeps whirling at 600-1800 rpm",
+        text: "with the 445 N side load our rotor hardly whirls at the end (PIs 13-14 of \
+               Table 4, as if the side load held it on one side of the race), while the \
+               paper's keeps whirling at 600-1800 rpm",
         tests: &[
             ("hubs-radial", Claim::Closes),
             ("v0", Claim::Closes),
@@ -876,8 +876,9 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
          support damping, side load), each a 1 s drop of the reference machine \
          (`studies/reference-machine.toml`, `/work/shared/reference-machine.md`), beside the \
          paper's Tables 4-6 and Figs. 23-30. Every verdict below is computed from \
-         `indices.csv` by `catcher report paper`; nothing is typed in but the paper's own \
-         numbers (`src/report/paper.rs`).\n"
+         `indices.csv` and the sensitivity study's CSV by `catcher report paper`; typed in \
+         (`src/report/paper.rs`) are only the paper's own numbers and the wording of the \
+         reasons.\n"
     );
     match model_state(study_dir) {
         Ok(text) => {
@@ -951,8 +952,10 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
     }
     let _ = writeln!(
         md,
-        "\nThe report itself takes milliseconds; a release build from clean adds about 70 s \
-         (style.md). These times come from `run.json` and `bench.json`, written by `catcher study`."
+        "\nThe report itself takes well under a second (including the bearing tables of the \
+         three Case II machines); a release build from clean adds about 70 s on an idle machine \
+         (style.md), several minutes on the shared one. The study times come from `run.json` \
+         and `bench.json`, written by `catcher study`."
     );
     if failed.is_empty() {
         let _ = writeln!(md, "\nAll 19 cases completed.\n");
