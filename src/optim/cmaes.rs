@@ -17,10 +17,35 @@
 //! restarts from a uniform random mean with the population doubled (IPOP).
 //! The eigendecomposition of `C` uses nalgebra's `SymmetricEigen`.
 //!
+//! ## Step-size constants: pycma's, not the tutorial's
+//! The cumulation constant of the step-size path is pycma's default, `c_sigma = (mueff + 2) /
+//! (n + mueff + 3)`, and so is the `h_sigma` stall test on the squared length of `p_sigma`
+//! ([`Rates::Pycma`]); the tutorial's `n + mueff + 5` ([`Rates::Tutorial`]) adapts `sigma`
+//! more slowly in few dimensions (2-D: `c_sigma` 0.57 against 0.45), which cost about 30
+//! evaluations on Branin. Everything else is unchanged; pycma's `rankmu_offset` in `c_mu` and
+//! its `BoundTransform` were tried and measured worse (below). Evaluations to
+//! `f* + 1e-3 max(1, |f*|)`, median over seeds (reached in brackets), budget 2000, from
+//! `cargo test --release --lib optim::cmaes::bench -- --ignored --nocapture`:
+//!
+//! | variant | Branin 5 / 25 | Hartmann-6 5 / 25 | Gramacy 5 / 25 | Rosenbrock-2 5 / 25 |
+//! |---|---|---|---|---|
+//! | tutorial constants (before) | 175 / 169 | 349 (4) / 1664 (20) | 236 (4) / 237 (20) | 266 / 296 |
+//! | pycma `c_sigma`, `h_sigma` (default) | 132 / 137 | 343 (5) / 1621 (22) | 231 (5) / 325 (20) | 241 / 303 |
+//! | same with `rankmu_offset` | 176 / 155 | 337 (5) / 1700 (18) | 277 (4) / 267 (21) | 206 / 266 |
+//! | default with [`Boundary::Transform`] | 184 / 171 | 400 (5) / 688 (21) | 324 (4) / 287 (17) | 241 / 334 |
+//!
+//! pycma (sigma0 0.3 on the unit box, `shared/peers.md`) needs 150 on Branin and 353 (4/5)
+//! on Hartmann-6. The boundary handling was not the culprit: the transform is pycma's default
+//! but flattens the landscape near the bounds, where two of Branin's three minima lie.
+//! Hartmann-6's 25-seed medians count the runs that reach the global minimum only after an
+//! IPOP restart (about 1600-1900 evaluations).
+//!
 //! ## References
 //! * N. Hansen (2016), "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772
 //!   (parameters of Table 1, the algorithm of Fig. 7 / Appendix A, the stopping criteria of
 //!   Appendix B.3, boundary handling of Appendix B.3 "repair and penalisation").
+//! * pycma 4 (N. Hansen et al., github.com/CMA-ES/pycma): `CMAAdaptSigmaCSA` for `c_sigma` and
+//!   `h_sigma`, `BoxConstraintsLinQuadTransformation` for [`Boundary::Transform`].
 //! * A. Auger and N. Hansen (2005), "A restart CMA evolution strategy with increasing
 //!   population size", Proc. IEEE CEC 2005 (IPOP).
 
@@ -66,6 +91,72 @@ pub struct CmaEs {
     /// Without an initial point in the settings, start from a seeded uniform random mean
     /// instead of the centre of the box (default false).
     pub random_start: bool,
+    /// How samples outside the unit box are handled (default [`Boundary::Penalty`]).
+    pub boundary: Boundary,
+    /// Step-size adaptation constants (default [`Rates::Pycma`]).
+    pub rates: Rates,
+}
+
+/// Which step-size adaptation constants [`CmaEs`] uses (the covariance learning rates
+/// `c_1`, `c_mu`, `c_c` are the tutorial's either way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rates {
+    /// Hansen's 2016 tutorial, Table 1: `c_sigma = (mueff + 2) / (n + mueff + 5)`, `h_sigma`
+    /// on the length of `p_sigma`, `|p_sigma| / sqrt(1 - (1 - c_sigma)^(2g)) < (1.4 + 2 /
+    /// (n + 1)) E|N(0, I)|`.
+    Tutorial,
+    /// pycma 4's defaults (`CMAAdaptSigmaCSA`): `c_sigma = (mueff + 2) / (n + mueff + 3)`
+    /// (the damping `d_sigma = 1 + 2 max(0, sqrt((mueff - 1)/(n + 1)) - 1) + c_sigma` then
+    /// differs through it) and `h_sigma` on the squared length, `|p_sigma|^2 / (1 - (1 -
+    /// c_sigma)^(2g)) / n < 2 + 4 / (n + 1)`. pycma's third difference, `rankmu_offset` 1/4
+    /// in `c_mu`, is left out: it measured worse here (Branin 155 evaluations over 25 seeds
+    /// against 137 without it, Hartmann-6 18/25 reached against 22/25).
+    Pycma,
+}
+
+/// Boundary handling of [`CmaEs`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Boundary {
+    /// pycma's `BoundTransform` (`BoxConstraintsLinQuadTransformation`): every sample is
+    /// mapped into the box by a periodic, piecewise linear-quadratic transform that is the
+    /// identity inside `[0.05, 0.9]` (per unit coordinate); the strategy is unaware of the
+    /// bounds and its distribution is not distorted.
+    Transform,
+    /// Projection onto the box plus a quadratic penalty on the distance (Hansen 2016,
+    /// Appendix B.3), weighted by [`CmaEs::penalty_weight`].
+    Penalty,
+}
+
+/// pycma's `BoxConstraintsLinQuadTransformation` of one coordinate into `[0, 1]`: quadratic
+/// over `[-al, al]` and `[1 - au, 1 + 3 au]`, linear between, mirrored and periodic
+/// outside, with `al = min(1/2, (1 + |0|)/20) = 0.05` and `au = min(1/2, (1 + |1|)/20) = 0.1`.
+fn lin_quad(x: f64) -> f64 {
+    const LB: f64 = 0.0;
+    const UB: f64 = 1.0;
+    const AL: f64 = 0.05;
+    const AU: f64 = 0.1;
+    let mut x = x;
+    // Shift by whole periods into the invertible range, then mirror.
+    let invertible = LB - 2.0 * AL - (UB - LB) / 2.0..=UB + 2.0 * AU + (UB - LB) / 2.0;
+    if !invertible.contains(&x) {
+        let r = 2.0 * (UB - LB + AL + AU);
+        let s = LB - 2.0 * AL - (UB - LB) / 2.0;
+        x -= r * ((x - s) / r).floor();
+    }
+    if x > UB + AU {
+        x -= 2.0 * (x - UB - AU);
+    }
+    if x < LB - AL {
+        x += 2.0 * (LB - AL - x);
+    }
+    let y = if x < LB + AL {
+        LB + (x - (LB - AL)).powi(2) / (4.0 * AL)
+    } else if x < UB - AU {
+        x
+    } else {
+        UB - (x - (UB + AU)).powi(2) / (4.0 * AU)
+    };
+    y.clamp(LB, UB)
 }
 
 impl Default for CmaEs {
@@ -79,6 +170,8 @@ impl Default for CmaEs {
             active: true,
             penalty_weight: 1.0,
             random_start: false,
+            boundary: Boundary::Penalty,
+            rates: Rates::Pycma,
         }
     }
 }
@@ -113,7 +206,8 @@ impl CmaEs {
         let mueff_neg = if neg_sq > 0.0 { neg_sum * neg_sum / neg_sq } else { 0.0 };
         // Adaptation.
         let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
-        let cs = (mueff + 2.0) / (nf + mueff + 5.0);
+        let pycma = self.rates == Rates::Pycma;
+        let cs = (mueff + 2.0) / (nf + mueff + if pycma { 3.0 } else { 5.0 });
         let c1 = 2.0 / ((nf + 1.3).powi(2) + mueff);
         let cmu = (1.0 - c1).min(2.0 * (mueff - 2.0 + 1.0 / mueff) / ((nf + 2.0).powi(2) + mueff));
         // Positive weights sum to one; negative ones (active CMA) are scaled by the minimum of
@@ -158,8 +252,14 @@ impl CmaEs {
                 })
                 .collect();
             let xs: Vec<DVector<f64>> = ys.iter().map(|y| &m + y * sigma).collect();
-            let repaired: Vec<Vec<f64>> =
-                xs.iter().map(|x| x.iter().map(|v| v.clamp(0.0, 1.0)).collect()).collect();
+            let repaired: Vec<Vec<f64>> = match self.boundary {
+                Boundary::Penalty => {
+                    xs.iter().map(|x| x.iter().map(|v| v.clamp(0.0, 1.0)).collect()).collect()
+                }
+                Boundary::Transform => {
+                    xs.iter().map(|x| x.iter().map(|v| lin_quad(*v)).collect()).collect()
+                }
+            };
             let pts: Vec<Vec<f64>> =
                 repaired.iter().map(|u| to_bounds(u, driver.bounds())).collect();
             let recs = driver.evaluate_batch(&pts)?;
@@ -179,8 +279,12 @@ impl CmaEs {
                     lo.abs().max(1.0)
                 }
             };
+            let penalise = self.boundary == Boundary::Penalty;
             let fit: Vec<f64> = (0..lambda)
                 .map(|k| {
+                    if !penalise {
+                        return merits[k];
+                    }
                     let d2: f64 =
                         xs[k].iter().zip(&repaired[k]).map(|(x, u)| (x - u) * (x - u)).sum();
                     merits[k] + self.penalty_weight * range * d2 / (sigma * sigma * nf)
@@ -200,8 +304,13 @@ impl CmaEs {
             let cinv_y = &b * bty.component_div(&dd);
             ps = &ps * (1.0 - cs) + cinv_y * (cs * (2.0 - cs) * mueff).sqrt();
             let ps_norm = ps.norm();
-            let hsig = ps_norm / (1.0 - (1.0 - cs).powi(2 * (g as i32 + 1))).sqrt()
-                < (1.4 + 2.0 / (nf + 1.0)) * chi_n;
+            let hsig = if pycma {
+                ps_norm * ps_norm / (1.0 - (1.0 - cs).powi(2 * (g as i32 + 1))) / nf
+                    < 2.0 + 4.0 / (nf + 1.0)
+            } else {
+                ps_norm / (1.0 - (1.0 - cs).powi(2 * (g as i32 + 1))).sqrt()
+                    < (1.4 + 2.0 / (nf + 1.0)) * chi_n
+            };
             let hs = if hsig { 1.0 } else { 0.0 };
             pc = &pc * (1.0 - cc) + &yw * (hs * (cc * (2.0 - cc) * mueff).sqrt());
             // Rank-mu update with the negative weights rescaled by n / |C^{-1/2} y|^2
@@ -356,5 +465,64 @@ mod tests {
     #[test]
     fn common_checks() {
         check_common(&CmaEs::default(), 120);
+        check_common(&CmaEs { boundary: Boundary::Transform, ..Default::default() }, 120);
+        check_common(&CmaEs { rates: Rates::Tutorial, ..Default::default() }, 120);
+    }
+
+    #[test]
+    fn lin_quad_is_identity_inside_continuous_and_in_the_box() {
+        for x in [0.05, 0.3, 0.5, 0.89] {
+            assert_eq!(lin_quad(x), x);
+        }
+        let mut prev = lin_quad(-7.0);
+        let mut x = -7.0;
+        while x < 8.0 {
+            x += 1e-4;
+            let y = lin_quad(x);
+            assert!((0.0..=1.0).contains(&y), "{x} -> {y}");
+            assert!((y - prev).abs() < 2e-4, "jump at {x}: {prev} -> {y}");
+            prev = y;
+        }
+        // Periodic with period 2 (1 + 0.05 + 0.1).
+        assert!((lin_quad(0.3 + 2.3) - 0.3).abs() < 1e-12);
+        assert!((lin_quad(0.97) - lin_quad(1.23)).abs() < 1e-12); // mirrored about 1.1
+    }
+}
+
+#[cfg(test)]
+mod bench {
+    use super::*;
+    use crate::optim::benchmark::{run_benchmarks, BenchEntry, BenchmarkConfig};
+
+    fn table(name: &str, make: fn() -> CmaEs, seeds: u64) {
+        let cfg = BenchmarkConfig {
+            seeds: (1..=seeds).collect(),
+            optimizers: vec![BenchEntry::new(name, 2000, move |_| Box::new(make()))],
+            problems: crate::optim::benchmark::standard_problems().into_iter().take(4).collect(),
+            budget_override: None,
+        };
+        for r in run_benchmarks(&cfg) {
+            println!(
+                "{name:>10} {seeds:>2} seeds {:>12}: {}/{} median {:?}  {:?}",
+                r.problem, r.reached, r.seeds, r.median_evals_to_target, r.per_seed_evals_to_target
+            );
+        }
+    }
+
+    /// Evaluations to target on seeds 1-5 and 1-25, the default against the tutorial's
+    /// step-size constants and the transform boundary handling:
+    /// `cargo test --release --lib optim::cmaes::bench -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn seeds_5_and_25() {
+        for seeds in [5, 25] {
+            table("default", CmaEs::default, seeds);
+            table("tutorial", || CmaEs { rates: Rates::Tutorial, ..Default::default() }, seeds);
+            table(
+                "transform",
+                || CmaEs { boundary: Boundary::Transform, ..Default::default() },
+                seeds,
+            );
+        }
     }
 }
