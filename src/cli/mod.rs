@@ -11,6 +11,7 @@ mod benchmark;
 mod drop;
 mod evaluate;
 mod optimise;
+mod pareto;
 mod report;
 mod study;
 
@@ -53,6 +54,14 @@ enum Command {
     /// reports/<study name>/). Rerunning into the same folder resumes from its history and
     /// cache.
     Optimise(optimise::OptimiseArgs),
+    /// A Pareto trade study: an objective file with several objectives, a multi-objective
+    /// optimiser (parego, nsga2, random), a budget (a study file).
+    ///
+    /// Writes front.csv, history.csv/json, hypervolume.csv/svg, front projections, a
+    /// parallel-coordinates plot, the knee design's drop plots (knee/), the sensitivity
+    /// (Morris on Kriging) and README.md under --out (default reports/<study name>/).
+    /// Rerunning into the same folder resumes. With --json prints the front.
+    Pareto(pareto::ParetoArgs),
     /// Run the optimiser benchmark suite beside the peers' results.
     Benchmark(benchmark::BenchmarkArgs),
     /// Speed figures: the bearing model and a full 1-second drop (medians).
@@ -74,6 +83,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Bearing(a) => bearing::run(a),
         Command::Evaluate(a) => evaluate::run(a),
         Command::Optimise(a) => optimise::run(a),
+        Command::Pareto(a) => pareto::run(a),
         Command::Benchmark(a) => benchmark::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Study(a) => study::run(a),

@@ -6,3 +6,4 @@
 
 pub mod history;
 pub mod optimise;
+pub mod pareto;

@@ -4,4 +4,5 @@ pub mod bearing;
 pub mod drop;
 pub mod optimise;
 pub mod paper;
+pub mod pareto;
 pub mod plot;

@@ -1,0 +1,68 @@
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use catcher::design::pareto::{front_json, ParetoStudy};
+
+#[derive(Args, Debug)]
+pub struct ParetoArgs {
+    /// Pareto study file (TOML), e.g. studies/drop-pareto.toml.
+    study: PathBuf,
+    /// Output folder (default reports/<study name>/); rerunning into the same folder resumes.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the front as a JSON array of {eval, x, objectives, constraints} on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
+    let study = ParetoStudy::load(&a.study)?;
+    let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
+    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::new(study.spec.budget as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} designs, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap(),
+        );
+        b
+    });
+    let b2 = bar.clone();
+    let progress: Option<Box<dyn Fn(usize) + Send>> =
+        b2.map(|b| Box::new(move |n: usize| b.set_position(n as u64)) as Box<dyn Fn(usize) + Send>);
+    let (study, o) = study.run(&out, progress)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let command = format!("cargo run --release -- pareto {}", a.study.display());
+    let readme = catcher::report::pareto::write(&study, &o, &out, &command)
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    if a.json {
+        super::print_json(&front_json(&study.problem, &o.run.history, &o.front))?;
+    } else {
+        println!(
+            "{} by {}: {} designs, {} simulations ({} designs resumed), {:.1} s",
+            study.spec.name,
+            o.run.optimizer,
+            o.run.history.records.len(),
+            o.simulations,
+            o.reused,
+            o.wall_seconds
+        );
+        println!(
+            "  front: {} designs, normalised hypervolume {:.4}",
+            o.front.len(),
+            o.hypervolume.last().copied().unwrap_or(0.0)
+        );
+        if let Some(k) = o.knee {
+            println!("  knee: evaluation {}", k + 1);
+        }
+        println!("report: {}", readme.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
