@@ -65,6 +65,9 @@ pub struct ParetoSpec {
     /// Free text.
     #[serde(default)]
     pub description: String,
+    /// Why the budget and settings were chosen (copied into the report).
+    #[serde(default)]
+    pub notes: String,
     /// Objective file (with two or more objectives), relative to the study file.
     pub objective: String,
     /// Optimiser: `parego` (default), `nsga2` or `random`.

@@ -163,7 +163,7 @@ pub fn write(
     let cols = if panels.len() >= 3 { 3 } else { panels.len().max(1) };
     write_figure(
         &out.join("projections.svg"),
-        &format!("{}: 2-D projections of the front", p.spec.name),
+        &format!("{}: 2-D projections of the front", study.spec.name),
         &panels,
         cols,
     )?;
@@ -203,14 +203,14 @@ pub fn write(
     let par = Panel {
         series,
         ..Panel::new(
-            format!("axes: {}", axis_list.join(", ")),
-            "axis",
-            "normalised value (0 = lower bound / best feasible)",
+            "front blue, dominated grey, knee red",
+            format!("axis: {}", axis_list.join(", ")),
+            "normalised (0 = lower bound / best)",
         )
     };
     write_figure(
         &out.join("parallel.svg"),
-        &format!("{}: feasible designs (front blue, dominated grey, knee red)", p.spec.name),
+        &format!("{}: parallel coordinates", study.spec.name),
         &[par],
         1,
     )?;
@@ -280,6 +280,9 @@ pub fn write(
          number and every sentence of the summary below is computed from this run's data.\n"
     );
     let _ = writeln!(s, "## Settings\n");
+    if !study.spec.notes.is_empty() {
+        let _ = writeln!(s, "{}\n", study.spec.notes);
+    }
     let _ = writeln!(s, "| | |\n|---|---|");
     let _ = writeln!(s, "| objective file | `{}` |", p.path.display());
     let _ = writeln!(
@@ -374,7 +377,8 @@ pub fn write(
     );
     for (k, v) in p.variables.iter().enumerate() {
         let mut parts = Vec::new();
-        for n in &objs {
+        let (mut buys, mut costs) = (Vec::new(), Vec::new());
+        for (j, n) in objs.iter().enumerate() {
             let rf = corr(&o.front, k, n);
             let ra = corr(&feasible, k, n);
             let dir = if ra.is_nan() {
@@ -386,9 +390,50 @@ pub fn write(
             } else {
                 format!("{} lowers", strength(ra))
             };
-            parts.push(format!("{dir} {n} (rho A {}, F {})", fmt2(ra), fmt2(rf)));
+            // Morris share of this variable for this objective (large effect, weak rank
+            // correlation: the effect is not monotone or depends on the other knobs).
+            let share = o.sensitivity.iter().find(|so| so.output == *n).map(|so| {
+                let total: f64 = so.effects.iter().map(|e| e.mu_star).sum();
+                let e = &so.effects[k];
+                (if total > 0.0 { e.mu_star / total } else { 0.0 }, e.sigma / e.mu_star.max(1e-300))
+            });
+            let note = match share {
+                Some((sh, ratio)) if sh >= 0.3 && ra.abs() < 0.4 => format!(
+                    ", yet it carries {:.0} % of the Morris effect on it (sigma/mu* = {:.1}): \
+                     the effect is large but not monotone, or depends on the other knobs",
+                    100.0 * sh,
+                    ratio
+                ),
+                _ => String::new(),
+            };
+            parts.push(format!("{dir} {n} (rho A {}, F {}){note}", fmt2(ra), fmt2(rf)));
+            let better_when_low = p.spec.objectives[j].sense == Sense::Minimize;
+            if rf.abs() >= 0.4 {
+                let lowers = rf < 0.0;
+                let word = if lowers { format!("lower {n}") } else { format!("higher {n}") };
+                if lowers == better_when_low {
+                    buys.push(word);
+                } else {
+                    costs.push(word);
+                }
+            }
         }
-        let _ = writeln!(s, "- **Raising {} ({})** {}.", v.name, v.key, parts.join("; "));
+        let _ = writeln!(
+            s,
+            "- **Raising {} ({})** over all feasible designs {}.",
+            v.name,
+            v.key,
+            parts.join("; ")
+        );
+        let along = match (buys.is_empty(), costs.is_empty()) {
+            (true, true) => "shows no clear trade (|rho F| < 0.4 for every objective)".to_string(),
+            (false, true) => format!("buys {} at no clear cost", buys.join(" and ")),
+            (true, false) => format!("only costs: {}", costs.join(" and ")),
+            (false, false) => {
+                format!("buys {} at the cost of {}", buys.join(" and "), costs.join(" and "))
+            }
+        };
+        let _ = writeln!(s, "  Along the front, raising {} {along}.", v.name);
     }
     let _ = writeln!(s);
     // Conflicts between objectives on the front.
@@ -569,7 +614,9 @@ pub fn write(
         s,
         "`{command}`. Rerunning into the same folder replays `history.json` (no simulation; the \
          cache `cache.jsonl` answers any repeated drop), redoes the knee drop and the \
-         sensitivity and rewrites this report; a larger budget continues the run.\n"
+         sensitivity and rewrites this report; a larger budget continues the run. (The \
+         committed copy of this folder leaves out `history.json` and `cache.jsonl` for size: \
+         from a fresh checkout the study runs again from scratch.)\n"
     );
     let _ = writeln!(s, "Calls into this folder (`runs.json`):\n");
     let _ = writeln!(
