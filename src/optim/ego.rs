@@ -40,6 +40,11 @@
 //! a box about the best feasible point whose size adapts to the local steps' success. It
 //! cuts the slow final convergence of plain EI (on Branin from 27 to 21 evaluations).
 //!
+//! **Rough objectives** (both off by default): [`EgoSettings::estimate_nugget`] makes the
+//! objective model a regression Kriging whose nugget is chosen by likelihood, with the EI's
+//! incumbent the lowest model mean at a feasible evaluation; [`EgoSettings::exploit_last`]
+//! turns the last evaluations of the budget into local steps about the best point.
+//!
 //! **Hyperparameters** are re-estimated at every iteration from a warm start (the previous
 //! iteration's length-scales; above `fixed_theta_above` points they are kept fixed instead)
 //! and, every `full_refit_every` iterations (every iteration
@@ -56,6 +61,8 @@
 //!   Springer, 131-162 (kriging believer, constant liar).
 //! * S. Ament, S. Daulton, D. Eriksson, M. Balandat, E. Bakshy (2023), Unexpected improvements
 //!   to expected improvement for Bayesian optimization, NeurIPS (log-EI).
+//! * V. Picheny, T. Wagner, D. Ginsbourger (2013), A benchmark of kriging-based infill
+//!   criteria for noisy optimization, Struct. Multidiscip. Optim. 48, 607-626 (plug-in EI).
 //! * Y. Diouane, V. Picheny, R. Le Riche, A. Scotto Di Perrotolo (2023), TREGO: a trust-region
 //!   framework for efficient global optimization, J. Global Optim. 86, 1-23.
 
@@ -133,11 +140,27 @@ pub struct EgoSettings {
     pub trego: bool,
     /// How failed evaluations are handled (default [`FailureHandling::Both`]).
     pub failures: FailureHandling,
+    /// Estimate the objective model's nugget by likelihood (regression Kriging, for rough or
+    /// noisy objectives; default off). The concentrated likelihood is profiled over the
+    /// relative nuggets [`NUGGET_GRID`] (each with its own length-scale search) and the
+    /// largest wins; when that nugget exceeds `1e-6`, the EI's incumbent is the lowest model
+    /// mean at the feasible evaluations instead of the lowest observed value, so the EI is
+    /// not driven by the scatter the model smooths away (the plug-in EI of Picheny, Wagner
+    /// & Ginsbourger 2013). Costs one fit per grid value.
+    pub estimate_nugget: bool,
+    /// The last this many evaluations of the budget are TREGO-style local steps about the
+    /// best feasible point (an exploitation phase; default 0). The box keeps TREGO's radius
+    /// rules; needs a feasible point, else the step stays global.
+    pub exploit_last: usize,
     /// Seed; `None` uses the run's seed.
     pub seed: Option<u64>,
 }
 
 const TREGO_DEFAULT: bool = true;
+
+/// Relative nuggets profiled by [`EgoSettings::estimate_nugget`] (fractions of the process
+/// variance; `1e-8` is the interpolating default).
+pub const NUGGET_GRID: [f64; 7] = [1e-8, 1e-3, 1e-2, 0.03, 0.1, 0.3, 1.0];
 
 impl Default for EgoSettings {
     fn default() -> Self {
@@ -162,6 +185,8 @@ impl Default for EgoSettings {
             constraint_tolerance: 1e-4,
             failures: FailureHandling::Both,
             trego: TREGO_DEFAULT,
+            estimate_nugget: false,
+            exploit_last: 0,
             seed: None,
         }
     }
@@ -422,6 +447,21 @@ impl EgoSession {
             }
         }
         let unit = vec![(0.0, 1.0); d];
+        if slot == 0 && self.settings.estimate_nugget {
+            // Profile likelihood over the nugget grid; the length-scales are searched for each.
+            let mut best: Option<Kriging> = None;
+            for &nug in &NUGGET_GRID {
+                let k = KrigingSettings { nugget: nug, ..ks.clone() };
+                if let Ok(m) = Kriging::fit_in(xs, ys, &unit, &k, warm.as_deref()) {
+                    if best.as_ref().is_none_or(|b| m.log_likelihood() > b.log_likelihood()) {
+                        best = Some(m);
+                    }
+                }
+            }
+            let m = best?;
+            self.thetas[slot] = Some(m.theta().to_vec());
+            return Some(m);
+        }
         let m: Result<Kriging, SurrogateError> = match &warm {
             Some(w) if !full && xs.len() > self.settings.fixed_theta_above => {
                 Kriging::fit_with_theta(xs, ys, &unit, &ks, w)
@@ -532,7 +572,16 @@ impl EgoSession {
         if let Some(m) = &obj {
             self.last_objective_model = Some(m.clone());
         }
-        let mut models = Models { obj, cons, fail, y_min, tol };
+        // Regression model: the incumbent is the lowest mean at a feasible evaluation.
+        let y_inc = match (&obj, y_min) {
+            (Some(m), Some(_)) if self.settings.estimate_nugget && m.nugget() > 1e-6 => (0..su
+                .len())
+                .filter(|i| sc.iter().all(|c| c[*i] <= tol))
+                .map(|i| m.predict_mean(&su[i]))
+                .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.min(v)))),
+            _ => y_min,
+        };
+        let mut models = Models { obj, cons, fail, y_min: y_inc, tol };
         // Ranking of the successful points for the local candidates: feasible ones by
         // objective, then infeasible ones by violation (Deb's rule as one number).
         let worst_feasible = (0..su.len())
@@ -784,7 +833,10 @@ impl Ego {
             }
             let session = session_out.as_mut().expect("session");
             let best_before = driver.with_history(|h| h.best_index().map(|i| h.records[i].clone()));
-            let local = local_next && best_before.as_ref().is_some_and(|b| b.feasible);
+            let done = driver.with_history(|h| h.records.len());
+            let exploit = settings.exploit_last > 0
+                && done + settings.exploit_last >= driver.settings().budget;
+            let local = (local_next || exploit) && best_before.as_ref().is_some_and(|b| b.feasible);
             let p = if local {
                 let c = best_before.as_ref().map(|b| b.x.clone()).unwrap_or_default();
                 session.ask_local(&xs, &ys, &cs, q, &c, radius, &mut rng)
@@ -1124,6 +1176,71 @@ mod tests {
             fit_objective_model(&r.history, &Damp.bounds(), &KrigingSettings::default()).unwrap();
         let (mean, sd) = m.predict(&r.history.records[0].x);
         assert!((mean - r.history.records[0].f()).abs() < 1e-3 && sd < 1e-2);
+    }
+
+    /// A smooth bowl plus a deterministic high-frequency ripple (a rough objective).
+    struct Rough;
+    impl Problem for Rough {
+        fn name(&self) -> String {
+            "rough".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 1.0)]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            let t = x[0];
+            let f = (t - 0.4).powi(2) + 0.05 * (97.0 * t).sin() * (41.0 * t + 1.0).cos();
+            Ok(Evaluation { objectives: vec![f], ..Default::default() })
+        }
+    }
+
+    #[test]
+    fn estimated_nugget_smooths_rough_data_and_not_smooth_data() {
+        let mut rng = crate::util::rng(7, 1);
+        let xs: Vec<Vec<f64>> = latin_hypercube(25, 1, &mut rng);
+        let mut fit = |p: &dyn Problem| {
+            let ys: Vec<f64> = xs.iter().map(|x| p.evaluate(x).unwrap().objectives[0]).collect();
+            let cs = vec![Vec::new(); xs.len()];
+            let mut s = EgoSession::new(
+                &p.bounds(),
+                EgoSettings { estimate_nugget: true, ..Default::default() },
+            );
+            s.ask(&xs, &ys, &cs, 1, &mut rng);
+            s.last_objective_model().unwrap().nugget()
+        };
+        let rough = fit(&Rough);
+        assert!(rough > 1e-3, "rough: nugget {rough}");
+        struct Smooth;
+        impl Problem for Smooth {
+            fn name(&self) -> String {
+                "smooth".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                vec![(0.0, 1.0)]
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+                Ok(Evaluation { objectives: vec![(3.0 * x[0]).sin()], ..Default::default() })
+            }
+        }
+        let smooth = fit(&Smooth);
+        assert!(smooth < 1e-6, "smooth: nugget {smooth}");
+    }
+
+    #[test]
+    fn exploitation_phase_stays_near_the_best_point() {
+        let ego = Ego {
+            settings: EgoSettings { estimate_nugget: true, exploit_last: 4, ..Default::default() },
+        };
+        let r = optimize(&Rough, &ego, RunSettings { budget: 16, seed: 2, ..Default::default() });
+        assert_eq!(r.history.records.len(), 16);
+        // Each of the last 4 points lies within the largest TREGO box (0.25) of the best
+        // point before it.
+        for k in 12..16 {
+            let h = History { records: r.history.records[..k].to_vec() };
+            let b = &h.records[h.best_index().unwrap()];
+            let x = r.history.records[k].x[0];
+            assert!((x - b.x[0]).abs() <= 0.25 + 1e-12, "eval {}: {x} vs best {}", k + 1, b.x[0]);
+        }
     }
 
     #[test]
