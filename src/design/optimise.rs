@@ -41,6 +41,66 @@ pub struct OptimiseSpec {
     /// A dense comparison sweep (1-D design spaces only).
     #[serde(default)]
     pub sweep: Option<SweepSpec>,
+    /// More seeds to rerun the optimiser with (same budget, through the same cache), so the
+    /// report shows the spread of its answer and not one seed's luck. Empty (default): none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seeds: Vec<u64>,
+    /// EGO options (only with `optimizer = "ego"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ego: Option<EgoOptions>,
+}
+
+/// The `[ego]` table of a study: [`crate::optim::ego::EgoSettings`] fields a study may set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EgoOptions {
+    /// [`crate::optim::ego::EgoSettings::estimate_nugget`].
+    #[serde(default)]
+    pub estimate_nugget: bool,
+    /// [`crate::optim::ego::EgoSettings::exploit_last`].
+    #[serde(default)]
+    pub exploit_last: usize,
+    /// [`crate::optim::ego::EgoSettings::n_init`].
+    #[serde(default)]
+    pub n_init: Option<usize>,
+    /// [`crate::optim::ego::EgoSettings::trego`] (default on).
+    #[serde(default)]
+    pub trego: Option<bool>,
+    /// Kernel of the objective model: `"squared-exponential"` (default) or `"matern52"`.
+    #[serde(default)]
+    pub kernel: Option<String>,
+}
+
+impl OptimiseSpec {
+    /// The optimiser the study names, with its options.
+    pub fn optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String> {
+        match (&self.ego, self.optimizer.as_str()) {
+            (Some(e), "ego") => {
+                let mut st = crate::optim::ego::EgoSettings {
+                    estimate_nugget: e.estimate_nugget,
+                    exploit_last: e.exploit_last,
+                    n_init: e.n_init,
+                    ..Default::default()
+                };
+                if let Some(t) = e.trego {
+                    st.trego = t;
+                }
+                use crate::surrogate::kriging::Kernel;
+                match e.kernel.as_deref() {
+                    None | Some("squared-exponential") => {}
+                    Some("matern52") => st.kriging.kernel = Kernel::Matern52,
+                    Some(k) => {
+                        return Err(format!(
+                            "[ego] kernel = {k:?}: use \"squared-exponential\" or \"matern52\""
+                        ))
+                    }
+                }
+                Ok(Box::new(crate::optim::ego::Ego { settings: st }))
+            }
+            (Some(_), o) => Err(format!("[ego] options given for optimizer = {o:?}")),
+            (None, o) => registry::single_objective(o),
+        }
+    }
 }
 
 fn one() -> u64 {
@@ -76,6 +136,16 @@ pub struct Sweep {
     pub simulations: usize,
 }
 
+/// One rerun of the optimiser with another seed ([`OptimiseSpec::seeds`]).
+pub struct SeedRun {
+    /// Its seed.
+    pub seed: u64,
+    /// Designs it evaluated.
+    pub designs: usize,
+    /// Its best feasible record (unit coordinates), if any.
+    pub best: Option<Record>,
+}
+
 /// What a study run produced.
 pub struct OptimiseOutcome {
     /// The run.
@@ -86,6 +156,10 @@ pub struct OptimiseOutcome {
     pub reused: usize,
     /// The sweep, when asked for.
     pub sweep: Option<Sweep>,
+    /// The reruns with [`OptimiseSpec::seeds`] (the study's own seed reuses the run).
+    pub seed_runs: Vec<SeedRun>,
+    /// Simulations the reruns needed (beyond the cache).
+    pub seed_simulations: usize,
     /// A Kriging model of the objective over the unit cube fitted to the run's history.
     pub model: Option<Kriging>,
     /// Wall time, s.
@@ -106,7 +180,7 @@ impl OptimiseStudy {
             .map_err(|e| format!("{}: {}: {}", path.display(), e.path(), e.inner()))?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let problem = DesignProblem::load(dir.join(&spec.objective)).map_err(|e| e.to_string())?;
-        registry::single_objective(&spec.optimizer)
+        spec.optimizer()
             .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
         if spec.budget == 0 {
             return Err(format!("{}: budget = 0: must be at least 1", path.display()));
@@ -196,7 +270,8 @@ impl OptimiseStudy {
             initial_points: me.spec.initial_points.iter().map(|p| me.problem.unit(p)).collect(),
             target: None,
         };
-        let optimizer = registry::single_objective(&me.spec.optimizer)?;
+        let optimizer = me.spec.optimizer()?;
+        let settings_base = settings.clone();
         let mut driver = Driver::new(&view, settings).with_observer(Box::new(Checkpoint {
             path: json.clone(),
             key: key.clone(),
@@ -231,6 +306,23 @@ impl OptimiseStudy {
             }
             None => None,
         };
+        // Reruns with other seeds, through the same cache (no checkpoint: cheap to redo).
+        let mut seed_runs = Vec::new();
+        let before_seeds = me.problem.simulations();
+        for &seed in &me.spec.seeds {
+            let r = if seed == me.spec.seed {
+                run.clone()
+            } else {
+                let s = RunSettings { seed, ..settings_base.clone() };
+                optimize_with(Driver::new(&view, s), optimizer.as_ref())
+            };
+            seed_runs.push(SeedRun {
+                seed,
+                designs: r.history.records.len(),
+                best: r.best_record().filter(|b| b.feasible).cloned(),
+            });
+        }
+        let seed_simulations = me.problem.simulations() - before_seeds;
         let model = crate::optim::ego::fit_objective_model(
             &run.history,
             &view.bounds(),
@@ -242,10 +334,46 @@ impl OptimiseStudy {
             simulations,
             reused,
             sweep,
+            seed_runs,
+            seed_simulations,
             model,
             wall_seconds: t0.elapsed().as_secs_f64(),
             history_csv,
         };
         Ok((me, outcome))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(extra: &str) -> Result<OptimiseSpec, String> {
+        let text = format!(
+            "name = \"t\"\nobjective = \"o.toml\"\noptimizer = \"ego\"\nbudget = 15\n{extra}"
+        );
+        toml::from_str(&text).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn ego_table_and_seeds_are_read_and_checked() {
+        let s =
+            spec("seeds = [1, 2, 3]\n[ego]\nestimate_nugget = true\nexploit_last = 4\n").unwrap();
+        assert_eq!(s.seeds, vec![1, 2, 3]);
+        let e = s.ego.clone().unwrap();
+        assert!(e.estimate_nugget && e.exploit_last == 4 && e.n_init.is_none());
+        assert_eq!(s.optimizer().unwrap().name(), "EGO");
+        // Round trip through the resume key's serialisation.
+        let back: OptimiseSpec = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
+        assert_eq!(back, s);
+        // Options for another optimiser, and unknown options, are refused.
+        let mut b = s.clone();
+        b.optimizer = "brent".into();
+        assert!(b.optimizer().err().unwrap().contains("[ego] options"));
+        assert!(spec("[ego]\nnugget = 1\n").is_err());
+        // Without the table nothing changes.
+        let plain = spec("").unwrap();
+        assert!(plain.seeds.is_empty() && plain.ego.is_none());
+        assert!(!toml::to_string(&plain).unwrap().contains("seeds"));
     }
 }

@@ -152,7 +152,7 @@ pub fn write(
         study.spec.seed,
         study.spec.batch_size
     );
-    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0));
+    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0) + o.seed_simulations);
     match o.run.best_record() {
         Some(b) if b.feasible => {
             let _ = writeln!(md, "## Optimum\n");
@@ -229,6 +229,31 @@ pub fn write(
                 vname.display_unit
             );
             let _ = writeln!(md, "\nThe optimiser's best is {:+.2} % from the sweep's best (negative: better than every sweep point).", 100.0 * rel);
+            // How rough the objective is at the sweep's resolution: a target relative to the
+            // sweep's best means little if neighbouring sweep points already differ by more.
+            let jumps: Vec<f64> = s
+                .records
+                .windows(2)
+                .filter(|w| {
+                    w[0].feasible && w[1].feasible && w[0].result.is_ok() && w[1].result.is_ok()
+                })
+                .map(|w| ((w[1].f() - w[0].f()) / w[0].f().abs().max(1e-300)).abs())
+                .collect();
+            if !jumps.is_empty() {
+                let mut j = jumps.clone();
+                j.sort_by(f64::total_cmp);
+                let _ = writeln!(
+                    md,
+                    "Neighbouring feasible sweep points differ by {:.1} % (median) and up to {:.1} %{}",
+                    100.0 * j[j.len() / 2],
+                    100.0 * j[j.len() - 1],
+                    if j[j.len() / 2] > 0.02 {
+                        ": the objective is rough at the sweep's resolution, so the sweep's best is one sample of a narrow basin and a 2 % target asks the optimiser to land in that basin, not merely to converge."
+                    } else {
+                        "."
+                    }
+                );
+            }
             let ok = rel <= 0.02
                 && o.run.history.records.len() * p.n_scenarios() <= 15 * p.n_scenarios();
             let _ = writeln!(
@@ -236,6 +261,63 @@ pub fn write(
                 "Target (within 2 % of the sweep's best in at most 15 simulations): **{}**.",
                 if ok { "holds" } else { "does not hold" }
             );
+            if !o.seed_runs.is_empty() {
+                let _ = writeln!(
+                    md,
+                    "\n### Other seeds\n\nOne seed's result says little on a rough objective, so the same optimiser and budget were rerun with the seeds below, through the same cache:\n"
+                );
+                let _ = writeln!(
+                    md,
+                    "| seed | designs | best objective | at | from the sweep's best | target |\n|---|---|---|---|---|---|"
+                );
+                let mut held = 0;
+                let mut rels = Vec::new();
+                for r in &o.seed_runs {
+                    match &r.best {
+                        Some(b) => {
+                            let rel = (b.f() - sb.f()) / sb.f().abs().max(1e-300);
+                            let ok = rel <= 0.02 && r.designs <= 15;
+                            held += ok as usize;
+                            rels.push(rel);
+                            let _ = writeln!(
+                                md,
+                                "| {} | {} | {:.4} | {} = {:.4} {} | {:+.2} % | {} |",
+                                r.seed,
+                                r.designs,
+                                b.f(),
+                                vname.name,
+                                disp(study, &b.x)[0],
+                                vname.display_unit,
+                                100.0 * rel,
+                                if ok { "holds" } else { "does not hold" }
+                            );
+                        }
+                        None => {
+                            let _ = writeln!(
+                                md,
+                                "| {} | {} | no feasible design | | | does not hold |",
+                                r.seed, r.designs
+                            );
+                        }
+                    }
+                }
+                rels.sort_by(f64::total_cmp);
+                let med = if rels.is_empty() {
+                    "-".to_string()
+                } else {
+                    format!("{:+.2} %", 100.0 * rels[rels.len() / 2])
+                };
+                let _ = writeln!(
+                    md,
+                    "\nThe target holds for **{held} of {}** seeds (median {med}){}",
+                    o.seed_runs.len(),
+                    if held == o.seed_runs.len() {
+                        ": for every seed listed."
+                    } else {
+                        ": whether it holds depends on the seed, so it is not a robust property of this optimiser and budget."
+                    }
+                );
+            }
         }
         _ => {
             let _ = writeln!(md, "No dense sweep, or no feasible point in it.");
