@@ -30,6 +30,22 @@ pub fn write_atomic(path: &Path, text: &str) -> io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
+/// Create the output folder `out`, attach its evaluation cache (`cache.jsonl`) to `problem`
+/// and write the resolved study (`study.toml`) there: what every design study does first.
+pub fn prepare_output(
+    out: &Path,
+    problem: DesignProblem,
+    study_toml: &str,
+) -> Result<DesignProblem, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let problem = problem
+        .with_cache_file(&out.join("cache.jsonl"))
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    write_atomic(&out.join("study.toml"), study_toml)
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(problem)
+}
+
 /// Save a history for resume, tagged with `key` (what must match to resume).
 pub fn save_json(path: &Path, key: &str, h: &History) -> io::Result<()> {
     let s = Saved {

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::history::{load_json, save_json, write_atomic, write_csv, Checkpoint};
+use super::history::{load_json, prepare_output, save_json, write_csv, Checkpoint};
 use crate::objective::DesignProblem;
 use crate::optim::{
     optimize_with, registry, Driver, History, Problem, Record, RunResult, RunSettings,
@@ -247,17 +247,10 @@ impl OptimiseStudy {
         progress: Option<Box<dyn Fn(usize) + Send>>,
     ) -> Result<(Self, OptimiseOutcome), String> {
         let t0 = Instant::now();
-        std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
         let OptimiseStudy { spec, path, problem } = self;
-        let problem = problem
-            .with_cache_file(&out.join("cache.jsonl"))
-            .map_err(|e| format!("{}: {e}", out.display()))?;
+        let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
+        let problem = prepare_output(out, problem, &study_toml)?;
         let me = OptimiseStudy { spec, path, problem };
-        write_atomic(
-            &out.join("study.toml"),
-            &toml::to_string(&me.spec).map_err(|e| e.to_string())?,
-        )
-        .map_err(|e| e.to_string())?;
         let key = me.resume_key();
         let json = out.join("history.json");
         let view = me.problem.scalarized();

@@ -39,7 +39,7 @@ use rand::seq::SliceRandom;
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::history::{load_json, save_json, write_atomic, write_csv, Checkpoint};
+use super::history::{load_json, prepare_output, save_json, write_csv, Checkpoint};
 use crate::drop::{simulate, DropResult, RunOptions};
 use crate::objective::DesignProblem;
 use crate::optim::nsga2::Nsga2;
@@ -276,17 +276,10 @@ impl ParetoStudy {
         progress: Option<Box<dyn Fn(usize) + Send>>,
     ) -> Result<(Self, ParetoOutcome), String> {
         let t0 = Instant::now();
-        std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
         let ParetoStudy { spec, path, problem } = self;
-        let problem = problem
-            .with_cache_file(&out.join("cache.jsonl"))
-            .map_err(|e| format!("{}: {e}", out.display()))?;
+        let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
+        let problem = prepare_output(out, problem, &study_toml)?;
         let me = ParetoStudy { spec, path, problem };
-        write_atomic(
-            &out.join("study.toml"),
-            &toml::to_string(&me.spec).map_err(|e| e.to_string())?,
-        )
-        .map_err(|e| e.to_string())?;
         let key = me.resume_key();
         let json = out.join("history.json");
         let tol = me.problem.constraint_tolerance();

@@ -923,86 +923,10 @@ pub fn surrogate_optimizers() -> Vec<(String, OptimizerFactory)> {
     ]
 }
 
-/// Private test problems shared by the surrogate optimisers' tests.
+/// The test problems of `optim::problems`, for the surrogate optimisers' tests.
 #[cfg(test)]
 pub(crate) mod test_problems {
-    use crate::optim::{Evaluation, Problem};
-
-    /// Branin on [-5, 10] x [0, 15], f* = 0.397887.
-    pub struct Branin;
-    impl Problem for Branin {
-        fn name(&self) -> String {
-            "branin".into()
-        }
-        fn bounds(&self) -> Vec<(f64, f64)> {
-            vec![(-5.0, 10.0), (0.0, 15.0)]
-        }
-        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-            let pi = std::f64::consts::PI;
-            let (a, b, c, r, s, t) =
-                (1.0, 5.1 / (4.0 * pi * pi), 5.0 / pi, 6.0, 10.0, 1.0 / (8.0 * pi));
-            let f = a * (x[1] - b * x[0] * x[0] + c * x[0] - r).powi(2)
-                + s * (1.0 - t) * x[0].cos()
-                + s;
-            Ok(Evaluation { objectives: vec![f], ..Default::default() })
-        }
-    }
-
-    /// Hartmann-6 on [0, 1]^6, f* = -3.32237.
-    pub struct Hartmann6;
-    impl Problem for Hartmann6 {
-        fn name(&self) -> String {
-            "hartmann6".into()
-        }
-        fn bounds(&self) -> Vec<(f64, f64)> {
-            vec![(0.0, 1.0); 6]
-        }
-        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-            let alpha = [1.0, 1.2, 3.0, 3.2];
-            let a = [
-                [10.0, 3.0, 17.0, 3.5, 1.7, 8.0],
-                [0.05, 10.0, 17.0, 0.1, 8.0, 14.0],
-                [3.0, 3.5, 1.7, 10.0, 17.0, 8.0],
-                [17.0, 8.0, 0.05, 10.0, 0.1, 14.0],
-            ];
-            let p = [
-                [0.1312, 0.1696, 0.5569, 0.0124, 0.8283, 0.5886],
-                [0.2329, 0.4135, 0.8307, 0.3736, 0.1004, 0.9991],
-                [0.2348, 0.1451, 0.3522, 0.2883, 0.3047, 0.6650],
-                [0.4047, 0.8828, 0.8732, 0.5743, 0.1091, 0.0381],
-            ];
-            let mut f = 0.0;
-            for i in 0..4 {
-                let e: f64 = (0..6).map(|j| a[i][j] * (x[j] - p[i][j]).powi(2)).sum();
-                f -= alpha[i] * (-e).exp();
-            }
-            Ok(Evaluation { objectives: vec![f], ..Default::default() })
-        }
-    }
-
-    /// Gramacy et al. (2016): min x1 + x2 s.t. two constraints, f* = 0.5997881.
-    pub struct Gramacy;
-    impl Problem for Gramacy {
-        fn name(&self) -> String {
-            "gramacy".into()
-        }
-        fn bounds(&self) -> Vec<(f64, f64)> {
-            vec![(0.0, 1.0); 2]
-        }
-        fn n_constraints(&self) -> usize {
-            2
-        }
-        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-            let pi = std::f64::consts::PI;
-            let c1 = 1.5 - x[0] - 2.0 * x[1] - 0.5 * (2.0 * pi * (x[0] * x[0] - 2.0 * x[1])).sin();
-            let c2 = x[0] * x[0] + x[1] * x[1] - 1.5;
-            Ok(Evaluation {
-                objectives: vec![x[0] + x[1]],
-                constraints: vec![c1, c2],
-                ..Default::default()
-            })
-        }
-    }
+    pub use crate::optim::problems::{Branin, Gramacy, Hartmann6};
 
     /// Evaluations until a feasible record reaches `target` (None if never).
     pub fn evals_to(h: &crate::optim::History, target: f64) -> Option<usize> {
