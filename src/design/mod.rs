@@ -7,3 +7,16 @@
 pub mod history;
 pub mod optimise;
 pub mod pareto;
+
+/// Read a study file into its spec: unknown keys, wrong types and TOML syntax are errors
+/// naming the file and the key path.
+pub(crate) fn read_spec<T: serde::de::DeserializeOwned>(
+    path: &std::path::Path,
+) -> Result<T, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let table: toml::Table =
+        text.parse().map_err(|e| format!("{}: invalid TOML: {e}", path.display()))?;
+    serde_path_to_error::deserialize(toml::Value::Table(table))
+        .map_err(|e| format!("{}: {}: {}", path.display(), e.path(), e.inner()))
+}

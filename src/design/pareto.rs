@@ -209,12 +209,7 @@ impl ParetoStudy {
     /// Load and validate a study file and its objective.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        let table: toml::Table =
-            text.parse().map_err(|e| format!("{}: invalid TOML: {e}", path.display()))?;
-        let spec: ParetoSpec = serde_path_to_error::deserialize(toml::Value::Table(table))
-            .map_err(|e| format!("{}: {}: {}", path.display(), e.path(), e.inner()))?;
+        let spec: ParetoSpec = super::read_spec(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let problem = DesignProblem::load(dir.join(&spec.objective)).map_err(|e| e.to_string())?;
         optimizer(&spec.optimizer, spec.population)

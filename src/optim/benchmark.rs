@@ -106,6 +106,20 @@ impl BenchmarkConfig {
     }
 }
 
+/// The keys of every `catcher benchmark optimisers --json` object (scripts depend on them);
+/// multi-objective entries add `budget` and `median_hv_ratio`.
+pub const JSON_KEYS: [&str; 9] = [
+    "problem",
+    "optimizer",
+    "seeds",
+    "reached",
+    "median_evals_to_target",
+    "per_seed_evals_to_target",
+    "median_best_at_50",
+    "median_best_at_100",
+    "overhead_ms_per_eval",
+];
+
 /// One (problem, optimiser) line of the benchmark. Serialises with exactly the keys of the
 /// CLI's `--json` output.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -438,18 +452,8 @@ mod tests {
         let v = serde_json::to_value(&rows[0]).unwrap();
         let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
         keys.sort();
-        let mut want = vec![
-            "problem",
-            "optimizer",
-            "seeds",
-            "reached",
-            "median_evals_to_target",
-            "per_seed_evals_to_target",
-            "median_best_at_50",
-            "median_best_at_100",
-            "overhead_ms_per_eval",
-            "budget",
-        ];
+        let mut want = JSON_KEYS.to_vec();
+        want.push("budget");
         want.sort();
         assert_eq!(keys, want);
         assert!(v["median_evals_to_target"].is_null());

@@ -328,19 +328,7 @@ mod tests {
             peer: Some(("egobox ParEGO".into(), 0.953)),
         };
         let j = row.to_benchmark_json();
-        for k in [
-            "problem",
-            "optimizer",
-            "seeds",
-            "reached",
-            "median_evals_to_target",
-            "per_seed_evals_to_target",
-            "median_best_at_50",
-            "median_best_at_100",
-            "overhead_ms_per_eval",
-            "budget",
-            "median_hv_ratio",
-        ] {
+        for k in crate::optim::benchmark::JSON_KEYS.iter().chain(&["budget", "median_hv_ratio"]) {
             assert!(j.get(k).is_some(), "missing {k}");
         }
         assert!(j["reached"].is_null());
