@@ -206,3 +206,33 @@ fn a_failed_drop_is_a_failed_evaluation_in_an_objective() {
     assert!(e.contains("simulation failed") && e.contains("more than 50 steps"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn per_cb_peaks_make_pi1_and_bound_the_sampled_forces() {
+    // Case III setting (the optimal-damping study), through the first impacts.
+    let sets = [
+        ("contact.static_friction", "0.3"),
+        ("contact.dynamic_friction", "0.1"),
+        ("magnetic_bearing.side_load_x_n", "0"),
+        ("simulation.output_interval_s", "2e-6"),
+    ];
+    let (_, r) = run(&sets, 0.04, true);
+    let ix = &r.indices;
+    assert!(ix.peak_radial_force_top_n > 0.0 && ix.peak_radial_force_bottom_n > 0.0, "{ix:?}");
+    assert_eq!(
+        ix.peak_radial_force_n,
+        ix.peak_radial_force_top_n.max(ix.peak_radial_force_bottom_n)
+    );
+    let t0 = r.events.first_radial_contact_s.expect("radial contact");
+    assert!(ix.peak_radial_force_time_s >= t0 && ix.peak_radial_force_time_s <= 0.04, "{ix:?}");
+    // The tracked peaks are the maxima of the force histories: no sample above them, and the
+    // samples (every 2 us) come close.
+    let top = r.history.iter().map(|s| s.normal_force_top_n).fold(0.0, f64::max);
+    let bottom = r.history.iter().map(|s| s.normal_force_bottom_n).fold(0.0, f64::max);
+    for (sampled, tracked) in
+        [(top, ix.peak_radial_force_top_n), (bottom, ix.peak_radial_force_bottom_n)]
+    {
+        assert!(sampled <= tracked * (1.0 + 1e-9), "sampled {sampled} above the peak {tracked}");
+        assert!(sampled >= 0.97 * tracked, "sampled {sampled} far below the peak {tracked}");
+    }
+}

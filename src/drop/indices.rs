@@ -50,6 +50,12 @@ pub struct Indices {
     pub backward_whirl_rpm: f64,
     /// Fraction of the run in radial contact.
     pub contact_time_fraction: f64,
+    /// Peak radial normal force at the top CB, N (PI 1 is the larger of the two).
+    pub peak_radial_force_top_n: f64,
+    /// Peak radial normal force at the bottom CB, N.
+    pub peak_radial_force_bottom_n: f64,
+    /// When PI 1 occurred (the end of the integrator step that holds it), s.
+    pub peak_radial_force_time_s: f64,
 }
 
 /// The 15 PI names in the paper's order.
@@ -73,7 +79,7 @@ pub const PI_NAMES: [&str; 15] = [
 
 /// Every output name an objective may use: the 15 PIs, the extra measures and the energy
 /// residual.
-pub const OUTPUT_NAMES: [&str; 19] = [
+pub const OUTPUT_NAMES: [&str; 22] = [
     "peak_radial_force_n",
     "peak_axial_force_n",
     "radial_impulse_ns",
@@ -91,6 +97,9 @@ pub const OUTPUT_NAMES: [&str; 19] = [
     "min_air_gap_mm",
     "backward_whirl_rpm",
     "contact_time_fraction",
+    "peak_radial_force_top_n",
+    "peak_radial_force_bottom_n",
+    "peak_radial_force_time_s",
     "energy_residual_percent",
     "wall_seconds",
 ];
@@ -116,6 +125,9 @@ impl Indices {
             "min_air_gap_mm" => self.min_air_gap_mm,
             "backward_whirl_rpm" => self.backward_whirl_rpm,
             "contact_time_fraction" => self.contact_time_fraction,
+            "peak_radial_force_top_n" => self.peak_radial_force_top_n,
+            "peak_radial_force_bottom_n" => self.peak_radial_force_bottom_n,
+            "peak_radial_force_time_s" => self.peak_radial_force_time_s,
             _ => return None,
         })
     }

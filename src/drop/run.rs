@@ -300,6 +300,8 @@ pub fn simulate_with(
     // far (the Hertz law is monotonic: the force is evaluated only when the peak grows).
     let mut max_exc2: f64 = 0.0;
     let mut s_peak: f64 = 0.0;
+    // The same per CB (top, bottom), for the per-CB peaks and the time of the peak.
+    let mut s_peak_cb = [0.0f64; 2];
     let mut alpha_prev = [0.0f64; 2];
     let mut alpha_acc = [0.0f64; 2];
     let mut in_window = t_whirl <= 0.0;
@@ -426,7 +428,8 @@ pub fn simulate_with(
         // vertex of the parabola through the largest sample and its neighbours, evaluated on
         // the dense output. The radial peak is tracked by the penetration (F = K s^n is
         // monotonic), the axial one by the face compression.
-        let mut s_step = f.s[0].max(f.s[1]);
+        let mut s_cb = f.s;
+        let mut s_step = s_cb[0].max(s_cb[1]);
         let mut peak_z = f.fcz;
         max_exc2 = max_exc2.max(excursion2(y));
         let (ta, tb) = (st.t_prev(), st.t);
@@ -453,9 +456,10 @@ pub fn simulate_with(
                     row[j] = x;
                 }
             }
-            // What a curve must exceed to raise a peak.
-            let r2_peak = (s_peak.max(0.0) + c).powi(2);
-            let thresholds = [r2_peak, r2_peak, ix.peak_axial_force_n.max(peak_z) / kc];
+            // What a curve must exceed to raise a peak (each CB its own).
+            let r2 = |s: f64| (s.max(0.0) + c).powi(2);
+            let thresholds =
+                [r2(s_peak_cb[0]), r2(s_peak_cb[1]), ix.peak_axial_force_n.max(peak_z) / kc];
             let mut best = [0.0f64; 3];
             for k in 0..3 {
                 let v = &smp[k];
@@ -473,17 +477,26 @@ pub fn simulate_with(
                     }
                 }
             }
-            s_step = s_step.max(best[0].max(best[1]).sqrt() - c);
+            for j in 0..2 {
+                s_cb[j] = s_cb[j].max(best[j].sqrt() - c);
+            }
+            s_step = s_cb[0].max(s_cb[1]);
             if best[2] > 0.0 {
                 peak_z = peak_z.max(kc * best[2]);
             }
         }
         last_end = curves(y);
         let radial_contact = s_step > 0.0;
+        for j in 0..2 {
+            if s_cb[j] > s_peak_cb[j] {
+                s_peak_cb[j] = s_cb[j];
+            }
+        }
         if radial_contact && s_step > s_peak {
             s_peak = s_step;
             ix.peak_radial_force_n =
                 ix.peak_radial_force_n.max(hertz(model.contact.k, model.contact.n, s_step));
+            ix.peak_radial_force_time_s = tb;
         }
         if events.first_axial_contact_s.is_none() && y[ZR] - y[ZI2] - gap > 0.0 {
             events.first_axial_contact_s =
@@ -550,6 +563,9 @@ pub fn simulate_with(
     ix.final_whirl_top_rpm = alpha_acc[0] / win / RPM;
     ix.final_whirl_bottom_rpm = alpha_acc[1] / win / RPM;
     ix.min_air_gap_mm = (mbc - max_exc2.sqrt()) * 1e3;
+    let cb_force = |s: f64| if s > 0.0 { hertz(model.contact.k, model.contact.n, s) } else { 0.0 };
+    ix.peak_radial_force_top_n = cb_force(s_peak_cb[0]);
+    ix.peak_radial_force_bottom_n = cb_force(s_peak_cb[1]);
     ix.backward_whirl_rpm = 0.5 * (y[Q_BW1] + y[Q_BW2]) / t_done.max(1e-12) / RPM;
     ix.contact_time_fraction = y[Q_TCONT] / t_done.max(1e-12);
 

@@ -5,7 +5,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use super::plot::{decimate, write_figure, Panel, Series, Style};
-use crate::drop::{DropResult, Sample, PI_NAMES};
+use crate::drop::{DropResult, Sample, OUTPUT_NAMES, PI_NAMES};
 
 /// The PI table as aligned text, with the energy account and solver figures.
 pub fn format_indices(r: &DropResult) -> String {
@@ -14,14 +14,11 @@ pub fn format_indices(r: &DropResult) -> String {
     for (i, (n, v)) in r.indices.pis().iter().enumerate() {
         s.push_str(&format!("{:<4} {:<26} {:>14.4}\n", i + 1, n, v));
     }
-    s.push_str(&format!(
-        "     {:<26} {:>14.4}\n",
-        "backward_whirl_rpm", r.indices.backward_whirl_rpm
-    ));
-    s.push_str(&format!(
-        "     {:<26} {:>14.4}\n",
-        "contact_time_fraction", r.indices.contact_time_fraction
-    ));
+    for n in &OUTPUT_NAMES[PI_NAMES.len()..] {
+        if let Some(v) = r.indices.get(n) {
+            s.push_str(&format!("     {n:<26} {v:>14.4}\n"));
+        }
+    }
     let e = &r.energy;
     s.push_str(&format!(
         "energy: rotor drop {:.3} J, accounted {:.3} J, residual {:.3e} J ({:.2e} %)\n",
