@@ -69,6 +69,10 @@ pub struct EgoOptions {
     /// Kernel of the objective model: `"squared-exponential"` (default) or `"matern52"`.
     #[serde(default)]
     pub kernel: Option<String>,
+    /// [`crate::optim::ego::EgoSettings::composite`] (default on): model the parts of an
+    /// objective with `max_of` separately.
+    #[serde(default)]
+    pub composite: Option<bool>,
 }
 
 impl OptimiseSpec {
@@ -84,6 +88,9 @@ impl OptimiseSpec {
                 };
                 if let Some(t) = e.trego {
                     st.trego = t;
+                }
+                if let Some(c) = e.composite {
+                    st.composite = c;
                 }
                 use crate::surrogate::kriging::Kernel;
                 match e.kernel.as_deref() {
@@ -162,6 +169,9 @@ pub struct OptimiseOutcome {
     pub seed_simulations: usize,
     /// A Kriging model of the objective over the unit cube fitted to the run's history.
     pub model: Option<Kriging>,
+    /// For an objective with `max_of`: a Kriging model of each part (name, model), fitted
+    /// the same way.
+    pub part_models: Vec<(String, Kriging)>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -317,6 +327,25 @@ impl OptimiseStudy {
             &KrigingSettings::default(),
         )
         .ok();
+        let part_models = me
+            .problem
+            .objective_part_names()
+            .into_iter()
+            .filter_map(|name| {
+                let (x, y): (Vec<Vec<f64>>, Vec<f64>) = run
+                    .history
+                    .records
+                    .iter()
+                    .filter_map(|r| {
+                        let v = r.result.as_ref().ok()?.outputs.get(&name).copied()?;
+                        v.is_finite().then(|| (r.x.clone(), v))
+                    })
+                    .unzip();
+                Kriging::fit_in(&x, &y, &view.bounds(), &KrigingSettings::default(), None)
+                    .ok()
+                    .map(|m| (name, m))
+            })
+            .collect();
         let outcome = OptimiseOutcome {
             run,
             simulations,
@@ -325,6 +354,7 @@ impl OptimiseStudy {
             seed_runs,
             seed_simulations,
             model,
+            part_models,
             wall_seconds: t0.elapsed().as_secs_f64(),
             history_csv,
         };

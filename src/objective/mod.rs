@@ -34,7 +34,7 @@ use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
 use crate::machine::{apply_override, load_table, Machine, MachineError};
 
 /// Version tag mixed into cache keys: a change of the simulator's numbers must change it.
-pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r2");
+pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r3");
 
 /// A problem with an objective file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -294,8 +294,39 @@ impl DesignProblem {
                     path,
                     &format!("objectives[{i}].output"),
                     &g.output,
-                    format!("unknown output; known: {}", OUTPUT_NAMES[..18].join(", ")),
+                    format!(
+                        "unknown output; known: {}",
+                        OUTPUT_NAMES[..OUTPUT_NAMES.len() - 1].join(", ")
+                    ),
                 ));
+            }
+            for (j, part) in g.max_of.iter().enumerate() {
+                if matches!(kind, Kind::Simulator { .. }) && !known(part) {
+                    return Err(ferr(
+                        path,
+                        &format!("objectives[{i}].max_of[{j}]"),
+                        part,
+                        "unknown output",
+                    ));
+                }
+            }
+            if !g.max_of.is_empty() {
+                if g.sense != Sense::Minimize {
+                    return Err(ferr(
+                        path,
+                        &format!("objectives[{i}].max_of"),
+                        format!("{:?}", g.max_of),
+                        "needs sense = \"minimize\" (the maximum of parts is minimised)",
+                    ));
+                }
+                if spec.scenarios.as_ref().is_some_and(|s| s.aggregate == Aggregate::Mean) {
+                    return Err(ferr(
+                        path,
+                        &format!("objectives[{i}].max_of"),
+                        format!("{:?}", g.max_of),
+                        "needs scenarios.aggregate = \"worst\" (a mean of maxima is no maximum)",
+                    ));
+                }
             }
             if !(g.weight.is_finite() && g.weight >= 0.0 && g.scale.is_finite() && g.scale > 0.0) {
                 return Err(ferr(
@@ -477,6 +508,7 @@ impl DesignProblem {
                         .objectives
                         .iter()
                         .map(|g| &g.output)
+                        .chain(self.spec.objectives.iter().flat_map(|g| &g.max_of))
                         .chain(self.spec.constraints.iter().map(|c| &c.output));
                     for n in needed {
                         if !o.contains_key(n) {
@@ -524,6 +556,18 @@ impl DesignProblem {
                     v.iter().cloned().fold(f64::INFINITY, f64::min)
                 }
             };
+            if !g.max_of.is_empty() {
+                let parts =
+                    g.max_of.iter().flat_map(|n| values(n)).fold(f64::NEG_INFINITY, f64::max);
+                let close = (parts - val).abs() <= 1e-9 * val.abs().max(1.0);
+                if !close {
+                    return Err(format!(
+                        "objective `{}` = {val} is not the maximum of its max_of outputs {:?} \
+                         (that is {parts})",
+                        g.output, g.max_of
+                    ));
+                }
+            }
             outputs.insert(g.output.clone(), val);
             objectives.push(if g.sense == Sense::Maximize { -val } else { val });
         }
@@ -553,6 +597,19 @@ impl DesignProblem {
             }
         }
         Ok(Evaluation { objectives, constraints, outputs })
+    }
+
+    /// The output names of the first objective's `max_of` parts as an evaluation's
+    /// `outputs` holds them: the names themselves, or with several scenarios each
+    /// scenario's (`s1.name`, `s2.name`, ...). Empty without `max_of`.
+    pub fn objective_part_names(&self) -> Vec<String> {
+        let Some(g) = self.spec.objectives.first() else { return Vec::new() };
+        let n = self.scenarios.len();
+        if n > 1 {
+            (1..=n).flat_map(|i| g.max_of.iter().map(move |p| format!("s{i}.{p}"))).collect()
+        } else {
+            g.max_of.clone()
+        }
     }
 
     /// A single-objective view: the weighted sum of `objective / scale`.
@@ -589,6 +646,13 @@ impl Objective for DesignProblem {
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
         self.evaluate_physical(&self.physical(u))
     }
+    fn objective_components(&self, e: &Evaluation) -> Option<Vec<f64>> {
+        let names = self.objective_part_names();
+        if names.is_empty() {
+            return None;
+        }
+        names.iter().map(|k| e.outputs.get(k).copied()).collect()
+    }
 }
 
 /// The weighted-sum single-objective view of a [`DesignProblem`].
@@ -619,6 +683,11 @@ impl Objective for Scalarized<'_> {
     }
     fn constraint_names(&self) -> Vec<String> {
         self.0.constraint_names()
+    }
+    fn objective_components(&self, e: &Evaluation) -> Option<Vec<f64>> {
+        let [g] = self.0.spec.objectives.as_slice() else { return None };
+        let parts = self.0.objective_components(e)?;
+        Some(parts.into_iter().map(|v| g.weight * v / g.scale).collect())
     }
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
         let mut e = self.0.evaluate(u)?;
@@ -733,6 +802,13 @@ pub trait Objective: Sync {
     }
     /// Evaluate one design; `Err` carries the failure message (a failed evaluation).
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String>;
+    /// When objective 0 is the maximum of several parts (a composite objective, e.g. a
+    /// design file's `max_of`), their values for a successful evaluation, in the
+    /// objective's units: `objectives[0] == max(parts)`. Surrogate optimisers may then model
+    /// each part separately. `None` (the default): the objective is modelled as a whole.
+    fn objective_components(&self, _evaluation: &Evaluation) -> Option<Vec<f64>> {
+        None
+    }
     /// Evaluate a batch in parallel (rayon); results in input order.
     fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
         xs.par_iter().map(|x| self.evaluate(x)).collect()

@@ -136,6 +136,17 @@ pub struct GoalSpec {
     /// Scale dividing the output in a scalarised run (so that N and J can be summed).
     #[serde(default = "one")]
     pub scale: f64,
+    /// Outputs whose maximum this output is, e.g. PI 1 = the larger of the two CBs' peaks:
+    /// `max_of = ["peak_radial_force_top_n", "peak_radial_force_bottom_n"]`. It changes no
+    /// value (every evaluation checks that the output equals their maximum); it tells
+    /// surrogate optimisers the objective's structure, and EGO then models each part
+    /// separately (a composite objective, see [`crate::optim::ego`]). A maximum of smooth
+    /// parts has kinks where they cross, which one Kriging model of the whole smooths
+    /// away; the minimum of such an objective usually sits at one. Minimised objectives
+    /// only; with scenarios, only with the worst-case aggregate (the parts are then every
+    /// scenario's parts).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub max_of: Vec<String>,
 }
 
 fn one() -> f64 {

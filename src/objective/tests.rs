@@ -220,3 +220,81 @@ fn shipped_objective_files_load() {
         assert!(o.n_constraints() == 1);
     }
 }
+
+#[test]
+fn max_of_parts_are_checked_and_handed_to_optimisers() {
+    // Bad parts are field errors naming the field and the value.
+    let text = objective("", "peak_radial_force_n").replace(
+        "output = \"peak_radial_force_n\"",
+        "output = \"peak_radial_force_n\"\nmax_of = [\"peak_radial_force_top_n\", \"peak_top\"]",
+    );
+    let (key, value, msg) = field_error(&text);
+    assert_eq!((key.as_str(), value.as_str()), ("objectives[0].max_of[1]", "peak_top"));
+    assert!(msg.contains("unknown output"), "{msg}");
+    let text = objective("", "min_air_gap_mm").replace(
+        "output = \"min_air_gap_mm\"\n[[constraints]]",
+        "output = \"min_air_gap_mm\"\nsense = \"maximize\"\nmax_of = [\"peak_radial_force_top_n\"]\n[[constraints]]",
+    );
+    let (key, _, msg) = field_error(&text);
+    assert_eq!(key, "objectives[0].max_of");
+    assert!(msg.contains("minimize"), "{msg}");
+
+    // The drop simulator: PI 1 is the larger CB peak, so the parts hold and are returned.
+    let d = tmpdir("maxof");
+    let text = objective("", "peak_radial_force_n").replace(
+        "output = \"peak_radial_force_n\"",
+        "output = \"peak_radial_force_n\"\nmax_of = [\"peak_radial_force_top_n\", \"peak_radial_force_bottom_n\"]",
+    );
+    let o = DesignProblem::load(write(&d, "o.toml", &text)).unwrap();
+    let e = o.evaluate(&[0.5]).unwrap();
+    let parts = o.objective_components(&e).expect("parts");
+    assert_eq!(parts.len(), 2);
+    assert_eq!(parts.iter().copied().fold(f64::MIN, f64::max), e.objectives[0]);
+    assert!(e.objectives[0] > 0.0);
+    let s = o.scalarized();
+    let se = s.evaluate(&[0.5]).unwrap();
+    assert_eq!(s.objective_components(&se), Some(parts));
+    // Parts whose maximum is not the output: a failed evaluation that says so.
+    let text = text.replace(
+        "\"peak_radial_force_top_n\", \"peak_radial_force_bottom_n\"",
+        "\"contact_time_fraction\"",
+    );
+    let o = DesignProblem::load(write(&d, "o2.toml", &text)).unwrap();
+    let err = o.evaluate(&[0.5]).unwrap_err();
+    assert!(err.contains("not the maximum") && err.contains("contact_time_fraction"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn max_of_with_scenarios_takes_every_scenarios_parts() {
+    let d = tmpdir("maxof-ext");
+    let script = r#"
+import json, sys
+d = json.load(sys.stdin)
+a, b, k = d["x"]["a"], d["x"]["b"], d["scenario"]["k"]
+p, q = k * a, b / k
+print(json.dumps({"outputs": {"f": max(p, q), "p": p, "q": q, "g": a}}))
+"#;
+    let p = python_objective(&d, script, "");
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace("output = \"f\"", "output = \"f\"\nmax_of = [\"p\", \"q\"]");
+    std::fs::write(&p, &text).unwrap();
+    let o = DesignProblem::load(&p).unwrap();
+    assert_eq!(o.objective_part_names(), ["s1.p", "s1.q", "s2.p", "s2.q"]);
+    // a = 1.5, b = 4: k = 1 gives (1.5, 4), k = 3 gives (4.5, 1.333): worst f = 4.5.
+    let e = o.evaluate_physical(&[1.5, 4.0]).unwrap();
+    assert_eq!(e.objectives[0], 4.5);
+    let parts = o.objective_components(&e).unwrap();
+    assert_eq!(parts, vec![1.5, 4.0, 4.5, 4.0 / 3.0]);
+    // A mean over scenarios is no maximum of parts: refused at load.
+    std::fs::write(&p, text.replace("aggregate = \"worst\"", "aggregate = \"mean\"")).unwrap();
+    match DesignProblem::load(&p) {
+        Err(ObjectiveError::Field { key, message, .. }) => {
+            assert_eq!(key, "objectives[0].max_of");
+            assert!(message.contains("worst"), "{message}");
+        }
+        other => panic!("expected a field error, got {:?}", other.err()),
+    }
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -152,6 +152,12 @@ pub struct EgoSettings {
     /// best feasible point (an exploitation phase; default 0). The box keeps TREGO's radius
     /// rules; needs a feasible point, else the step stays global.
     pub exploit_last: usize,
+    /// Model a composite objective part by part (default on): when the problem says its
+    /// objective is the maximum of several parts ([`crate::optim::Problem::objective_components`],
+    /// a design file's `max_of`), each part gets its own Kriging model and the criterion is
+    /// the expected improvement of their maximum (see [`log_ei_of_max`]). Without parts the
+    /// setting does nothing.
+    pub composite: bool,
     /// Seed; `None` uses the run's seed.
     pub seed: Option<u64>,
 }
@@ -187,6 +193,7 @@ impl Default for EgoSettings {
             trego: TREGO_DEFAULT,
             estimate_nugget: false,
             exploit_last: 0,
+            composite: true,
             seed: None,
         }
     }
@@ -271,11 +278,140 @@ fn log_cdf(w: f64) -> (f64, f64) {
     }
 }
 
+/// Gauss-Legendre nodes and weights on `[-1, 1]` (Newton's iteration on `P_n`).
+fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    let legendre = |x: f64| {
+        // (P_n(x), P_n'(x)) by the three-term recurrence.
+        let (mut p0, mut p1) = (1.0, x);
+        for k in 2..=n {
+            let k = k as f64;
+            let p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+            p0 = p1;
+            p1 = p2;
+        }
+        (p1, n as f64 * (x * p1 - p0) / (x * x - 1.0))
+    };
+    (0..n)
+        .map(|i| {
+            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            for _ in 0..100 {
+                let (p, dp) = legendre(x);
+                let dx = p / dp;
+                x -= dx;
+                if dx.abs() < 1e-15 {
+                    break;
+                }
+            }
+            let dp = legendre(x).1;
+            (x, 2.0 / ((1.0 - x * x) * dp * dp))
+        })
+        .collect()
+}
+
+/// Nodes per piece of the composite EI's quadrature.
+const EI_MAX_NODES: usize = 8;
+
+/// The expected improvement of a maximum, in logarithms: `ln E[max(0, y_min - max_k Y_k)]`
+/// for independent `Y_k ~ N(mu_k, s_k^2)`, with its derivatives with respect to every
+/// `mu_k` and `s_k` (returned as `(value, d/dmu, d/ds)`).
+///
+/// Integrating `E[(y_min - M)^+]` by parts, with `F(t) = P(M <= t) = prod_k Phi((t - mu_k) / s_k)`
+/// the distribution of the maximum `M`, gives `EI = int_{-inf}^{y_min} F(t) dt`, a 1-D integral
+/// whatever the number of parts. For one part it is the usual `s (z Phi(z) + phi(z))`.
+/// `ln F` is concave (a sum of log-concave CDFs) and increasing, so below `y_min` it lies
+/// under its tangent there: `F(t) <= F(y_min) exp(lambda (t - y_min))` with
+/// `lambda = (ln F)'(y_min)`, and the integral stops `40 / lambda` below `y_min` (a relative
+/// error below `e^-40`), or where some factor is below `Phi(-9)` when `F(y_min)` is not tiny.
+/// The integrand, scaled by `F(y_min)` so that nothing underflows however far `y_min` lies
+/// in the tail, is summed by composite Gauss-Legendre on pieces split at each
+/// `mu_k + {0, +-1.5, +-3, +-6} s_k` and no wider than twice the smallest of the `s_k` and
+/// `1 / lambda` (at most 256 pieces). Derivatives differentiate under the integral sign
+/// (the limits' dependence is negligible: the integrand vanishes at the lower one and the
+/// upper one is fixed).
+pub fn log_ei_of_max(y_min: f64, mu: &[f64], s: &[f64]) -> (f64, Vec<f64>, Vec<f64>) {
+    thread_local! {
+        static GL: Vec<(f64, f64)> = gauss_legendre(EI_MAX_NODES);
+    }
+    let k = mu.len();
+    let ln_f = |t: f64| -> f64 { (0..k).map(|j| log_cdf((t - mu[j]) / s[j]).0).sum() };
+    let lf0 = ln_f(y_min);
+    let lam: f64 = (0..k).map(|j| log_cdf((y_min - mu[j]) / s[j]).1 / s[j]).sum();
+    let tail = 40.0 / lam.max(1e-300);
+    let t_low = (0..k).map(|j| mu[j] - 9.0 * s[j]).fold(f64::NEG_INFINITY, f64::max);
+    let a = if lf0 > -30.0 && t_low < y_min { (y_min - tail).max(t_low) } else { y_min - tail };
+    let mut cuts = vec![a, y_min];
+    for j in 0..k {
+        for m in [-6.0, -3.0, -1.5, 0.0, 1.5, 3.0, 6.0] {
+            let t = mu[j] + m * s[j];
+            if t > a && t < y_min {
+                cuts.push(t);
+            }
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut h = 2.0 * smin.min(1.0 / lam.max(1e-300));
+    let total = y_min - a;
+    if total / h > 256.0 {
+        h = total / 256.0;
+    }
+    let (mut i0, mut dmu, mut ds) = (0.0, vec![0.0; k], vec![0.0; k]);
+    GL.with(|gl| {
+        for w in cuts.windows(2) {
+            let (lo, hi) = (w[0], w[1]);
+            let len = hi - lo;
+            if len <= 0.0 {
+                continue;
+            }
+            let n = (len / h).ceil().clamp(1.0, 256.0) as usize;
+            let step = len / n as f64;
+            for p in 0..n {
+                let c = lo + step * (p as f64 + 0.5);
+                for &(x, wt) in gl {
+                    let t = c + 0.5 * step * x;
+                    let mut lf = 0.0;
+                    let mut ratios = [0.0f64; 16];
+                    let mut rv = Vec::new();
+                    for j in 0..k {
+                        let (l, r) = log_cdf((t - mu[j]) / s[j]);
+                        lf += l;
+                        if j < 16 {
+                            ratios[j] = r;
+                        } else {
+                            rv.push(r);
+                        }
+                    }
+                    let f = wt * 0.5 * step * (lf - lf0).exp();
+                    if f == 0.0 {
+                        continue;
+                    }
+                    i0 += f;
+                    for j in 0..k {
+                        let r = if j < 16 { ratios[j] } else { rv[j - 16] };
+                        dmu[j] -= f * r / s[j];
+                        ds[j] -= f * r * (t - mu[j]) / (s[j] * s[j]);
+                    }
+                }
+            }
+        }
+    });
+    if i0.is_nan() || i0 <= 0.0 {
+        return (f64::NEG_INFINITY, vec![0.0; k], vec![0.0; k]);
+    }
+    for j in 0..k {
+        dmu[j] /= i0;
+        ds[j] /= i0;
+    }
+    (lf0 + i0.ln(), dmu, ds)
+}
+
 // ---------------------------------------------------------------------------------------
 // The acquisition.
 
 struct Models {
     obj: Option<Kriging>,
+    /// Models of the parts of a composite objective (empty: the objective as a whole).
+    parts: Vec<Kriging>,
     cons: Vec<Kriging>,
     fail: Option<Kriging>,
     y_min: Option<f64>,
@@ -288,6 +424,41 @@ impl Models {
         let d = u.len();
         let mut val = 0.0;
         let mut g = vec![0.0; if grad { d } else { 0 }];
+        if let (false, Some(y)) = (self.parts.is_empty(), self.y_min) {
+            // The EI of the maximum of the parts.
+            let preds: Vec<crate::surrogate::kriging::Prediction> = self
+                .parts
+                .iter()
+                .map(|m| {
+                    if grad {
+                        m.predict_with_gradient(u)
+                    } else {
+                        let (mean, std) = m.predict(u);
+                        crate::surrogate::kriging::Prediction {
+                            mean,
+                            std,
+                            grad_mean: vec![],
+                            grad_std: vec![],
+                        }
+                    }
+                })
+                .collect();
+            let floors: Vec<f64> =
+                self.parts.iter().map(|m| 1e-9 * m.process_variance().sqrt().max(1e-300)).collect();
+            let mus: Vec<f64> = preds.iter().map(|p| p.mean).collect();
+            let ss: Vec<f64> = preds.iter().zip(&floors).map(|(p, f)| p.std.max(*f)).collect();
+            let (lv, dmu, dsd) = log_ei_of_max(y, &mus, &ss);
+            val += lv;
+            if grad {
+                for (j, p) in preds.iter().enumerate() {
+                    let active = p.std > floors[j];
+                    for (k, gk) in g.iter_mut().enumerate() {
+                        let dsk = if active { p.grad_std[k] } else { 0.0 };
+                        *gk += dmu[j] * p.grad_mean[k] + dsd[j] * dsk;
+                    }
+                }
+            }
+        }
         let mut add = |m: &Kriging, kind: Term| {
             let p = if grad {
                 m.predict_with_gradient(u)
@@ -329,7 +500,7 @@ impl Models {
                 }
             }
         };
-        if let (Some(m), Some(y)) = (&self.obj, self.y_min) {
+        if let (Some(m), Some(y), true) = (&self.obj, self.y_min, self.parts.is_empty()) {
             add(m, Term::Ei(y));
         }
         for m in &self.cons {
@@ -394,7 +565,9 @@ pub struct EgoSession {
     thetas: Vec<Option<Vec<f64>>>,
     calls: usize,
     last_objective_model: Option<Kriging>,
+    last_part_models: Vec<Kriging>,
     region: Option<(Vec<f64>, Vec<f64>)>,
+    parts: Option<Vec<Vec<f64>>>,
 }
 
 impl EgoSession {
@@ -406,8 +579,25 @@ impl EgoSession {
             thetas: Vec::new(),
             calls: 0,
             last_objective_model: None,
+            last_part_models: Vec::new(),
             region: None,
+            parts: None,
         }
+    }
+
+    /// The parts of a composite objective for the next asks (see
+    /// [`EgoSettings::composite`]): one row per point of `xs`, in the objective's units with
+    /// the objective their maximum, empty for a failed evaluation; `None` models the
+    /// objective as a whole. Ignored unless every successful point has the same number
+    /// (at least 2) of finite parts.
+    pub fn set_parts(&mut self, parts: Option<Vec<Vec<f64>>>) {
+        self.parts = parts;
+    }
+
+    /// The part models of the last [`EgoSession::ask`] of a composite objective (unit-box
+    /// coordinates; empty otherwise).
+    pub fn last_part_models(&self) -> &[Kriging] {
+        &self.last_part_models
     }
 
     /// The objective model of the last [`EgoSession::ask`], in unit-box coordinates.
@@ -415,9 +605,14 @@ impl EgoSession {
         self.last_objective_model.as_ref()
     }
 
+    /// Fit the model of one slot (0 the objective, then the constraints, the failure model
+    /// and the composite objective's parts); `objective_like` picks the objective's
+    /// Kriging settings instead of the constraints'.
+    #[allow(clippy::too_many_arguments)]
     fn fit(
         &mut self,
         slot: usize,
+        objective_like: bool,
         xs: &[Vec<f64>],
         ys: &[f64],
         full: bool,
@@ -430,7 +625,7 @@ impl EgoSession {
             self.thetas.resize(slot + 1, None);
         }
         let d = xs[0].len();
-        let mut ks = if slot == 0 {
+        let mut ks = if objective_like {
             self.settings.kriging.clone()
         } else {
             self.settings.constraint_kriging.clone()
@@ -557,21 +752,64 @@ impl EgoSession {
                 }
             }
         }
-        let obj =
-            if y_min.is_some() && n_success > 0 { self.fit(0, &ou, &oy, full, seed) } else { None };
+        let obj = if y_min.is_some() && n_success > 0 {
+            self.fit(0, true, &ou, &oy, full, seed)
+        } else {
+            None
+        };
         let cons: Vec<Kriging> = (0..n_con)
-            .filter_map(|j| self.fit(1 + j, &su, &sc[j], full, seed ^ (j as u64 + 1)))
+            .filter_map(|j| self.fit(1 + j, false, &su, &sc[j], full, seed ^ (j as u64 + 1)))
             .collect();
         let labels: Vec<f64> = ok.iter().map(|o| if *o { -1.0 } else { 1.0 }).collect();
         let fail = if any_fail && matches!(fh, FailureHandling::Classifier | FailureHandling::Both)
         {
-            self.fit(1 + n_con, &us, &labels, full, seed ^ 0xfa11)
+            self.fit(1 + n_con, false, &us, &labels, full, seed ^ 0xfa11)
         } else {
             None
         };
+        // The composite objective's parts: the same points as the objective model (failures
+        // with each part's worst value under the worst-value rule).
+        let part_rows: Option<Vec<Vec<f64>>> = match (&self.parts, self.settings.composite) {
+            (Some(rows), true) if rows.len() == xs.len() => {
+                let good: Vec<&Vec<f64>> =
+                    (0..xs.len()).filter(|i| ok[*i]).map(|i| &rows[i]).collect();
+                let k = good.first().map_or(0, |r| r.len());
+                let consistent =
+                    good.iter().all(|r| r.len() == k && r.iter().all(|v| v.is_finite()));
+                (k >= 2 && consistent).then(|| {
+                    let mut cols: Vec<Vec<f64>> =
+                        (0..k).map(|j| good.iter().map(|r| r[j]).collect()).collect();
+                    if ou.len() > su.len() {
+                        for col in cols.iter_mut() {
+                            let worst = col.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                            col.resize(ou.len(), worst);
+                        }
+                    }
+                    cols
+                })
+            }
+            _ => None,
+        };
+        let mut parts: Vec<Kriging> = Vec::new();
+        let mut part_data: Vec<Vec<f64>> = Vec::new();
+        if let (Some(cols), true) = (part_rows, obj.is_some()) {
+            for (j, col) in cols.iter().enumerate() {
+                match self.fit(2 + n_con + j, true, &ou, col, full, seed ^ (0xc0 + j as u64)) {
+                    Some(m) => parts.push(m),
+                    None => {
+                        parts.clear();
+                        break;
+                    }
+                }
+            }
+            if !parts.is_empty() {
+                part_data = cols;
+            }
+        }
         if let Some(m) = &obj {
             self.last_objective_model = Some(m.clone());
         }
+        self.last_part_models = parts.clone();
         // Regression model: the incumbent is the lowest mean at a feasible evaluation.
         let y_inc = match (&obj, y_min) {
             (Some(m), Some(_)) if self.settings.estimate_nugget && m.nugget() > 1e-6 => (0..su
@@ -581,7 +819,7 @@ impl EgoSession {
                 .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.min(v)))),
             _ => y_min,
         };
-        let mut models = Models { obj, cons, fail, y_min: y_inc, tol };
+        let mut models = Models { obj, parts, cons, fail, y_min: y_inc, tol };
         // Ranking of the successful points for the local candidates: feasible ones by
         // objective, then infeasible ones by violation (Deb's rule as one number).
         let worst_feasible = (0..su.len())
@@ -630,6 +868,22 @@ impl EgoSession {
                 fy.push(v);
                 if let Ok(mn) = m.with_data(&fu, &fy) {
                     models.obj = Some(mn);
+                }
+                // The parts: their own means (kriging believer), or under the constant liar
+                // the lower of the mean and the lie, so that the maximum is at most the lie.
+                let mut fitted = Vec::with_capacity(models.parts.len());
+                for (pm, col) in models.parts.iter().zip(part_data.iter_mut()) {
+                    let mean = pm.predict_mean(&u);
+                    col.push(match self.settings.strategy {
+                        BatchStrategy::KrigingBeliever => mean,
+                        BatchStrategy::ConstantLiar => y_min.map_or(mean, |y| mean.min(y)),
+                    });
+                    if let Ok(mn) = pm.with_data(&fu, col) {
+                        fitted.push(mn);
+                    }
+                }
+                if fitted.len() == models.parts.len() {
+                    models.parts = fitted;
                 }
             }
             fcu.push(u.clone());
@@ -832,6 +1086,19 @@ impl Ego {
                 continue;
             }
             let session = session_out.as_mut().expect("session");
+            if settings.composite {
+                let problem = driver.problem();
+                let rows: Vec<Option<Vec<f64>>> = driver.with_history(|h| {
+                    h.records
+                        .iter()
+                        .map(|r| match &r.result {
+                            Ok(e) => problem.objective_components(e),
+                            Err(_) => Some(Vec::new()),
+                        })
+                        .collect()
+                });
+                session.set_parts(rows.into_iter().collect());
+            }
             let best_before = driver.with_history(|h| h.best_index().map(|i| h.records[i].clone()));
             let done = driver.with_history(|h| h.records.len());
             let exploit = settings.exploit_last > 0
@@ -939,6 +1206,82 @@ mod tests {
     use super::test_problems::*;
     use super::*;
     use crate::optim::{optimize, Evaluation, Problem, RunSettings};
+
+    #[test]
+    fn ei_of_a_maximum_of_one_part_is_the_closed_form() {
+        // One part: EI = s (z Phi(z) + phi(z)), from the body to far in the tail.
+        for (mu, s) in [(0.0, 1.0), (3.0, 0.2), (-2.0, 5.0)] {
+            for z in [-25.0, -12.0, -6.0, -2.0, -0.5, 0.0, 1.0, 3.0, 8.0] {
+                let y = mu + z * s;
+                let (lv, dmu, ds) = log_ei_of_max(y, &[mu], &[s]);
+                let exact = s.ln() + log_h(z).0;
+                assert!((lv - exact).abs() < 1e-7 * exact.abs().max(1.0), "z {z}: {lv} vs {exact}");
+                // d ln EI / d mu = -Phi(z) / h(z) / s.
+                let e = 1e-6 * s;
+                let fd = (log_ei_of_max(y, &[mu + e], &[s]).0
+                    - log_ei_of_max(y, &[mu - e], &[s]).0)
+                    / (2.0 * e);
+                assert!(
+                    (dmu[0] - fd).abs() < 1e-4 * fd.abs().max(1.0),
+                    "z {z}: {} vs {fd}",
+                    dmu[0]
+                );
+                let fd = (log_ei_of_max(y, &[mu], &[s + e]).0
+                    - log_ei_of_max(y, &[mu], &[s - e]).0)
+                    / (2.0 * e);
+                assert!((ds[0] - fd).abs() < 1e-4 * fd.abs().max(1.0), "z {z}: {} vs {fd}", ds[0]);
+            }
+        }
+    }
+
+    #[test]
+    fn ei_of_a_maximum_matches_monte_carlo_and_its_gradient() {
+        let mut rng = crate::util::rng(7, 1);
+        let cases: [(f64, [f64; 3], [f64; 3]); 3] = [
+            (1.0, [0.5, 1.2, -3.0], [1.0, 0.3, 2.0]),
+            (0.0, [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]),
+            (-1.0, [0.2, -0.5, 0.1], [0.5, 0.8, 0.05]),
+        ];
+        for (y, mu, s) in cases {
+            let n = 400_000;
+            let (mut sum, mut sum2) = (0.0, 0.0);
+            for _ in 0..n {
+                let m = (0..3).map(|j| mu[j] + s[j] * gauss(&mut rng)).fold(f64::MIN, f64::max);
+                let v = (y - m).max(0.0);
+                sum += v;
+                sum2 += v * v;
+            }
+            let mean = sum / n as f64;
+            let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+            let (lv, dmu, ds) = log_ei_of_max(y, &mu, &s);
+            assert!((lv.exp() - mean).abs() < 4.0 * se + 1e-12, "{} vs {mean} +- {se}", lv.exp());
+            for j in 0..3 {
+                let e = 1e-6;
+                let mut a = mu;
+                let mut b = mu;
+                a[j] += e;
+                b[j] -= e;
+                let fd = (log_ei_of_max(y, &a, &s).0 - log_ei_of_max(y, &b, &s).0) / (2.0 * e);
+                assert!((dmu[j] - fd).abs() < 1e-4 * fd.abs().max(1.0), "{j}: {} vs {fd}", dmu[j]);
+                let mut a = s;
+                let mut b = s;
+                a[j] += e;
+                b[j] -= e;
+                let fd = (log_ei_of_max(y, &mu, &a).0 - log_ei_of_max(y, &mu, &b).0) / (2.0 * e);
+                assert!((ds[j] - fd).abs() < 1e-4 * fd.abs().max(1.0), "{j}: {} vs {fd}", ds[j]);
+            }
+        }
+        // A part far below the others changes nothing: the maximum is the other part's.
+        let one = log_ei_of_max(0.3, &[0.0], &[1.0]).0;
+        let two = log_ei_of_max(0.3, &[0.0, -40.0], &[1.0, 1.0]).0;
+        assert!((one - two).abs() < 1e-9, "{one} vs {two}");
+        // Far in the tail the logarithm stays finite and keeps decreasing.
+        let far: Vec<f64> = [-10.0, -20.0, -40.0]
+            .iter()
+            .map(|y| log_ei_of_max(*y, &[0.0, 0.5], &[1.0, 1.0]).0)
+            .collect();
+        assert!(far.iter().all(|v| v.is_finite()) && far[0] > far[1] && far[1] > far[2], "{far:?}");
+    }
 
     #[test]
     fn log_ei_helpers_are_consistent() {
@@ -1100,6 +1443,76 @@ mod tests {
             fit_objective_model(&r.history, &Damp.bounds(), &KrigingSettings::default()).unwrap();
         let (mean, sd) = m.predict(&r.history.records[0].x);
         assert!((mean - r.history.records[0].f()).abs() < 1e-3 && sd < 1e-2);
+    }
+
+    /// The maximum of a rising line and a swinging part that dips under it now and then:
+    /// the shape of the peak contact force vs the support damping (the first impact's peak
+    /// rises with it, a later impact's swings with the bounce's phase). The minimum sits at
+    /// a kink, where the swinging part crosses the line.
+    struct MaxOfTwo {
+        parts: bool,
+    }
+    impl MaxOfTwo {
+        fn parts_at(t: f64) -> [f64; 2] {
+            [1.0 + t, 1.6 + 0.9 * (2.0 * std::f64::consts::PI * 4.0 * t + 0.5).cos()]
+        }
+    }
+    impl Problem for MaxOfTwo {
+        fn name(&self) -> String {
+            "max of two".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 1.0)]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            let [a, b] = Self::parts_at(x[0]);
+            let mut outputs = std::collections::BTreeMap::new();
+            outputs.insert("a".to_string(), a);
+            outputs.insert("b".to_string(), b);
+            Ok(Evaluation { objectives: vec![a.max(b)], constraints: vec![], outputs })
+        }
+        fn objective_components(&self, e: &Evaluation) -> Option<Vec<f64>> {
+            self.parts.then(|| vec![e.outputs["a"], e.outputs["b"]])
+        }
+    }
+
+    #[test]
+    fn composite_objective_finds_the_kink_that_one_model_misses() {
+        let fstar = (0..=200_000)
+            .map(|i| {
+                let [a, b] = MaxOfTwo::parts_at(i as f64 / 200_000.0);
+                a.max(b)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let errors = |parts: bool| -> Vec<f64> {
+            let mut e: Vec<f64> = (1..=7)
+                .map(|seed| {
+                    let r = optimize(
+                        &MaxOfTwo { parts },
+                        &Ego::new(),
+                        RunSettings { budget: 15, seed, ..Default::default() },
+                    );
+                    (r.best_record().unwrap().f() - fstar) / fstar
+                })
+                .collect();
+            e.sort_by(f64::total_cmp);
+            e
+        };
+        let (with, without) = (errors(true), errors(false));
+        eprintln!("with parts {with:?}\nwithout {without:?}");
+        assert!(with[3] < 1e-3, "median error with parts {}", with[3]);
+        assert!(with[3] < without[3], "{with:?} vs {without:?}");
+        // Without parts (or with the setting off) EGO is the plain method, to the bit.
+        let plain = |parts: bool, composite: bool| {
+            let ego = Ego { settings: EgoSettings { composite, ..Default::default() } };
+            let r = optimize(
+                &MaxOfTwo { parts },
+                &ego,
+                RunSettings { budget: 10, ..Default::default() },
+            );
+            r.history.records.iter().map(|r| r.x[0]).collect::<Vec<f64>>()
+        };
+        assert_eq!(plain(false, true), plain(true, false));
     }
 
     /// A smooth bowl plus a deterministic high-frequency ripple (a rough objective).

@@ -94,6 +94,19 @@ pub fn write(
             obj.as_str(),
         );
         panel.x_log = v.scale == crate::objective::Scale::Log;
+        // The data's range: the +-2 sd band is clipped to it widened by its own size, so that
+        // the band between sparse points does not flatten the curves.
+        let data: Vec<f64> = h
+            .records
+            .iter()
+            .map(|r| r.f())
+            .chain(o.sweep.iter().flat_map(|s| s.records.iter().map(|r| r.f())))
+            .filter(|v| v.is_finite())
+            .collect();
+        let (dlo, dhi) = data
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        let clip = |v: f64| v.clamp(dlo - 0.5 * (dhi - dlo), dhi + 0.5 * (dhi - dlo));
         if let Some(m) = &o.model {
             let n = 300;
             let mut mean = Vec::new();
@@ -101,17 +114,16 @@ pub fn write(
             let mut hi = Vec::new();
             for i in 0..=n {
                 let u = i as f64 / n as f64;
-                let (mu, var) = m.predict(&[u]);
-                let sd = var.max(0.0).sqrt();
+                let (mu, sd) = m.predict(&[u]);
                 let x = disp(study, &[u])[0];
                 mean.push((x, mu));
-                lo.push((x, mu - 2.0 * sd));
-                hi.push((x, mu + 2.0 * sd));
+                lo.push((x, clip(mu - 2.0 * sd)));
+                hi.push((x, clip(mu + 2.0 * sd)));
             }
             panel = panel
                 .with(Series::line("Kriging mean", mean))
-                .with(Series::line("mean - 2 sd", lo).styled(Style::Dashed))
-                .with(Series::line("mean + 2 sd", hi).styled(Style::Dashed));
+                .with(Series::line("mean - 2 sd (clipped)", lo).styled(Style::Dashed))
+                .with(Series::line("mean + 2 sd (clipped)", hi).styled(Style::Dashed));
         }
         if let Some(s) = &o.sweep {
             let pts: Vec<(f64, f64)> = s
@@ -132,12 +144,46 @@ pub fn write(
         panel = panel
             .with(Series::points("optimiser: feasible", ev(true)))
             .with(Series::points("optimiser: infeasible", ev(false)));
-        write_figure(
-            &out.join("surrogate.svg"),
-            &format!("{}: {}", p.spec.name, obj),
-            &[panel],
-            1,
-        )?;
+        let mut panels = vec![panel];
+        // A composite objective: each part's model, sweep and evaluations.
+        if !o.part_models.is_empty() {
+            let mut parts = Panel::new(
+                "Parts of the objective (max_of): Kriging means, sweep, evaluations",
+                panels[0].x_label.clone(),
+                obj.as_str(),
+            );
+            parts.x_log = panels[0].x_log;
+            let value = |r: &Record, name: &str| -> Option<f64> {
+                r.result.as_ref().ok()?.outputs.get(name).copied()
+            };
+            for (name, m) in &o.part_models {
+                let curve = (0..=300)
+                    .map(|i| {
+                        let u = i as f64 / 300.0;
+                        (disp(study, &[u])[0], m.predict_mean(&[u]))
+                    })
+                    .collect();
+                parts = parts.with(Series::line(format!("{name}: Kriging mean"), curve));
+                if let Some(s) = &o.sweep {
+                    let pts = s
+                        .records
+                        .iter()
+                        .filter_map(|r| Some((disp(study, &r.x)[0], value(r, name)?)))
+                        .collect();
+                    parts = parts.with(
+                        Series::line(format!("{name}: sweep"), pts).styled(Style::LinePoints),
+                    );
+                }
+                let pts = h
+                    .records
+                    .iter()
+                    .filter_map(|r| Some((disp(study, &r.x)[0], value(r, name)?)))
+                    .collect();
+                parts = parts.with(Series::points(format!("{name}: evaluations"), pts));
+            }
+            panels.push(parts);
+        }
+        write_figure(&out.join("surrogate.svg"), &format!("{}: {}", p.spec.name, obj), &panels, 1)?;
     }
     // README.
     let mut md = String::new();
@@ -254,6 +300,44 @@ pub fn write(
                     }
                 );
             }
+            if !o.part_models.is_empty() {
+                // Which part sets the objective along the sweep.
+                let names: Vec<&str> = o.part_models.iter().map(|(n, _)| n.as_str()).collect();
+                let mut active = vec![0usize; names.len()];
+                let mut n_ok = 0;
+                for r in s.records.iter().filter(|r| r.feasible) {
+                    let Ok(e) = &r.result else { continue };
+                    let vals: Vec<f64> = names
+                        .iter()
+                        .map(|n| e.outputs.get(*n).copied().unwrap_or(f64::NAN))
+                        .collect();
+                    if let Some(k) = (0..vals.len()).max_by(|a, b| vals[*a].total_cmp(&vals[*b])) {
+                        active[k] += 1;
+                        n_ok += 1;
+                    }
+                }
+                let _ = writeln!(
+                    md,
+                    "\nThe objective is the maximum of {} parts (`max_of` in the objective file), and {} modelled each part with its own Kriging model, the criterion being the expected improvement of their maximum. Along the feasible sweep the part that sets the objective is {}.",
+                    names.len(),
+                    o.run.optimizer,
+                    names
+                        .iter()
+                        .zip(&active)
+                        .map(|(n, a)| format!("`{n}` at {a} of {n_ok} points"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+                if let Ok(e) = &sb.result {
+                    let vals: Vec<String> = names
+                        .iter()
+                        .map(|n| {
+                            format!("`{n}` {:.1}", e.outputs.get(*n).copied().unwrap_or(f64::NAN))
+                        })
+                        .collect();
+                    let _ = writeln!(md, "At the sweep's best: {}.", vals.join(", "));
+                }
+            }
             let ok = rel <= 0.02
                 && o.run.history.records.len() * p.n_scenarios() <= 15 * p.n_scenarios();
             let _ = writeln!(
@@ -314,7 +398,7 @@ pub fn write(
                     if held == o.seed_runs.len() {
                         ": for every seed listed."
                     } else {
-                        ": whether it holds depends on the seed, so it is not a robust property of this optimiser and budget."
+                        ": at this budget the seed still matters (a run that misses has stopped in another basin)."
                     }
                 );
             }
