@@ -48,6 +48,44 @@ pub struct OptimiseSpec {
     /// EGO options (only with `optimizer = "ego"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ego: Option<EgoOptions>,
+    /// Rerun the optimum (and the sweep's best) under other conditions, e.g. other drop
+    /// phases, and tabulate them: is the optimum robust or an accident of one drop?
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<RobustnessSpec>,
+}
+
+/// The `[robustness]` table of a study: conditions to recheck the optimum under, as
+/// scenarios (dotted machine keys and one row of values per condition).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustnessSpec {
+    /// Dotted machine keys, e.g. `["initial.spin_angle_deg"]`.
+    pub keys: Vec<String>,
+    /// One row per condition, e.g. `[[0.0], [90.0], [180.0], [270.0]]`.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// The optimum and the sweep's best rerun under [`RobustnessSpec`]'s conditions.
+pub struct Robustness {
+    /// One label per condition, e.g. `initial.spin_angle_deg = 90`.
+    pub labels: Vec<String>,
+    /// `(what, design in physical units, evaluation)`; the evaluation's outputs hold each
+    /// condition's values as `s1.name`, `s2.name`, ... (or plain names for one condition).
+    pub designs: Vec<(String, Vec<f64>, Result<crate::optim::Evaluation, String>)>,
+    /// Simulations it needed (beyond the cache).
+    pub simulations: usize,
+}
+
+impl Robustness {
+    /// An output of design `d` under condition `i`.
+    pub fn output(&self, d: usize, i: usize, name: &str) -> Option<f64> {
+        let e = self.designs.get(d)?.2.as_ref().ok()?;
+        if self.labels.len() > 1 {
+            e.outputs.get(&format!("s{}.{name}", i + 1)).copied()
+        } else {
+            e.outputs.get(name).copied()
+        }
+    }
 }
 
 /// The `[ego]` table of a study: [`crate::optim::ego::EgoSettings`] fields a study may set.
@@ -172,6 +210,8 @@ pub struct OptimiseOutcome {
     /// For an objective with `max_of`: a Kriging model of each part (name, model), fitted
     /// the same way.
     pub part_models: Vec<(String, Kriging)>,
+    /// The `[robustness]` recheck, when asked for.
+    pub robustness: Option<Robustness>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -212,6 +252,16 @@ impl OptimiseStudy {
                     ));
                 }
             }
+        }
+        if let Some(r) = &spec.robustness {
+            // Checked now, not after the run: the keys must be numeric keys of the machine and
+            // each row must have one value per key.
+            problem.with_scenarios(&r.keys, &r.values).map_err(|e| {
+                format!(
+                    "{}: [robustness] (checked as scenarios of the objective): {e}",
+                    path.display()
+                )
+            })?;
         }
         if let Some(s) = &spec.sweep {
             if s.points < 2 {
@@ -346,6 +396,51 @@ impl OptimiseStudy {
                     .map(|m| (name, m))
             })
             .collect();
+        let robustness = match &me.spec.robustness {
+            Some(rs) => {
+                let checker = me
+                    .problem
+                    .with_scenarios(&rs.keys, &rs.values)
+                    .map_err(|e| format!("{}: [robustness]: {e}", me.path.display()))?
+                    .with_cache_file(&out.join("cache.jsonl"))
+                    .map_err(|e| format!("{}: {e}", out.display()))?;
+                let mut designs = Vec::new();
+                if let Some(b) = run.best_record().filter(|b| b.feasible) {
+                    designs.push(("optimum".to_string(), me.problem.physical(&b.x)));
+                }
+                if let Some(sw) = &sweep {
+                    let best = sw
+                        .records
+                        .iter()
+                        .filter(|r| r.feasible)
+                        .min_by(|a, b| a.f().total_cmp(&b.f()));
+                    if let Some(b) = best {
+                        designs.push(("sweep's best".to_string(), me.problem.physical(&b.x)));
+                    }
+                }
+                let evals: Vec<_> = designs
+                    .into_iter()
+                    .map(|(what, x)| {
+                        let e = checker.evaluate_physical(&x);
+                        (what, x, e)
+                    })
+                    .collect();
+                let labels = rs
+                    .values
+                    .iter()
+                    .map(|row| {
+                        rs.keys
+                            .iter()
+                            .zip(row)
+                            .map(|(k, v)| format!("{k} = {v}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    })
+                    .collect();
+                Some(Robustness { labels, designs: evals, simulations: checker.simulations() })
+            }
+            None => None,
+        };
         let outcome = OptimiseOutcome {
             run,
             simulations,
@@ -355,6 +450,7 @@ impl OptimiseStudy {
             seed_simulations,
             model,
             part_models,
+            robustness,
             wall_seconds: t0.elapsed().as_secs_f64(),
             history_csv,
         };

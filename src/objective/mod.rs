@@ -612,6 +612,24 @@ impl DesignProblem {
         }
     }
 
+    /// The same problem under other scenarios (replacing the file's own, with the
+    /// worst-case aggregate): for checking a design under conditions the objective did not
+    /// optimise for. Validated like the file's own `[scenarios]`; errors name the objective
+    /// file and `scenarios`.
+    pub fn with_scenarios(
+        &self,
+        keys: &[String],
+        values: &[Vec<f64>],
+    ) -> Result<Self, ObjectiveError> {
+        let mut spec = self.spec.clone();
+        spec.scenarios = Some(spec::ScenarioSpec {
+            keys: keys.to_vec(),
+            values: values.to_vec(),
+            aggregate: Aggregate::Worst,
+        });
+        DesignProblem::from_spec(spec, &self.path)
+    }
+
     /// A single-objective view: the weighted sum of `objective / scale`.
     pub fn scalarized(&self) -> Scalarized<'_> {
         Scalarized(self)

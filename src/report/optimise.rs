@@ -145,17 +145,38 @@ pub fn write(
             .with(Series::points("optimiser: feasible", ev(true)))
             .with(Series::points("optimiser: infeasible", ev(false)));
         let mut panels = vec![panel];
-        // A composite objective: each part's model, sweep and evaluations.
-        if !o.part_models.is_empty() {
+        let value = |r: &Record, name: &str| -> Option<f64> {
+            r.result.as_ref().ok()?.outputs.get(name).copied()
+        };
+        // Several scenarios: the objective's output in each, along the sweep.
+        if let (true, Some(sw)) = (p.n_scenarios() > 1, &o.sweep) {
+            let mut per = Panel::new(
+                "Objective per scenario along the sweep (the objective: their worst)",
+                panels[0].x_label.clone(),
+                obj.as_str(),
+            );
+            per.x_log = panels[0].x_log;
+            let goal = &p.spec.objectives[0].output;
+            for i in 1..=p.n_scenarios() {
+                let name = format!("s{i}.{goal}");
+                let pts = sw
+                    .records
+                    .iter()
+                    .filter_map(|r| Some((disp(study, &r.x)[0], value(r, &name)?)))
+                    .collect();
+                per =
+                    per.with(Series::line(format!("scenario {i}"), pts).styled(Style::LinePoints));
+            }
+            panels.push(per);
+        }
+        // A composite objective of a few parts: each part's model, sweep and evaluations.
+        if !o.part_models.is_empty() && o.part_models.len() <= 3 {
             let mut parts = Panel::new(
                 "Parts of the objective (max_of): Kriging means, sweep, evaluations",
                 panels[0].x_label.clone(),
                 obj.as_str(),
             );
             parts.x_log = panels[0].x_log;
-            let value = |r: &Record, name: &str| -> Option<f64> {
-                r.result.as_ref().ok()?.outputs.get(name).copied()
-            };
             for (name, m) in &o.part_models {
                 let curve = (0..=300)
                     .map(|i| {
@@ -198,7 +219,7 @@ pub fn write(
         study.spec.seed,
         study.spec.batch_size
     );
-    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0) + o.seed_simulations);
+    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0) + o.seed_simulations + o.robustness.as_ref().map_or(0, |r| r.simulations));
     match o.run.best_record() {
         Some(b) if b.feasible => {
             let _ = writeln!(md, "## Optimum\n");
@@ -340,9 +361,18 @@ pub fn write(
             }
             let ok = rel <= 0.02
                 && o.run.history.records.len() * p.n_scenarios() <= 15 * p.n_scenarios();
+            let budget_words = if p.n_scenarios() > 1 {
+                format!(
+                    "15 designs ({} simulations: {} scenarios each)",
+                    15 * p.n_scenarios(),
+                    p.n_scenarios()
+                )
+            } else {
+                "15 simulations".to_string()
+            };
             let _ = writeln!(
                 md,
-                "Target (within 2 % of the sweep's best in at most 15 simulations): **{}**.",
+                "Target (within 2 % of the sweep's best in at most {budget_words}): **{}**.",
                 if ok { "holds" } else { "does not hold" }
             );
             if !o.seed_runs.is_empty() {
@@ -405,6 +435,92 @@ pub fn write(
         }
         _ => {
             let _ = writeln!(md, "No dense sweep, or no feasible point in it.");
+        }
+    }
+    if let Some(rb) = &o.robustness {
+        let _ = writeln!(md, "\n## Robustness: the same designs under other conditions\n");
+        let _ = writeln!(
+            md,
+            "The study's `[robustness]` table reruns the optimum{} under these {} conditions, the objective's own and others ({} new simulations):\n",
+            if rb.designs.len() > 1 { " and the sweep's best" } else { "" },
+            rb.labels.len(),
+            rb.simulations
+        );
+        let goal = p.spec.objectives[0].output.clone();
+        let cons: Vec<&crate::objective::spec::ConstraintSpec> =
+            p.spec.constraints.iter().collect();
+        let mut head = String::from("| condition |");
+        let mut rule = String::from("|---|");
+        for (what, x, _) in &rb.designs {
+            let at = disp(study, &p.unit(x))
+                .iter()
+                .zip(&p.variables)
+                .map(|(v, var)| format!("{} {v:.4}", var.name))
+                .collect::<Vec<_>>()
+                .join(", ");
+            head.push_str(&format!(" {what} ({at}): `{goal}` |"));
+            rule.push_str("---|");
+            for c in &cons {
+                head.push_str(&format!(" `{}` ({} {}) |", c.output, c.op, c.value));
+                rule.push_str("---|");
+            }
+        }
+        let _ = writeln!(md, "{head}\n{rule}");
+        for (i, label) in rb.labels.iter().enumerate() {
+            let mut row = format!("| {label} |");
+            for d in 0..rb.designs.len() {
+                let cell = |n: &str| {
+                    rb.output(d, i, n).map_or("failed".to_string(), |v| format!("{v:.4}"))
+                };
+                row.push_str(&format!(" {} |", cell(&goal)));
+                for c in &cons {
+                    let v = rb.output(d, i, &c.output);
+                    let holds =
+                        v.is_some_and(|v| if c.op == ">=" { v >= c.value } else { v <= c.value });
+                    row.push_str(&format!(
+                        " {}{} |",
+                        cell(&c.output),
+                        if holds { "" } else { " (violated)" }
+                    ));
+                }
+            }
+            let _ = writeln!(md, "{row}");
+        }
+        for (d, (what, _, e)) in rb.designs.iter().enumerate() {
+            if let Err(err) = e {
+                let _ = writeln!(md, "\n{what}: {err}");
+                continue;
+            }
+            let vals: Vec<f64> =
+                (0..rb.labels.len()).filter_map(|i| rb.output(d, i, &goal)).collect();
+            let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let nominal = match d {
+                0 => o.run.best_record().map(|b| b.f()),
+                _ => sweep_best(o).map(|b| b.f()),
+            };
+            let held = (0..rb.labels.len())
+                .filter(|i| {
+                    cons.iter().all(|c| {
+                        rb.output(d, *i, &c.output).is_some_and(|v| {
+                            if c.op == ">=" {
+                                v >= c.value
+                            } else {
+                                v <= c.value
+                            }
+                        })
+                    })
+                })
+                .count();
+            let _ = writeln!(
+                md,
+                "\n{what}: `{goal}` from {lo:.1} to {hi:.1} over the {} conditions{}; the constraints hold in {held} of them.",
+                rb.labels.len(),
+                nominal.map_or(String::new(), |n| format!(
+                    " (worst {:+.1} % over the {n:.1} of the objective's own conditions)",
+                    100.0 * (hi - n) / n.abs().max(1e-300)
+                ))
+            );
         }
     }
     let _ = writeln!(md, "\n## Files\n\n- `convergence.svg`: best feasible objective vs evaluations.\n- `surrogate.svg`: the Kriging model's mean and +-2 sd over the design variable, the evaluations and the sweep (1-D studies).\n- `history.csv`: every evaluation (design in physical units, objectives, constraints g <= 0, outputs).\n- `sweep.csv`: the dense sweep.\n- `history.json`, `cache.jsonl`, `study.toml`: what resumes and reproduces the run.");

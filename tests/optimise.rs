@@ -1,0 +1,112 @@
+//! The optimisation study end to end on short drops: the run, the sweep, the reruns with
+//! other seeds, the robustness recheck and the report.
+
+use std::path::{Path, PathBuf};
+
+use catcher::design::optimise::OptimiseStudy;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("catcher-optimise-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const OBJECTIVE: &str = r#"name = "short"
+machine = "MACHINE"
+t_end = 0.03
+[fixed]
+"contact.static_friction" = 0.3
+"contact.dynamic_friction" = 0.1
+"magnetic_bearing.side_load_x_n" = 0.0
+[[variables]]
+key = "support.radial_damping_n_s_per_m"
+name = "C_s"
+lower = 2000.0
+upper = 12000.0
+scale = "log"
+[[objectives]]
+output = "peak_radial_force_n"
+max_of = ["peak_radial_force_top_n", "peak_radial_force_bottom_n"]
+[[constraints]]
+output = "min_air_gap_mm"
+op = ">="
+value = 0.1
+"#;
+
+fn setup(dir: &Path, robustness: &str) -> PathBuf {
+    let machine = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/reference-machine.toml");
+    write(dir, "o.toml", &OBJECTIVE.replace("MACHINE", machine));
+    write(
+        dir,
+        "s.toml",
+        &format!(
+            "name = \"s\"\nobjective = \"o.toml\"\noptimizer = \"ego\"\nbudget = 7\nseeds = [1, 2]\n\
+             [ego]\nn_init = 4\n[sweep]\npoints = 5\n{robustness}"
+        ),
+    )
+}
+
+#[test]
+fn study_with_parts_sweep_seeds_and_robustness_recheck() {
+    let dir = tmp("full");
+    let s = setup(
+        &dir,
+        "[robustness]\nkeys = [\"initial.spin_angle_deg\"]\nvalues = [[0.0], [120.0], [240.0]]\n",
+    );
+    let out = dir.join("out");
+    let (study, o) = OptimiseStudy::load(&s).unwrap().run(&out, None).unwrap();
+    assert_eq!(o.run.history.records.len(), 7);
+    assert_eq!(o.seed_runs.len(), 2);
+    assert_eq!(o.part_models.len(), 2, "one model per max_of part");
+    let best = o.run.best_record().expect("a best design");
+    assert!(best.feasible);
+    // The recheck: the optimum and the sweep's best, at three phases each.
+    let rb = o.robustness.as_ref().expect("the recheck ran");
+    assert_eq!(
+        rb.labels,
+        [
+            "initial.spin_angle_deg = 0",
+            "initial.spin_angle_deg = 120",
+            "initial.spin_angle_deg = 240"
+        ]
+    );
+    assert_eq!(rb.designs.len(), 2);
+    // Phase 0 is the objective's own drop: the same number, to the bit.
+    assert_eq!(rb.output(0, 0, "peak_radial_force_n"), Some(best.f()));
+    // Other phases are other drops (the unbalance turns): another peak force.
+    let other = rb.output(0, 1, "peak_radial_force_n").unwrap();
+    assert!(other > 0.0 && other != best.f(), "{other} vs {}", best.f());
+    let readme = catcher::report::optimise::write(&study, &o, &out, "test").unwrap();
+    let text = std::fs::read_to_string(readme).unwrap();
+    for needle in
+        ["## Robustness", "initial.spin_angle_deg = 120", "maximum of 2 parts", "### Other seeds"]
+    {
+        assert!(text.contains(needle), "README lacks {needle:?}");
+    }
+    assert!(out.join("surrogate.svg").exists() && out.join("history.csv").exists());
+    // A rerun is answered from the history and the cache: no new simulation.
+    let (_, again) = OptimiseStudy::load(&s).unwrap().run(&out, None).unwrap();
+    assert_eq!(again.simulations, 0);
+    assert_eq!(again.robustness.unwrap().simulations, 0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_bad_robustness_table_is_refused_at_load() {
+    let dir = tmp("bad");
+    let s = setup(&dir, "[robustness]\nkeys = [\"initial.spin_angle\"]\nvalues = [[0.0]]\n");
+    let err = OptimiseStudy::load(&s).err().expect("refused");
+    assert!(err.contains("[robustness]") && err.contains("initial.spin_angle"), "{err}");
+    let s =
+        setup(&dir, "[robustness]\nkeys = [\"initial.spin_angle_deg\"]\nvalues = [[0.0, 1.0]]\n");
+    let err = OptimiseStudy::load(&s).err().expect("refused");
+    assert!(err.contains("[robustness]") && err.contains("one value per key"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
