@@ -71,7 +71,7 @@ use serde::{Deserialize, Serialize};
 
 use super::doe::{latin_hypercube, to_bounds, to_unit};
 use super::{Driver, History, Optimizer, Stop};
-use crate::surrogate::kriging::{Kernel, Kriging, KrigingSettings};
+use crate::surrogate::kriging::{Kernel, Kriging, KrigingSettings, Prediction};
 use crate::surrogate::SurrogateError;
 use crate::util::Rng;
 
@@ -418,6 +418,16 @@ struct Models {
     tol: f64,
 }
 
+/// A model's prediction at `u`, with the gradients only when `grad`.
+fn predict_at(m: &Kriging, u: &[f64], grad: bool) -> Prediction {
+    if grad {
+        m.predict_with_gradient(u)
+    } else {
+        let (mean, std) = m.predict(u);
+        Prediction { mean, std, grad_mean: vec![], grad_std: vec![] }
+    }
+}
+
 impl Models {
     /// Log criterion at a unit-box point, with its gradient when `grad`.
     fn log_acq(&self, u: &[f64], grad: bool) -> (f64, Vec<f64>) {
@@ -426,23 +436,8 @@ impl Models {
         let mut g = vec![0.0; if grad { d } else { 0 }];
         if let (false, Some(y)) = (self.parts.is_empty(), self.y_min) {
             // The EI of the maximum of the parts.
-            let preds: Vec<crate::surrogate::kriging::Prediction> = self
-                .parts
-                .iter()
-                .map(|m| {
-                    if grad {
-                        m.predict_with_gradient(u)
-                    } else {
-                        let (mean, std) = m.predict(u);
-                        crate::surrogate::kriging::Prediction {
-                            mean,
-                            std,
-                            grad_mean: vec![],
-                            grad_std: vec![],
-                        }
-                    }
-                })
-                .collect();
+            let preds: Vec<Prediction> =
+                self.parts.iter().map(|m| predict_at(m, u, grad)).collect();
             let floors: Vec<f64> =
                 self.parts.iter().map(|m| 1e-9 * m.process_variance().sqrt().max(1e-300)).collect();
             let mus: Vec<f64> = preds.iter().map(|p| p.mean).collect();
@@ -460,17 +455,7 @@ impl Models {
             }
         }
         let mut add = |m: &Kriging, kind: Term| {
-            let p = if grad {
-                m.predict_with_gradient(u)
-            } else {
-                let (mean, std) = m.predict(u);
-                crate::surrogate::kriging::Prediction {
-                    mean,
-                    std,
-                    grad_mean: vec![],
-                    grad_std: vec![],
-                }
-            };
+            let p = predict_at(m, u, grad);
             let floor = 1e-9 * m.process_variance().sqrt().max(1e-300);
             let s = p.std.max(floor);
             let active = p.std > floor;
