@@ -356,6 +356,7 @@ pub fn log_ei_of_max(y_min: f64, mu: &[f64], s: &[f64]) -> (f64, Vec<f64>, Vec<f
         h = total / 256.0;
     }
     let (mut i0, mut dmu, mut ds) = (0.0, vec![0.0; k], vec![0.0; k]);
+    let mut ratios = vec![0.0; k]; // d ln Phi(w_j) / d w_j at the current node
     GL.with(|gl| {
         for w in cuts.windows(2) {
             let (lo, hi) = (w[0], w[1]);
@@ -370,16 +371,10 @@ pub fn log_ei_of_max(y_min: f64, mu: &[f64], s: &[f64]) -> (f64, Vec<f64>, Vec<f
                 for &(x, wt) in gl {
                     let t = c + 0.5 * step * x;
                     let mut lf = 0.0;
-                    let mut ratios = [0.0f64; 16];
-                    let mut rv = Vec::new();
                     for j in 0..k {
                         let (l, r) = log_cdf((t - mu[j]) / s[j]);
                         lf += l;
-                        if j < 16 {
-                            ratios[j] = r;
-                        } else {
-                            rv.push(r);
-                        }
+                        ratios[j] = r;
                     }
                     let f = wt * 0.5 * step * (lf - lf0).exp();
                     if f == 0.0 {
@@ -387,9 +382,8 @@ pub fn log_ei_of_max(y_min: f64, mu: &[f64], s: &[f64]) -> (f64, Vec<f64>, Vec<f
                     }
                     i0 += f;
                     for j in 0..k {
-                        let r = if j < 16 { ratios[j] } else { rv[j - 16] };
-                        dmu[j] -= f * r / s[j];
-                        ds[j] -= f * r * (t - mu[j]) / (s[j] * s[j]);
+                        dmu[j] -= f * ratios[j] / s[j];
+                        ds[j] -= f * ratios[j] * (t - mu[j]) / (s[j] * s[j]);
                     }
                 }
             }
