@@ -79,22 +79,10 @@ pub const PI_NAMES: [&str; 15] = [
 
 /// Every output name an objective may use: the 15 PIs, the extra measures and the energy
 /// residual.
-pub const OUTPUT_NAMES: [&str; 22] = [
-    "peak_radial_force_n",
-    "peak_axial_force_n",
-    "radial_impulse_ns",
-    "axial_impulse_ns",
-    "shaft_speed_drop_rpm",
-    "final_race_speed_rpm",
-    "max_drag_power_w",
-    "max_contact_power_w",
-    "max_total_power_w",
-    "drag_heat_j",
-    "contact_heat_j",
-    "total_heat_j",
-    "final_whirl_top_rpm",
-    "final_whirl_bottom_rpm",
-    "min_air_gap_mm",
+pub const OUTPUT_NAMES: [&str; 22] = concat_names(PI_NAMES, EXTRA_NAMES);
+
+/// The outputs beyond the 15 PIs, in the order of [`OUTPUT_NAMES`].
+const EXTRA_NAMES: [&str; 7] = [
     "backward_whirl_rpm",
     "contact_time_fraction",
     "peak_radial_force_top_n",
@@ -103,6 +91,26 @@ pub const OUTPUT_NAMES: [&str; 22] = [
     "energy_residual_percent",
     "wall_seconds",
 ];
+
+/// `a` then `b` (a compile error unless `C = A + B`).
+const fn concat_names<const A: usize, const B: usize, const C: usize>(
+    a: [&'static str; A],
+    b: [&'static str; B],
+) -> [&'static str; C] {
+    assert!(A + B == C, "OUTPUT_NAMES: wrong length");
+    let mut out = [""; C];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    let mut j = 0;
+    while j < B {
+        out[A + j] = b[j];
+        j += 1;
+    }
+    out
+}
 
 impl Indices {
     /// The value of an index by name.
@@ -135,5 +143,26 @@ impl Indices {
     /// (name, value) pairs of the 15 PIs in order.
     pub fn pis(&self) -> Vec<(&'static str, f64)> {
         PI_NAMES.iter().map(|n| (*n, self.get(n).expect("known name"))).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn output_names_are_the_pis_then_the_extras_each_once() {
+        assert_eq!(OUTPUT_NAMES[..PI_NAMES.len()], PI_NAMES);
+        let mut names = OUTPUT_NAMES.to_vec();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), OUTPUT_NAMES.len(), "a name twice");
+        // Every output but the two the run adds itself is an index.
+        let ix = Indices { peak_radial_force_bottom_n: 7.0, ..Default::default() };
+        for n in &OUTPUT_NAMES[..OUTPUT_NAMES.len() - 2] {
+            assert!(ix.get(n).is_some(), "{n} is not an index");
+        }
+        assert_eq!(ix.get("peak_radial_force_bottom_n"), Some(7.0));
+        assert_eq!(ix.get("energy_residual_percent"), None);
     }
 }
