@@ -181,6 +181,16 @@ pub struct Sweep {
     pub simulations: usize,
 }
 
+impl Sweep {
+    /// The best feasible design of the sweep.
+    pub fn best(&self) -> Option<&Record> {
+        self.records
+            .iter()
+            .filter(|r| r.feasible && r.result.is_ok())
+            .min_by(|a, b| a.f().total_cmp(&b.f()))
+    }
+}
+
 /// One rerun of the optimiser with another seed ([`OptimiseSpec::seeds`]).
 pub struct SeedRun {
     /// Its seed.
@@ -408,15 +418,8 @@ impl OptimiseStudy {
                 if let Some(b) = run.best_record().filter(|b| b.feasible) {
                     designs.push(("optimum".to_string(), me.problem.physical(&b.x)));
                 }
-                if let Some(sw) = &sweep {
-                    let best = sw
-                        .records
-                        .iter()
-                        .filter(|r| r.feasible)
-                        .min_by(|a, b| a.f().total_cmp(&b.f()));
-                    if let Some(b) = best {
-                        designs.push(("sweep's best".to_string(), me.problem.physical(&b.x)));
-                    }
+                if let Some(b) = sweep.as_ref().and_then(Sweep::best) {
+                    designs.push(("sweep's best".to_string(), me.problem.physical(&b.x)));
                 }
                 let evals: Vec<_> = designs
                     .into_iter()

@@ -26,11 +26,7 @@ fn objective_value(study: &OptimiseStudy, r: &Record) -> Option<f64> {
 
 /// The best feasible record of the sweep.
 pub fn sweep_best(o: &OptimiseOutcome) -> Option<&Record> {
-    let s = o.sweep.as_ref()?;
-    s.records
-        .iter()
-        .filter(|r| r.feasible && r.result.is_ok())
-        .min_by(|a, b| a.f().total_cmp(&b.f()))
+    o.sweep.as_ref()?.best()
 }
 
 /// Write the plots and the README; returns the README's path.
@@ -339,9 +335,15 @@ pub fn write(
                 }
                 let _ = writeln!(
                     md,
-                    "\nThe objective is the maximum of {} parts (`max_of` in the objective file), and {} modelled each part with its own Kriging model, the criterion being the expected improvement of their maximum. Along the feasible sweep the part that sets the objective is {}.",
+                    "\nThe objective is the maximum of {} parts (`max_of` in the objective file){}. Along the feasible sweep the part that sets the objective is {}.",
                     names.len(),
-                    o.run.optimizer,
+                    if study.spec.optimizer == "ego"
+                        && study.spec.ego.as_ref().and_then(|e| e.composite) != Some(false)
+                    {
+                        ", and EGO modelled each part with its own Kriging model, the criterion being the expected improvement of their maximum"
+                    } else {
+                        ""
+                    },
                     names
                         .iter()
                         .zip(&active)
