@@ -130,7 +130,10 @@ fn evaluate_rejects_designs_outside_the_bounds() {
 fn help_explains_every_command() {
     let (code, out, _) = catcher(&["--help"]);
     assert_eq!(code, 0);
+    // Each command must be listed as a command (its name first on a line of the command
+    // list), not merely appear inside another word ("bench" in "benchmark").
+    let listed: Vec<&str> = out.lines().filter_map(|l| l.split_whitespace().next()).collect();
     for c in ["drop", "bearing", "evaluate", "optimise", "study", "report", "benchmark", "bench"] {
-        assert!(out.contains(c), "{c} missing from --help");
+        assert!(listed.contains(&c), "{c} missing from the command list of --help:\n{out}");
     }
 }

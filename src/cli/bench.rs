@@ -40,10 +40,10 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         b.table_s * 1e3,
         b.stiffness_table_s * 1e3
     );
-    let (t, _) = catcher::surrogate::kriging::bench();
+    let k = catcher::surrogate::kriging::bench();
     println!(
-        "kriging: one cold fit (5 likelihood starts) at 200 points in 6 dimensions {:.2} s",
-        t
+        "kriging: at 200 points in 6 dimensions, one cold fit (5 likelihood starts) {:.2} s, a warm-started refit {:.3} s",
+        k.cold_s, k.warm_s
     );
     let m = Machine::load(&a.case, &Overrides::none()).map_err(|e| e.to_string())?;
     let mut walls = Vec::new();

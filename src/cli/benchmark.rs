@@ -2,7 +2,8 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
-use catcher::optim::benchmark::{run_benchmarks, BenchEntry, BenchmarkConfig};
+use catcher::optim::benchmark::{run_benchmarks, standard_problems, BenchEntry, BenchmarkConfig};
+use catcher::optim::cmaes::{Boundary, CmaEs, Rates};
 use catcher::optim::ego::surrogate_optimizers;
 use catcher::optim::mo_benchmark;
 
@@ -12,6 +13,11 @@ pub enum Suite {
     /// problem, seeds 1-5, beside the peers' published results (shared/peers.md); then the
     /// multi-objective problems (ZDT1-3, BNH, 6-variable ZDT1) with hypervolume ratios.
     Optimisers,
+    /// The CMA-ES ablation behind the table in `optim::cmaes`' docs: the default (pycma's
+    /// step-size constants), the tutorial's constants and pycma's boundary transform, on
+    /// Branin, Hartmann-6, Gramacy and Rosenbrock-2 with budget 2000 (use `--seeds 25` for the
+    /// table's second column).
+    CmaEsVariants,
 }
 
 #[derive(Args, Debug)]
@@ -28,6 +34,12 @@ pub struct BenchmarkArgs {
     /// Skip the surrogate-based single-objective methods (EGO, SRBF, TR-RSM; minutes).
     #[arg(long)]
     no_surrogates: bool,
+    /// Seeds 1..=N (the peers' figures are medians over 5).
+    #[arg(long, default_value_t = 5)]
+    seeds: u64,
+    /// Multi-objective part: also the extended cases (about 2 minutes on 2 cores).
+    #[arg(long)]
+    extended: bool,
 }
 
 /// Peer of each surrogate method in shared/peers.md.
@@ -42,7 +54,7 @@ fn surrogate_peer(name: &str) -> Option<&'static str> {
 pub fn run(a: BenchmarkArgs) -> Result<ExitCode, String> {
     match a.suite {
         Suite::Optimisers => {
-            let mut cfg = BenchmarkConfig::default();
+            let mut cfg = BenchmarkConfig { seeds: seeds(a.seeds)?, ..Default::default() };
             if !a.no_surrogates {
                 for (name, make) in surrogate_optimizers() {
                     let mut e = BenchEntry::new(&name, 200, make);
@@ -55,8 +67,10 @@ pub fn run(a: BenchmarkArgs) -> Result<ExitCode, String> {
             let rows = run_benchmarks(&cfg);
             let mo = if a.single_only {
                 Vec::new()
+            } else if a.extended {
+                mo_benchmark::run_mo_benchmarks_extended(&cfg.seeds)
             } else {
-                mo_benchmark::run_mo_benchmarks(&[1, 2, 3, 4, 5])
+                mo_benchmark::run_mo_benchmarks(&cfg.seeds)
             };
             if a.json {
                 let mut all: Vec<serde_json::Value> =
@@ -71,6 +85,43 @@ pub fn run(a: BenchmarkArgs) -> Result<ExitCode, String> {
                 }
             }
         }
+        Suite::CmaEsVariants => {
+            type Make = fn() -> CmaEs;
+            let variants: [(&str, Make); 3] = [
+                ("CMA-ES default", CmaEs::default),
+                ("CMA-ES tutorial rates", || CmaEs {
+                    rates: Rates::Tutorial,
+                    ..Default::default()
+                }),
+                ("CMA-ES transform", || CmaEs {
+                    boundary: Boundary::Transform,
+                    ..Default::default()
+                }),
+            ];
+            let cfg = BenchmarkConfig {
+                seeds: seeds(a.seeds)?,
+                optimizers: variants
+                    .into_iter()
+                    .map(|(name, make)| BenchEntry::new(name, 2000, move |_| Box::new(make())))
+                    .collect(),
+                problems: standard_problems().into_iter().take(4).collect(),
+                budget_override: None,
+            };
+            let rows = run_benchmarks(&cfg);
+            if a.json {
+                super::print_json(&rows)?;
+            } else {
+                print!("{}", cfg.format_table(&rows));
+            }
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Seeds `1..=n`, refusing `n = 0`.
+fn seeds(n: u64) -> Result<Vec<u64>, String> {
+    if n == 0 {
+        return Err("--seeds 0: at least one seed is needed".into());
+    }
+    Ok((1..=n).collect())
 }

@@ -503,14 +503,4 @@ mod tests {
         assert!(lines[3].contains("pycma CMA-ES") && lines[3].ends_with("| no |"));
         assert!(lines[4].ends_with("| n/a |"));
     }
-
-    /// The full benchmark, printed (run with `--ignored --nocapture`).
-    #[test]
-    #[ignore]
-    fn print_full_benchmark() {
-        let t0 = std::time::Instant::now();
-        let rows = run_benchmarks(&BenchmarkConfig::default());
-        println!("{}", format_table(&rows));
-        println!("{} s", t0.elapsed().as_secs_f64());
-    }
 }

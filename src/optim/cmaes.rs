@@ -25,7 +25,7 @@
 //! evaluations on Branin. Everything else is unchanged; pycma's `rankmu_offset` in `c_mu` and
 //! its `BoundTransform` were tried and measured worse (below). Evaluations to
 //! `f* + 1e-3 max(1, |f*|)`, median over seeds (reached in brackets), budget 2000, from
-//! `cargo test --release --lib optim::cmaes::bench -- --ignored --nocapture`:
+//! `catcher benchmark cma-es-variants --seeds 5` (and `--seeds 25`):
 //!
 //! | variant | Branin 5 / 25 | Hartmann-6 5 / 25 | Gramacy 5 / 25 | Rosenbrock-2 5 / 25 |
 //! |---|---|---|---|---|
@@ -486,43 +486,5 @@ mod tests {
         // Periodic with period 2 (1 + 0.05 + 0.1).
         assert!((lin_quad(0.3 + 2.3) - 0.3).abs() < 1e-12);
         assert!((lin_quad(0.97) - lin_quad(1.23)).abs() < 1e-12); // mirrored about 1.1
-    }
-}
-
-#[cfg(test)]
-mod bench {
-    use super::*;
-    use crate::optim::benchmark::{run_benchmarks, BenchEntry, BenchmarkConfig};
-
-    fn table(name: &str, make: fn() -> CmaEs, seeds: u64) {
-        let cfg = BenchmarkConfig {
-            seeds: (1..=seeds).collect(),
-            optimizers: vec![BenchEntry::new(name, 2000, move |_| Box::new(make()))],
-            problems: crate::optim::benchmark::standard_problems().into_iter().take(4).collect(),
-            budget_override: None,
-        };
-        for r in run_benchmarks(&cfg) {
-            println!(
-                "{name:>10} {seeds:>2} seeds {:>12}: {}/{} median {:?}  {:?}",
-                r.problem, r.reached, r.seeds, r.median_evals_to_target, r.per_seed_evals_to_target
-            );
-        }
-    }
-
-    /// Evaluations to target on seeds 1-5 and 1-25, the default against the tutorial's
-    /// step-size constants and the transform boundary handling:
-    /// `cargo test --release --lib optim::cmaes::bench -- --ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn seeds_5_and_25() {
-        for seeds in [5, 25] {
-            table("default", CmaEs::default, seeds);
-            table("tutorial", || CmaEs { rates: Rates::Tutorial, ..Default::default() }, seeds);
-            table(
-                "transform",
-                || CmaEs { boundary: Boundary::Transform, ..Default::default() },
-                seeds,
-            );
-        }
     }
 }

@@ -1172,7 +1172,7 @@ pub fn surrogate_optimizers() -> Vec<(String, OptimizerFactory)> {
 /// The test problems of `optim::problems`, for the surrogate optimisers' tests.
 #[cfg(test)]
 pub(crate) mod test_problems {
-    pub use crate::optim::problems::{Branin, Gramacy, Hartmann6};
+    pub use crate::optim::problems::{Branin, Gramacy};
 
     /// Evaluations until a feasible record reaches `target` (None if never).
     pub fn evals_to(h: &crate::optim::History, target: f64) -> Option<usize> {
@@ -1587,113 +1587,5 @@ mod tests {
         let fails_after_init = r.history.records[5..].iter().filter(|r| r.result.is_err()).count();
         assert!(fails_after_init <= 3, "{fails_after_init} failures");
         assert!(r.best_record().unwrap().f() < 1e-3);
-    }
-}
-
-#[cfg(test)]
-pub(crate) use bench::report as bench_report;
-
-#[cfg(test)]
-mod bench {
-    use super::test_problems::*;
-    use crate::optim::{optimize, Optimizer, Problem, RunSettings};
-
-    /// Medians over seeds 1-5 of evaluations to f* + 1e-3 max(1, |f*|) and the optimiser
-    /// overhead per evaluation. `cargo test --release --lib bench_surrogate -- --ignored --nocapture`
-    pub(crate) fn report(name: &str, make: &dyn Fn(u64) -> Box<dyn Optimizer>) {
-        let cases: Vec<(&str, Box<dyn Problem>, f64, usize)> = vec![
-            ("Branin", Box::new(Branin), 0.397887, 100),
-            ("Hartmann-6", Box::new(Hartmann6), -3.32237, 200),
-            ("Gramacy", Box::new(Gramacy), 0.5997881, 100),
-        ];
-        for (pname, p, fstar, budget) in &cases {
-            let target = fstar + 1e-3 * fstar.abs().max(1.0);
-            let mut evals = Vec::new();
-            let mut over = Vec::new();
-            for seed in 1..=5 {
-                let opt = make(seed);
-                let r = optimize(
-                    p.as_ref(),
-                    opt.as_ref(),
-                    RunSettings {
-                        budget: *budget,
-                        seed,
-                        target: Some(target),
-                        ..Default::default()
-                    },
-                );
-                let n = evals_to(&r.history, target);
-                evals.push(n);
-                over.push(1e3 * r.overhead_seconds / r.history.records.len() as f64);
-            }
-            let mut e: Vec<usize> = evals.iter().map(|n| n.unwrap_or(usize::MAX)).collect();
-            e.sort();
-            over.sort_by(f64::total_cmp);
-            let med = if e[2] == usize::MAX { "not reached".to_string() } else { e[2].to_string() };
-            eprintln!(
-                "BENCH {name:>12} {pname:>11}: median {med:>11} ({} of 5 reached; {:?}), overhead {:.1} ms/eval",
-                evals.iter().filter(|n| n.is_some()).count(),
-                evals,
-                over[2]
-            );
-        }
-    }
-
-    #[test]
-    #[ignore]
-    fn bench_surrogate_ego() {
-        report("EGO", &|s| {
-            Box::new(super::Ego {
-                settings: super::EgoSettings { seed: Some(s), ..Default::default() },
-            })
-        });
-    }
-}
-
-#[cfg(test)]
-mod overhead {
-    use super::test_problems::*;
-    use crate::optim::{optimize, RunSettings};
-
-    /// Optimiser overhead over a full 200-evaluation Hartmann-6 run (no target).
-    #[test]
-    #[ignore]
-    fn overhead_hartmann6_200() {
-        let t0 = std::time::Instant::now();
-        for tol in [1e-8, 0.0] {
-            let ego = super::Ego {
-                settings: super::EgoSettings { ei_tolerance: tol, ..Default::default() },
-            };
-            let r = optimize(
-                &Hartmann6,
-                &ego,
-                RunSettings { budget: 200, seed: 3, ..Default::default() },
-            );
-            let n = evals_to(&r.history, -3.32237 + 3.32237e-3);
-            eprintln!("OVERHEAD tol {tol}: evals {} reached at {n:?}", r.history.records.len());
-            eprintln!(
-                "OVERHEAD EGO Hartmann-6 200 evals: {:.1} ms/eval (wall {:.1} s), best {:.5}",
-                1e3 * r.overhead_seconds / r.history.records.len() as f64,
-                t0.elapsed().as_secs_f64(),
-                r.best_record().unwrap().f()
-            );
-        }
-    }
-}
-
-#[cfg(test)]
-mod bench_batch {
-    #[test]
-    #[ignore]
-    fn bench_surrogate_ego_q4() {
-        super::bench_report("EGO q=4", &|s| {
-            Box::new(super::Ego {
-                settings: super::EgoSettings {
-                    seed: Some(s),
-                    batch: Some(4),
-                    ..Default::default()
-                },
-            })
-        });
     }
 }

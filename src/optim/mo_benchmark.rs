@@ -336,39 +336,4 @@ mod tests {
         let t = format_table(&[row]);
         assert!(t.contains("| ZDT1-6d | ParEGO | 100 | 0.850 |") && t.contains("-0.103"), "{t}");
     }
-
-    /// The extended benchmark (about 2 minutes on 2 cores): run with `--ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn full_benchmark() {
-        let t0 = std::time::Instant::now();
-        let rows = run_mo_benchmarks_extended(&[1, 2, 3, 4, 5]);
-        println!("{}", format_table(&rows));
-        println!("total {:.1} s", t0.elapsed().as_secs_f64());
-        assert_eq!(rows.len(), 16);
-    }
-
-    /// The standard benchmark (about 100 s on 2 cores): run with `--ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn standard_benchmark() {
-        let t0 = std::time::Instant::now();
-        let rows = run_mo_benchmarks(&[1, 2, 3, 4, 5]);
-        println!("total {:.1} s", t0.elapsed().as_secs_f64());
-        assert_eq!(rows.len(), 14);
-        // NSGA-II within 0.01 of pymoo on every row, ParEGO above NSGA-II and random.
-        for r in &rows {
-            if let (Some(p), Some((_, v))) = (r.median_hv_ratio_population, &r.peer) {
-                assert!(p >= v - 0.01, "{} {} {}: {p} vs {v}", r.problem, r.optimizer, r.budget);
-            }
-        }
-        let at = |o: &str, b: usize| {
-            rows.iter()
-                .find(|r| r.optimizer.starts_with(o) && r.budget == b)
-                .unwrap()
-                .median_hv_ratio
-        };
-        assert!(at("ParEGO", 100) > at("NSGA-II (pop 20)", 100) + 0.5);
-        assert!(at("ParEGO", 200) > at("random", 200) + 0.5);
-    }
 }

@@ -278,16 +278,3 @@ mod tests {
         assert!(b.feasible && b.f() < 0.76, "Gramacy best {} feasible {}", b.f(), b.feasible);
     }
 }
-
-#[cfg(test)]
-mod bench {
-    #[test]
-    #[ignore]
-    fn bench_surrogate_srbf() {
-        crate::optim::ego::bench_report("SRBF", &|s| {
-            Box::new(super::StochasticRbf {
-                settings: super::StochasticRbfSettings { seed: Some(s), ..Default::default() },
-            })
-        });
-    }
-}

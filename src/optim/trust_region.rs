@@ -267,16 +267,3 @@ mod tests {
         assert!(r.status == Status::Converged || r.history.records.len() == 60);
     }
 }
-
-#[cfg(test)]
-mod bench {
-    #[test]
-    #[ignore]
-    fn bench_surrogate_tr() {
-        crate::optim::ego::bench_report("TR-RSM", &|s| {
-            Box::new(super::TrustRegion {
-                settings: super::TrustRegionSettings { seed: Some(s), ..Default::default() },
-            })
-        });
-    }
-}

@@ -636,10 +636,22 @@ impl Kriging {
     }
 }
 
-/// Time one Kriging fit (default settings, squared exponential, constant trend) on 200
-/// random points of the 6-D unit cube with a smooth test response; returns
-/// `(seconds, log_likelihood)`. For `catcher bench`.
-pub fn bench() -> (f64, f64) {
+/// Timings of the Kriging fit for `catcher bench`.
+#[derive(Debug, Clone, Copy)]
+pub struct FitTimings {
+    /// One cold fit (default settings: 5 likelihood starts), s.
+    pub cold_s: f64,
+    /// A warm-started refit from the cold fit's length scales (no extra starts, at most 40
+    /// likelihood iterations: what EGO does between iterations), s.
+    pub warm_s: f64,
+    /// Log-likelihood of the cold fit (finite when the fit converged).
+    pub log_likelihood: f64,
+}
+
+/// Time a Kriging fit (default settings, squared exponential, constant trend) on 200 random
+/// points of the 6-D unit cube with a smooth test response, cold and warm-started. For
+/// `catcher bench`.
+pub fn bench() -> FitTimings {
     use rand::Rng as _;
     let mut rng = crate::util::rng(42, 0);
     let xs: Vec<Vec<f64>> =
@@ -648,9 +660,14 @@ pub fn bench() -> (f64, f64) {
         .iter()
         .map(|x| x.iter().enumerate().map(|(k, v)| ((k + 1) as f64 * v).sin()).sum())
         .collect();
+    let s = KrigingSettings::default();
     let t0 = std::time::Instant::now();
-    let k = Kriging::fit(&xs, &ys, &KrigingSettings::default()).expect("bench fit");
-    (t0.elapsed().as_secs_f64(), k.log_likelihood())
+    let k = Kriging::fit(&xs, &ys, &s).expect("bench fit");
+    let cold_s = t0.elapsed().as_secs_f64();
+    let warm = KrigingSettings { n_starts: 0, max_iters: 40, ..s };
+    let t1 = std::time::Instant::now();
+    let _ = Kriging::fit_in(&xs, &ys, &[(0.0, 1.0); 6], &warm, Some(k.theta())).expect("refit");
+    FitTimings { cold_s, warm_s: t1.elapsed().as_secs_f64(), log_likelihood: k.log_likelihood() }
 }
 
 #[cfg(test)]
@@ -778,33 +795,7 @@ mod tests {
     #[test]
     fn refit_200x6_converges() {
         // Timing belongs to `catcher bench`; here only that the 200 x 6 fit succeeds.
-        let (_, ll) = bench();
-        assert!(ll.is_finite());
-    }
-}
-
-#[cfg(test)]
-mod timing {
-    use super::*;
-
-    #[test]
-    #[ignore]
-    fn print_refit_times() {
-        let (t, _) = bench();
-        use rand::Rng as _;
-        let mut rng = crate::util::rng(42, 0);
-        let xs: Vec<Vec<f64>> =
-            (0..200).map(|_| (0..6).map(|_| rng.random::<f64>()).collect()).collect();
-        let ys: Vec<f64> = xs
-            .iter()
-            .map(|x| x.iter().enumerate().map(|(k, v)| ((k + 1) as f64 * v).sin()).sum())
-            .collect();
-        let s = KrigingSettings::default();
-        let k = Kriging::fit(&xs, &ys, &s).unwrap();
-        let warm = KrigingSettings { n_starts: 0, max_iters: 40, ..s };
-        let t0 = std::time::Instant::now();
-        let _ = Kriging::fit_in(&xs, &ys, &[(0.0, 1.0); 6], &warm, Some(k.theta())).unwrap();
-        let tw = t0.elapsed().as_secs_f64();
-        eprintln!("TIMING cold refit 200x6 (5 starts): {:.3} s; warm-start refit: {:.3} s", t, tw);
+        let t = bench();
+        assert!(t.log_likelihood.is_finite());
     }
 }
