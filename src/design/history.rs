@@ -12,10 +12,13 @@ use crate::optim::{Evaluation, History, Observer, Problem, Record};
 #[derive(Serialize, Deserialize)]
 struct Saved {
     key: String,
+    /// FNV-1a 64 of the records' JSON: an edited or damaged history is not replayed.
+    #[serde(default)]
+    checksum: Option<String>,
     records: Vec<SavedRecord>,
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Serialize, Deserialize, Clone)]
 struct SavedRecord {
     x: Vec<f64>,
     ok: Option<Evaluation>,
@@ -25,20 +28,21 @@ struct SavedRecord {
 
 /// Write `text` to `path` atomically (temporary file, then rename).
 pub fn write_atomic(path: &Path, text: &str) -> io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
+    crate::lockfile::write_atomic(path, text.as_bytes())
 }
 
-/// Create the output folder `out`, attach its evaluation cache (`cache.jsonl`) to `problem`
-/// and write the resolved study (`study.toml`) there: what every design study does first.
+/// Take the lock of the output folder `out` (creating it; a second run on the same folder
+/// is refused, naming the holder's pid), attach its evaluation cache (`cache.jsonl`) to
+/// `problem` and write the resolved study (`study.toml`) there: what every design study
+/// does first. The problem holds the lock until it is dropped.
 pub fn prepare_output(
     out: &Path,
     problem: DesignProblem,
     study_toml: &str,
 ) -> Result<DesignProblem, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let lock = crate::lockfile::lock_dir(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let problem = problem
+        .holding(lock)
         .with_cache_file(&out.join("cache.jsonl"))
         .map_err(|e| format!("{}: {e}", out.display()))?;
     write_atomic(&out.join("study.toml"), study_toml)
@@ -48,8 +52,9 @@ pub fn prepare_output(
 
 /// Save a history for resume, tagged with `key` (what must match to resume).
 pub fn save_json(path: &Path, key: &str, h: &History) -> io::Result<()> {
-    let s = Saved {
+    let mut s = Saved {
         key: key.to_string(),
+        checksum: None,
         records: h
             .records
             .iter()
@@ -61,13 +66,37 @@ pub fn save_json(path: &Path, key: &str, h: &History) -> io::Result<()> {
             })
             .collect(),
     };
+    s.checksum = Some(records_checksum(&s.records));
     write_atomic(path, &serde_json::to_string(&s).map_err(io::Error::other)?)
 }
 
+fn records_checksum(records: &[SavedRecord]) -> String {
+    let text = serde_json::to_string(records).unwrap_or_default();
+    format!("{:016x}", crate::util::fnv1a64(text.as_bytes()))
+}
+
 /// Load a saved history if its key matches (else `None`: a different study, start afresh).
+/// A history whose checksum does not match its records (edited by hand, damaged) or that
+/// does not parse is not replayed either: a warning names the file and the designs are
+/// evaluated again (through the cache).
 pub fn load_json(path: &Path, key: &str, tol: f64) -> Option<History> {
-    let s: Saved = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    let text = std::fs::read_to_string(path).ok()?;
+    let s: Saved = match serde_json::from_str(&text) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("warning: {}: not a saved history ({e}): not replayed", path.display());
+            return None;
+        }
+    };
     if s.key != key {
+        return None;
+    }
+    if s.checksum.as_deref() != Some(records_checksum(&s.records).as_str()) {
+        eprintln!(
+            "warning: {}: the records do not match their checksum (edited or damaged): not \
+             replayed, the designs are evaluated again",
+            path.display()
+        );
         return None;
     }
     let records = s

@@ -154,6 +154,21 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
+/// Whether an earlier run's row reads back as a result: `ok` with every index, the energy
+/// residual and the wall time a number, or a failure with empty index cells.
+fn row_is_sound(t: &StudyTable, r: &[String]) -> bool {
+    let cell = |name: &str| t.column(name).map(|j| r[j].as_str());
+    let Some(status) = cell("status") else { return false };
+    let number = |name: &str| cell(name).is_some_and(|v| v.parse::<f64>().is_ok());
+    let results = PI_NAMES.iter().copied().chain(["backward_whirl_rpm", "energy_residual_percent"]);
+    let wall_ok = cell("wall_seconds").is_some_and(|v| v.is_empty() || v.parse::<f64>().is_ok());
+    if status == "ok" {
+        wall_ok && number("wall_seconds") && results.clone().all(number)
+    } else {
+        !status.is_empty() && wall_ok && results.clone().all(|n| cell(n) == Some(""))
+    }
+}
+
 /// Simulate one case into its row (after the varied-key values).
 fn run_case(case: &ResolvedCase, mut row: Vec<String>) -> (Vec<String>, bool) {
     let blank = PI_NAMES.len() + 3;
@@ -181,13 +196,18 @@ fn run_case(case: &ResolvedCase, mut row: Vec<String>) -> (Vec<String>, bool) {
                     (row, false)
                 }
                 Ok(r) => {
-                    for (_, v) in r.indices.pis() {
-                        row.push(format!("{v}"));
-                    }
-                    row.push(format!("{}", r.indices.backward_whirl_rpm));
-                    row.push(format!("{}", r.energy.residual_percent));
-                    row.push(format!("{wall}"));
                     let ok = r.status == RunStatus::Completed;
+                    if ok {
+                        for (_, v) in r.indices.pis() {
+                            row.push(format!("{v}"));
+                        }
+                        row.push(format!("{}", r.indices.backward_whirl_rpm));
+                        row.push(format!("{}", r.energy.residual_percent));
+                    } else {
+                        // The indices of a failed run are no result: empty cells.
+                        row.extend(std::iter::repeat_n(String::new(), blank - 1));
+                    }
+                    row.push(format!("{wall}"));
                     row.push(match &r.status {
                         RunStatus::Completed => "ok".to_string(),
                         RunStatus::Failed { t, reason } => {
@@ -229,7 +249,8 @@ pub fn run_study(
     }
     let head = header(&keys);
     let n_head = head.len();
-    std::fs::create_dir_all(out).map_err(|e| StudyError::output(out, e))?;
+    // One run per output folder: a second one would replace the CSV under the first.
+    let _lock = crate::lockfile::lock_dir(out).map_err(|e| StudyError::output(out, e))?;
     let study_toml = out.join("study.toml");
     std::fs::write(&study_toml, spec.to_toml(out))
         .map_err(|e| StudyError::output(&study_toml, e))?;
@@ -260,6 +281,15 @@ pub fn run_study(
         for r in &old.rows {
             let Some(c) = cases.iter().find(|c| c.name == r[ci]) else { continue };
             if c.hash.is_empty() || c.hash != r[hi] || rows[c.index].is_some() {
+                continue;
+            }
+            // A row whose cells do not read back as a result (edited, mangled) is rerun.
+            if !row_is_sound(&old, r) {
+                eprintln!(
+                    "warning: {}: the row of case {} does not parse as a result: running it again",
+                    csv_path.display(),
+                    c.name
+                );
                 continue;
             }
             let mut row = vec![c.name.clone()];

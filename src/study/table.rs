@@ -2,7 +2,6 @@
 //! `backward_whirl_rpm`, `energy_residual_percent`, `wall_seconds`, `status` (`ok` or the
 //! error), `machine_hash`. Reading tolerates a torn last line (an interrupted study).
 
-use std::io::Write;
 use std::path::Path;
 
 use super::StudyError;
@@ -88,12 +87,7 @@ impl StudyTable {
 
     /// Write the table atomically: a temporary file beside `path`, then a rename.
     pub fn write_atomic(&self, path: &Path) -> Result<(), StudyError> {
-        let tmp = path.with_extension("csv.tmp");
-        let mut f = std::fs::File::create(&tmp).map_err(|e| StudyError::output(&tmp, e))?;
-        f.write_all(&self.to_csv()).map_err(|e| StudyError::output(&tmp, e))?;
-        f.sync_all().map_err(|e| StudyError::output(&tmp, e))?;
-        drop(f);
-        std::fs::rename(&tmp, path).map_err(|e| StudyError::output(path, e))
+        crate::lockfile::write_atomic(path, &self.to_csv()).map_err(|e| StudyError::output(path, e))
     }
 
     /// The rows as a JSON array of objects (numbers where a cell parses as one).

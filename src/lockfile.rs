@@ -1,0 +1,159 @@
+//! A lock on an output folder, so that two runs never write the same files.
+//!
+//! `catcher study`, `optimise` and `pareto` take the lock of their output folder before they
+//! read or write anything there and hold it to the end. The lock is the file
+//! `DIR/catcher.lock`, locked with `flock` (an exclusive advisory lock, [`File::try_lock`])
+//! and holding the pid of the run that holds it. A second run on the same folder refuses
+//! with a message naming that pid. The operating system releases the lock when the holder
+//! ends in any way (even `kill -9`), so a lock left by a dead run is simply taken over; the
+//! file itself is never deleted (deleting a lock file that another process has open would
+//! let two runs lock two different files).
+//!
+//! Within one process the lock is re-entrant: taking it again for a folder this process
+//! already holds returns the same lock (e.g. a robustness check opening the optimiser's
+//! cache again). It is released when the last [`DirLock`] handle is dropped.
+
+use std::collections::HashMap;
+use std::fs::{File, OpenOptions};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, OnceLock, Weak};
+
+/// Name of the lock file inside a locked folder.
+pub const LOCK_FILE: &str = "catcher.lock";
+
+/// A held lock on a folder (released on drop of the last handle).
+#[derive(Debug)]
+pub struct DirLock {
+    dir: PathBuf,
+    file: File,
+}
+
+impl DirLock {
+    /// The locked folder (canonical path).
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        // Leave the file (see the module docs); empty it so it names no pid, then unlock.
+        let _ = self.file.set_len(0);
+        let _ = self.file.unlock();
+    }
+}
+
+fn held() -> &'static Mutex<HashMap<PathBuf, Weak<DirLock>>> {
+    static HELD: OnceLock<Mutex<HashMap<PathBuf, Weak<DirLock>>>> = OnceLock::new();
+    HELD.get_or_init(|| Mutex::new(HashMap::new()))
+}
+
+/// Take the lock of folder `dir` (created if missing). Errors when another process holds
+/// it (the message names that process's pid) or when the lock file cannot be created; the
+/// message does not repeat the folder: callers prefix it.
+pub fn lock_dir(dir: &Path) -> Result<Arc<DirLock>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create the folder: {e}"))?;
+    let canon = dir.canonicalize().map_err(|e| e.to_string())?;
+    let mut map = held().lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(l) = map.get(&canon).and_then(Weak::upgrade) {
+        return Ok(l);
+    }
+    let path = canon.join(LOCK_FILE);
+    let mut file = OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| format!("cannot open the lock file {}: {e}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let mut text = String::new();
+            let _ = file.read_to_string(&mut text);
+            let holder = match text.trim().parse::<u32>() {
+                Ok(pid) => format!("pid {pid}"),
+                Err(_) => "a process that is just starting".to_string(),
+            };
+            return Err(format!(
+                "this output folder is in use by another catcher run ({holder}, lock file \
+                 {}); wait for it to finish or choose another output folder",
+                path.display()
+            ));
+        }
+        Err(std::fs::TryLockError::Error(e)) => {
+            return Err(format!("cannot lock {}: {e}", path.display()));
+        }
+    }
+    let write_pid = |f: &mut File| -> std::io::Result<()> {
+        f.set_len(0)?;
+        f.seek(SeekFrom::Start(0))?;
+        writeln!(f, "{}", std::process::id())?;
+        f.flush()
+    };
+    write_pid(&mut file).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let lock = Arc::new(DirLock { dir: canon.clone(), file });
+    map.retain(|_, w| w.strong_count() > 0);
+    map.insert(canon, Arc::downgrade(&lock));
+    Ok(lock)
+}
+
+/// Append `bytes` to the file at `path` (created if missing) with a single `write` and
+/// flush: what a crash-safe, append-only log (the evaluation cache, a study's rows) needs.
+/// On Linux several processes appending to one file this way never interleave inside a
+/// line (`O_APPEND` writes of a regular file are atomic with respect to each other).
+pub fn append_line(file: &mut File, bytes: &[u8]) -> std::io::Result<()> {
+    file.write_all(bytes)?;
+    file.flush()
+}
+
+/// Write `bytes` to `path` atomically: a temporary file beside it (named with this
+/// process's pid, so two writers never share it), synced, then renamed over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let mut f = File::create(&tmp)?;
+    f.write_all(bytes)?;
+    f.sync_all()?;
+    drop(f);
+    std::fs::rename(&tmp, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reentrant_in_process_and_released_on_drop() {
+        let dir = std::env::temp_dir().join(format!("catcher-lock-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let a = lock_dir(&dir).unwrap();
+        let b = lock_dir(&dir).unwrap();
+        assert!(Arc::ptr_eq(&a, &b));
+        let text = std::fs::read_to_string(dir.join(LOCK_FILE)).unwrap();
+        assert_eq!(text.trim(), std::process::id().to_string());
+        // Another open file description conflicts (what a second process sees).
+        let f = OpenOptions::new().read(true).write(true).open(dir.join(LOCK_FILE)).unwrap();
+        assert!(matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock)));
+        drop(a);
+        drop(b);
+        f.try_lock().unwrap();
+        f.unlock().unwrap();
+        let c = lock_dir(&dir).unwrap();
+        drop(c);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn atomic_write_replaces_whole_file() {
+        let dir = std::env::temp_dir().join(format!("catcher-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("a.csv");
+        write_atomic(&p, b"one\n").unwrap();
+        write_atomic(&p, b"two\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "two\n");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no temporary file left");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
