@@ -234,7 +234,16 @@ impl OptimiseStudy {
         let path = path.as_ref();
         let spec: OptimiseSpec = super::read_spec(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let problem = DesignProblem::load(dir.join(&spec.objective)).map_err(|e| e.to_string())?;
+        let objective = dir.join(&spec.objective);
+        if !objective.is_file() {
+            return Err(format!(
+                "{}: objective = {:?}: objective file {} does not exist",
+                path.display(),
+                spec.objective,
+                objective.display()
+            ));
+        }
+        let problem = DesignProblem::load(objective).map_err(|e| e.to_string())?;
         spec.optimizer()
             .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
         if spec.budget == 0 {

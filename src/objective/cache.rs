@@ -3,7 +3,17 @@
 //!
 //! Crash safety: each entry is one line written with a single `write` and flushed; a torn
 //! last line (a crash mid-write) fails to parse and is ignored on the next load, so the cache
-//! never holds a wrong entry. Failures are cached too: the same inputs fail the same way.
+//! never holds a wrong entry. Failures are cached too: the same inputs fail the same way
+//! (except failures of the environment, which the caller does not store; see
+//! [`super::external`]). A line that is not a valid entry (a torn line, a damaged byte that
+//! is not UTF-8, an edit) is skipped with a warning naming the file and the line, and the
+//! rest of the file is still read.
+//!
+//! Sharing: the design commands lock their output folder (see [`crate::lockfile`]), so one
+//! cache file has one writer. Two processes appending to the same cache anyway (e.g. two
+//! `catcher evaluate` runs with the same `--out`) are harmless: each entry is one `O_APPEND`
+//! write, lines never interleave, and a key stored twice holds the same outcome (the later
+//! line wins on load).
 
 use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
@@ -45,16 +55,34 @@ impl Cache {
         }
         let mut map = HashMap::new();
         if let Ok(f) = File::open(path) {
-            for line in BufReader::new(f).lines() {
+            let mut bad = Vec::new();
+            for (i, line) in BufReader::new(f).split(b'\n').enumerate() {
                 let Ok(line) = line else { break };
-                if let Ok(l) = serde_json::from_str::<Line>(&line) {
-                    let v = match (l.outputs, l.error) {
-                        (Some(o), _) => Ok(o),
-                        (None, Some(e)) => Err(e),
-                        (None, None) => continue,
-                    };
-                    map.insert(l.key, v);
+                if line.iter().all(u8::is_ascii_whitespace) {
+                    continue;
                 }
+                let parsed = std::str::from_utf8(&line)
+                    .ok()
+                    .and_then(|t| serde_json::from_str::<Line>(t).ok());
+                let v = match parsed {
+                    Some(Line { key, outputs: Some(o), .. }) => (key, Ok(o)),
+                    Some(Line { key, outputs: None, error: Some(e) }) => (key, Err(e)),
+                    _ => {
+                        bad.push(i + 1);
+                        continue;
+                    }
+                };
+                map.insert(v.0, v.1);
+            }
+            if !bad.is_empty() {
+                let shown: Vec<String> = bad.iter().take(10).map(|n| n.to_string()).collect();
+                eprintln!(
+                    "warning: {}: {} line(s) not a cache entry, skipped (line {}{})",
+                    path.display(),
+                    bad.len(),
+                    shown.join(", "),
+                    if bad.len() > 10 { ", ..." } else { "" }
+                );
             }
         }
         let mut file = OpenOptions::new().create(true).append(true).open(path)?;
@@ -101,8 +129,7 @@ impl Cache {
         let mut text = serde_json::to_string(&line).map_err(std::io::Error::other)?;
         text.push('\n');
         if let Some(f) = self.file.lock().expect("cache file lock").as_mut() {
-            f.write_all(text.as_bytes())?;
-            f.flush()?;
+            crate::lockfile::append_line(f, text.as_bytes())?;
         }
         self.map.lock().expect("cache lock").insert(key.to_string(), v.clone());
         Ok(())
@@ -137,6 +164,32 @@ mod tests {
         c.put("k4", &Err("x".into())).unwrap();
         let c = Cache::open(&p).unwrap();
         assert_eq!(c.len(), 3);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// Issue 12, defect 8: one line that is not UTF-8 used to end the load there, so every
+    /// later entry was lost and re-simulated on each run.
+    #[test]
+    fn a_non_utf8_line_is_skipped_not_the_rest() {
+        let dir = std::env::temp_dir().join(format!("catcher-cache-utf8-{}", std::process::id()));
+        let p = dir.join("cache.jsonl");
+        let _ = std::fs::remove_dir_all(&dir);
+        {
+            let c = Cache::open(&p).unwrap();
+            c.put("k1", &Err("a".into())).unwrap();
+        }
+        let mut f = OpenOptions::new().append(true).open(&p).unwrap();
+        f.write_all(b"{\"key\":\"k\xff\"}\n").unwrap();
+        f.write_all(b"{\"key\":\"k2\",\"error\":\"b\"}\n").unwrap();
+        drop(f);
+        let c = Cache::open(&p).unwrap();
+        assert_eq!(c.len(), 2, "the entry after the bad line is loaded");
+        assert_eq!(c.get("k2").unwrap().unwrap_err(), "b");
+        // Reopening does not grow the file: nothing is re-appended.
+        let before = std::fs::metadata(&p).unwrap().len();
+        drop(c);
+        let _c = Cache::open(&p).unwrap();
+        assert_eq!(std::fs::metadata(&p).unwrap().len(), before);
         std::fs::remove_dir_all(&dir).ok();
     }
 }

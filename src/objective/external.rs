@@ -12,16 +12,36 @@
 //!
 //! `x` maps each design variable's `key` to its value (in its own unit), `scenario` each
 //! scenario key to its value (empty without scenarios). A non-zero exit status, output that
-//! is not this JSON, a missing objective/constraint output, or a run longer than
-//! `timeout_s` is a failed evaluation with a message (the program is killed on time-out).
+//! is not this JSON, a missing or non-finite objective/constraint output, more than
+//! [`MAX_OUTPUT_BYTES`] on standard output, or a run longer than `timeout_s` is a failed
+//! evaluation with a message.
+//!
+//! ## Time-out and clean-up
+//! The program runs in its own process group. At `timeout_s` catcher kills the whole group
+//! (a wrapper script's children too) and stops reading, even when a background child still
+//! holds the output pipe open.
+//!
+//! ## What is cached
+//! Failures that come from the design (the program's own `{"error"}`, a non-zero exit, a
+//! bad reply) are cached like results. Failures that come from the environment (the program
+//! cannot be started, a time-out, death by a signal) are not: the next run tries again.
 
 use std::collections::BTreeMap;
 use std::io::{Read, Write};
+use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use serde::Deserialize;
+
+/// The most catcher reads from a program's standard output (16 MiB): a program printing
+/// more is stopped and the evaluation fails. (Of standard error only the first 64 KiB are
+/// kept for messages; the rest is read and discarded.)
+pub const MAX_OUTPUT_BYTES: usize = 16 << 20;
+
+const MAX_STDERR_BYTES: usize = 64 << 10;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -32,61 +52,161 @@ struct Reply {
     error: Option<String>,
 }
 
+/// A failed external run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// What went wrong.
+    pub message: String,
+    /// Whether it came from the environment (cannot start, time-out, a signal) rather than
+    /// from the design: such failures are not cached.
+    pub transient: bool,
+}
+
+impl Failure {
+    fn design(message: String) -> Self {
+        Failure { message, transient: false }
+    }
+    fn environment(message: String) -> Self {
+        Failure { message, transient: true }
+    }
+}
+
+/// Where a program named in `command[0]` (or an argument naming a file) lives: a name with
+/// a slash is taken from the objective file's folder `dir`; a bare name is looked up on the
+/// `PATH` by the operating system.
+pub fn program_path(prog: &str, dir: &Path) -> String {
+    if prog.contains('/') {
+        dir.join(prog).to_string_lossy().into_owned()
+    } else {
+        prog.to_string()
+    }
+}
+
+/// Kill the process group `pgid` (the program and everything it started) and reap the
+/// direct child.
+fn kill_group(child: &mut Child) {
+    let pgid = child.id();
+    // `kill -KILL -- -PGID` signals the whole group; no libc needed.
+    let _ = Command::new("kill")
+        .args(["-KILL", "--", &format!("-{pgid}")])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status();
+    let _ = child.kill();
+    let _ = child.wait();
+}
+
+/// Read `r` to its end, keeping at most `cap` bytes; `Err(())` once more than `cap` bytes
+/// came and `fail_over_cap` is set (the reader then stops).
+fn read_capped(mut r: impl Read, cap: usize, fail_over_cap: bool) -> Result<Vec<u8>, ()> {
+    let mut kept = Vec::new();
+    let mut buf = [0u8; 64 * 1024];
+    loop {
+        match r.read(&mut buf) {
+            Ok(0) => return Ok(kept),
+            Ok(n) => {
+                let room = cap.saturating_sub(kept.len());
+                if n > room && fail_over_cap {
+                    return Err(());
+                }
+                kept.extend_from_slice(&buf[..n.min(room)]);
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(_) => return Ok(kept),
+        }
+    }
+}
+
 /// Run `command` (first element the program) in `dir` with `input` on stdin.
 pub fn run(
     command: &[String],
     dir: &Path,
     input: &serde_json::Value,
     timeout: Duration,
-) -> Result<BTreeMap<String, f64>, String> {
-    let (prog, args) = command.split_first().ok_or("external.command is empty")?;
-    let prog_path = if prog.contains('/') {
-        dir.join(prog).to_string_lossy().into_owned()
-    } else {
-        prog.clone()
-    };
-    let mut child = Command::new(&prog_path)
+) -> Result<BTreeMap<String, f64>, Failure> {
+    let (prog, args) =
+        command.split_first().ok_or_else(|| Failure::design("external.command is empty".into()))?;
+    let mut child = Command::new(program_path(prog, dir))
         .args(args)
         .current_dir(dir)
+        .process_group(0)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .map_err(|e| format!("cannot start `{prog}`: {e}"))?;
-    let text = serde_json::to_string(input).map_err(|e| e.to_string())?;
-    if let Some(mut stdin) = child.stdin.take() {
+        .map_err(|e| {
+            Failure::environment(format!("cannot start `{prog}` (in {}): {e}", dir.display()))
+        })?;
+    let t0 = Instant::now();
+    let text = serde_json::to_string(input).map_err(|e| Failure::design(e.to_string()))?;
+    let mut stdin = child.stdin.take().expect("piped stdin");
+    // In a thread: a program that never reads its input must not block catcher.
+    std::thread::spawn(move || {
         // A program that ignores its input may close stdin early: not an error by itself.
         let _ = stdin.write_all(text.as_bytes());
-    }
-    let mut stdout = child.stdout.take().expect("piped stdout");
-    let mut stderr = child.stderr.take().expect("piped stderr");
-    let out_reader = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stdout.read_to_string(&mut s);
-        s
     });
-    let err_reader = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stderr.read_to_string(&mut s);
-        s
+    let stdout = child.stdout.take().expect("piped stdout");
+    let stderr = child.stderr.take().expect("piped stderr");
+    let (out_tx, out_rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = out_tx.send(read_capped(stdout, MAX_OUTPUT_BYTES, true));
     });
-    let t0 = Instant::now();
-    let status = loop {
-        match child.try_wait().map_err(|e| e.to_string())? {
-            Some(s) => break s,
-            None if t0.elapsed() > timeout => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return Err(format!(
-                    "`{prog}` timed out after {:.1} s and was killed",
-                    timeout.as_secs_f64()
-                ));
+    let (err_tx, err_rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = err_tx.send(read_capped(stderr, MAX_STDERR_BYTES, false).unwrap_or_default());
+    });
+    let timed_out = |child: &mut Child| {
+        kill_group(child);
+        Failure::environment(format!(
+            "`{prog}` timed out after {:.1} s (external.timeout_s) and was killed with its \
+             process group",
+            timeout.as_secs_f64()
+        ))
+    };
+    // Wait for the whole output (EOF: every holder of the pipe closed it) or the deadline.
+    let out = loop {
+        let left = timeout.saturating_sub(t0.elapsed());
+        if left.is_zero() {
+            return Err(timed_out(&mut child));
+        }
+        match out_rx.recv_timeout(left.min(Duration::from_millis(50))) {
+            Ok(Ok(bytes)) => break bytes,
+            Ok(Err(())) => {
+                kill_group(&mut child);
+                return Err(Failure::design(format!(
+                    "`{prog}` printed more than {} MiB on standard output (the most catcher \
+                     reads) and was stopped",
+                    MAX_OUTPUT_BYTES >> 20
+                )));
             }
-            None => std::thread::sleep(Duration::from_millis(2)),
+            Err(mpsc::RecvTimeoutError::Timeout) => continue,
+            Err(mpsc::RecvTimeoutError::Disconnected) => break Vec::new(),
         }
     };
-    let out = out_reader.join().unwrap_or_default();
-    let err = err_reader.join().unwrap_or_default();
+    // Then for the program itself.
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(s)) => break s,
+            Ok(None) if t0.elapsed() >= timeout => return Err(timed_out(&mut child)),
+            Ok(None) => std::thread::sleep(Duration::from_millis(2)),
+            Err(e) => {
+                kill_group(&mut child);
+                return Err(Failure::environment(format!("waiting for `{prog}`: {e}")));
+            }
+        }
+    };
+    // Anything the program left running in its group goes with it.
+    if status.success() {
+        let _ = Command::new("kill")
+            .args(["-KILL", "--", &format!("-{}", child.id())])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status();
+    }
+    let err = err_rx.recv_timeout(Duration::from_millis(200)).unwrap_or_default();
+    let err = String::from_utf8_lossy(&err);
     if !status.success() {
         let tail: String = err
             .lines()
@@ -97,18 +217,30 @@ pub fn run(
             .rev()
             .collect::<Vec<_>>()
             .join(" | ");
-        return Err(format!("`{prog}` exited with {status}: {tail}"));
+        let msg = format!("`{prog}` exited with {status}: {tail}");
+        return Err(if status.signal().is_some() {
+            Failure::environment(msg)
+        } else {
+            Failure::design(msg)
+        });
     }
-    let reply: Reply = serde_json::from_str(out.trim())
-        .map_err(|e| format!("`{prog}` printed no valid reply ({e}); expected {{\"outputs\": {{...}}}} or {{\"error\": \"...\"}}"))?;
+    let out = String::from_utf8_lossy(&out);
+    let reply: Reply = serde_json::from_str(out.trim()).map_err(|e| {
+        Failure::design(format!(
+            "`{prog}` printed no valid reply ({e}); expected {{\"outputs\": {{...}}}} or \
+             {{\"error\": \"...\"}}"
+        ))
+    })?;
     match (reply.outputs, reply.error) {
-        (_, Some(e)) => Err(format!("`{prog}` reported: {e}")),
+        (_, Some(e)) => Err(Failure::design(format!("`{prog}` reported: {e}"))),
         (Some(o), None) => {
             if let Some((k, v)) = o.iter().find(|(_, v)| !v.is_finite()) {
-                return Err(format!("`{prog}` output {k} = {v} is not finite"));
+                return Err(Failure::design(format!("`{prog}` output {k} = {v} is not finite")));
             }
             Ok(o)
         }
-        (None, None) => Err(format!("`{prog}` reply has neither outputs nor error")),
+        (None, None) => {
+            Err(Failure::design(format!("`{prog}` reply has neither outputs nor error")))
+        }
     }
 }

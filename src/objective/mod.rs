@@ -129,6 +129,8 @@ pub struct DesignProblem {
     cache: Cache,
     simulations: AtomicUsize,
     cache_hits: AtomicUsize,
+    /// The output folder's lock, held as long as the problem writes there.
+    lock: Option<std::sync::Arc<crate::lockfile::DirLock>>,
 }
 
 fn ferr(file: &Path, key: &str, value: impl ToString, msg: impl Into<String>) -> ObjectiveError {
@@ -167,10 +169,22 @@ impl DesignProblem {
 
     /// Validate a spec read from `path`.
     pub fn from_spec(spec: ObjectiveSpec, path: &Path) -> Result<Self, ObjectiveError> {
-        let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        // `good.toml` has the parent "": the current folder.
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
         let kind = match (&spec.machine, &spec.external) {
             (Some(m), None) => {
                 let mpath = dir.join(m);
+                if !mpath.is_file() {
+                    return Err(ferr(
+                        path,
+                        "machine",
+                        format!("{m:?}"),
+                        format!("machine file {} does not exist", mpath.display()),
+                    ));
+                }
                 let mut base = load_table(&mpath)?;
                 for (k, v) in flatten(&spec.fixed, "") {
                     require_key(&base, path, &format!("fixed.\"{k}\""), &k, &v.to_string())?;
@@ -239,6 +253,14 @@ impl DesignProblem {
             }
             if let Kind::Simulator { base } = &kind {
                 require_key(base, path, &k("key"), &v.key, "1.0")?;
+            }
+            if flatten(&spec.fixed, "").iter().any(|(k, _)| *k == v.key) {
+                return Err(ferr(
+                    path,
+                    &k("key"),
+                    &v.key,
+                    "is also set in [fixed]: a key is either fixed or a design variable",
+                ));
             }
             if variables.iter().any(|w: &Variable| w.key == v.key) {
                 return Err(ferr(path, &k("key"), &v.key, "design variable given twice"));
@@ -328,12 +350,20 @@ impl DesignProblem {
                     ));
                 }
             }
-            if !(g.weight.is_finite() && g.weight >= 0.0 && g.scale.is_finite() && g.scale > 0.0) {
+            if !(g.weight.is_finite() && g.weight >= 0.0) {
                 return Err(ferr(
                     path,
                     &format!("objectives[{i}].weight"),
                     g.weight,
-                    "weight >= 0 and scale > 0 needed",
+                    "must be a finite number >= 0",
+                ));
+            }
+            if !(g.scale.is_finite() && g.scale > 0.0) {
+                return Err(ferr(
+                    path,
+                    &format!("objectives[{i}].scale"),
+                    g.scale,
+                    "must be a finite number > 0",
                 ));
             }
         }
@@ -378,6 +408,7 @@ impl DesignProblem {
             cache: Cache::memory(),
             simulations: AtomicUsize::new(0),
             cache_hits: AtomicUsize::new(0),
+            lock: None,
         };
         // Every design variable's bounds must give a valid machine (e.g. no negative mass).
         if matches!(p.kind, Kind::Simulator { .. }) {
@@ -392,6 +423,12 @@ impl DesignProblem {
             }
         }
         Ok(p)
+    }
+
+    /// Hold an output folder's lock as long as this problem lives (see [`crate::lockfile`]).
+    pub fn holding(mut self, lock: std::sync::Arc<crate::lockfile::DirLock>) -> Self {
+        self.lock = Some(lock);
+        self
     }
 
     /// Use a persistent cache file (e.g. `DIR/cache.jsonl`).
@@ -449,6 +486,62 @@ impl DesignProblem {
         x: &[f64],
         scenario: &[(String, f64)],
     ) -> Result<BTreeMap<String, f64>, String> {
+        let out = self.run_one_unchecked(x, scenario)?;
+        self.check_required(&out)?;
+        Ok(out)
+    }
+
+    /// Every objective, `max_of` part and constraint output must be there and finite: checked
+    /// on every evaluation, from the cache or not (a cached result may predate a constraint).
+    fn check_required(&self, o: &BTreeMap<String, f64>) -> Result<(), String> {
+        let needed = self
+            .spec
+            .objectives
+            .iter()
+            .map(|g| (&g.output, "objective"))
+            .chain(self.spec.objectives.iter().flat_map(|g| g.max_of.iter().map(|n| (n, "max_of"))))
+            .chain(self.spec.constraints.iter().map(|c| (&c.output, "constraint")));
+        let source = match self.kind {
+            Kind::Simulator { .. } => "the simulator",
+            Kind::External { .. } => "the external program",
+        };
+        for (n, what) in needed {
+            match o.get(n) {
+                None => return Err(format!("{source} gave no output `{n}` (needed by a {what})")),
+                Some(v) if !v.is_finite() => {
+                    return Err(format!("{source} gave {n} = {v}, not finite (needed by a {what})"))
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// The cache key of an external run: the command, the input, `timeout_s`, and the
+    /// contents of every file the command names (the program, or a script given to an
+    /// interpreter, e.g. `["python3", "model.py"]`), so that editing the program or
+    /// changing the time-out is never answered with old results.
+    fn external_key(&self, command: &[String], timeout: Duration, input: &str) -> String {
+        let mut text = format!("{command:?}\ntimeout_s={:e}\n{input}", timeout.as_secs_f64());
+        for (i, c) in command.iter().enumerate() {
+            let p = if i == 0 {
+                PathBuf::from(external::program_path(c, &self.dir))
+            } else {
+                self.dir.join(c)
+            };
+            if p.is_file() {
+                let h = std::fs::read(&p).map(|b| crate::util::fnv1a64(&b)).unwrap_or(0);
+                text.push_str(&format!("\nfile {c} {h:016x}"));
+            }
+        }
+        format!("{:016x}", crate::util::fnv1a64(text.as_bytes()))
+    }
+
+    fn run_one_unchecked(
+        &self,
+        x: &[f64],
+        scenario: &[(String, f64)],
+    ) -> Result<BTreeMap<String, f64>, String> {
         match &self.kind {
             Kind::Simulator { .. } => {
                 let m = self.machine_for(x, scenario).map_err(|e| e.to_string())?;
@@ -493,34 +586,23 @@ impl DesignProblem {
                 let sc: serde_json::Map<String, serde_json::Value> =
                     scenario.iter().map(|(k, v)| (k.clone(), (*v).into())).collect();
                 let input = serde_json::json!({"x": xs, "scenario": sc});
-                let key = format!(
-                    "{:016x}",
-                    crate::util::fnv1a64(format!("{command:?}\n{input}").as_bytes())
-                );
+                let key = self.external_key(command, *timeout, &input.to_string());
                 if let Some(v) = self.cache.get(&key) {
                     self.cache_hits.fetch_add(1, Ordering::SeqCst);
                     return v;
                 }
                 self.simulations.fetch_add(1, Ordering::SeqCst);
-                let out = external::run(command, &self.dir, &input, *timeout).and_then(|o| {
-                    let needed = self
-                        .spec
-                        .objectives
-                        .iter()
-                        .map(|g| &g.output)
-                        .chain(self.spec.objectives.iter().flat_map(|g| &g.max_of))
-                        .chain(self.spec.constraints.iter().map(|c| &c.output));
-                    for n in needed {
-                        if !o.contains_key(n) {
-                            return Err(format!("external program gave no output `{n}`"));
+                match external::run(command, &self.dir, &input, *timeout) {
+                    // Not cached: the environment, not the design, failed.
+                    Err(f) if f.transient => Err(f.message),
+                    r => {
+                        let out = r.map_err(|f| f.message);
+                        if let Err(e) = self.cache.put(&key, &out) {
+                            eprintln!("warning: cache not written: {e}");
                         }
+                        out
                     }
-                    Ok(o)
-                });
-                if let Err(e) = self.cache.put(&key, &out) {
-                    eprintln!("warning: cache not written: {e}");
                 }
-                out
             }
         }
     }
