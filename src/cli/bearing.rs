@@ -6,7 +6,6 @@ use clap::Args;
 use catcher::bearing::table::{
     bearing_table, format_table, DEFAULT_PRELOADS_N, DEFAULT_SPEEDS_RPM,
 };
-use catcher::machine::{Machine, Overrides};
 use catcher::report;
 
 #[derive(Args, Debug)]
@@ -31,7 +30,7 @@ pub struct BearingArgs {
 }
 
 pub fn run(a: BearingArgs) -> Result<ExitCode, String> {
-    let m = Machine::load(&a.machine, &Overrides::parse(&a.set)?).map_err(|e| e.to_string())?;
+    let m = super::load_machine(&a.machine, &a.set)?;
     let speeds = a.speeds.unwrap_or_else(|| DEFAULT_SPEEDS_RPM.to_vec());
     let preloads = a.preloads.unwrap_or_else(|| DEFAULT_PRELOADS_N.to_vec());
     for (what, v) in [("--speeds", &speeds), ("--preloads", &preloads)] {

@@ -6,7 +6,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::drop::{simulate, RunOptions, RunStatus};
-use catcher::machine::{Machine, Overrides};
+use catcher::machine::{check_history_samples, MAX_END_TIME_S};
 use catcher::report;
 
 #[derive(Args, Debug)]
@@ -28,14 +28,24 @@ pub struct DropArgs {
 }
 
 pub fn run(a: DropArgs) -> Result<ExitCode, String> {
-    let overrides = Overrides::parse(&a.set)?;
-    let m = Machine::load(&a.case, &overrides).map_err(|e| e.to_string())?;
+    let m = super::load_machine(&a.case, &a.set)?;
     if let Some(t) = a.t_end {
         if !(t > 0.0 && t.is_finite()) {
             return Err(format!("--t-end {t}: must be a positive number of seconds"));
         }
+        if t > MAX_END_TIME_S {
+            return Err(format!(
+                "--t-end {t}: more than {MAX_END_TIME_S} s of simulated time (a drop comes to \
+                 rest in seconds)"
+            ));
+        }
     }
     let t_end = a.t_end.unwrap_or(m.simulation.end_time_s);
+    if !a.json {
+        // The history is stored: bound it (the machine's own end time was checked at load).
+        check_history_samples(t_end, m.simulation.output_interval_s)
+            .map_err(|e| format!("--t-end {t_end} with {e}"))?;
+    }
     let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(1000);
         b.set_style(
@@ -78,6 +88,14 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             "friction_law": r.friction_law,
         });
         super::print_json(&v)?;
+    } else if let RunStatus::Failed { t, reason } = &r.status {
+        // A failed run has no indices worth a table: the failure, its time and reason first.
+        println!(
+            "case {} ({}): simulation FAILED at t = {t} s: {reason}",
+            m.name,
+            a.case.display()
+        );
+        println!("no performance indices: the run did not complete");
     } else {
         println!(
             "case {} ({}), {} s simulated",

@@ -96,6 +96,46 @@ pub fn default_out(name: &str) -> PathBuf {
     PathBuf::from("reports").join(name)
 }
 
+/// Exit status of an optimisation: 1 (with a message on stderr) when no evaluation
+/// succeeded, though the report is written; else success.
+pub fn no_success_exit(h: &catcher::optim::History) -> ExitCode {
+    if h.records.iter().any(|r| r.result.is_ok()) {
+        return ExitCode::SUCCESS;
+    }
+    let first = h.records.iter().find_map(|r| r.result.as_ref().err());
+    eprintln!(
+        "error: no evaluation succeeded ({} tried){}",
+        h.records.len(),
+        first.map(|e| format!("; the first failed with: {e}")).unwrap_or_default()
+    );
+    ExitCode::from(1)
+}
+
+/// Load a machine with command-line `--set` overrides: an error about an overridden key
+/// names the option (`--set KEY=VALUE`), not the machine file, which it only mentions.
+pub fn load_machine(
+    path: &std::path::Path,
+    set: &[String],
+) -> Result<catcher::machine::Machine, String> {
+    use catcher::machine::{Machine, MachineError, Overrides};
+    let overrides = Overrides::parse(set)?;
+    Machine::load(path, &overrides).map_err(|e| {
+        if let MachineError::Field { file, key, value, message } = &e {
+            let hit = overrides.iter().find(|(k, _)| {
+                k == key || key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{key}."))
+            });
+            if let Some((k, v)) = hit {
+                let message = message.trim_start_matches("--set: ");
+                return format!(
+                    "--set {k}={v}: {key} = {value}: {message} (machine {})",
+                    file.display()
+                );
+            }
+        }
+        e.to_string()
+    })
+}
+
 /// Print a value as pretty JSON on stdout; a closed pipe is not an error.
 pub fn print_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<(), String> {
     use std::io::Write;

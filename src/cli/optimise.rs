@@ -122,5 +122,5 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
         }
         println!("report: {}", readme.display());
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::no_success_exit(&o.run.history))
 }

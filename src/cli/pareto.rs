@@ -64,5 +64,5 @@ pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
         }
         println!("report: {}", readme.display());
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::no_success_exit(&o.run.history))
 }

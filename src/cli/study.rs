@@ -39,6 +39,9 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
     if a.jobs == Some(0) {
         return Err("--jobs 0: need at least one thread".into());
     }
+    if let Some(j) = a.bench.iter().find(|j| **j == 0) {
+        return Err(format!("--bench {j}: every thread count must be at least 1"));
+    }
     if !a.bench.is_empty() {
         let t = bench_parallel(&spec, &a.bench).map_err(|e| e.to_string())?;
         for (j, s) in &t {
@@ -111,6 +114,10 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
             );
         }
         println!("wrote {}", o.csv.display());
+    }
+    if o.failed > 0 {
+        eprintln!("error: {} of {} cases failed (see the status column)", o.failed, o.total);
+        return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
 }

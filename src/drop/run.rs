@@ -605,7 +605,15 @@ pub fn simulate_with(
 /// `simulation.stiffness_table_speed_factor` x the initial spin (at least 1000 rpm).
 pub fn stiffness_table(m: &Machine) -> Result<StiffnessTable, String> {
     let max = (m.initial_spin() * m.simulation.stiffness_table_speed_factor).max(1000.0 * RPM);
-    StiffnessTable::build(&m.ball_bearing(), max).map_err(|e| format!("bearing model: {e}"))
+    StiffnessTable::build(&m.ball_bearing(), max).map_err(|e| {
+        format!(
+            "bearing model: the CB stiffness table up to {:.0} rpm (initial.spin_rpm = {} x \
+             simulation.stiffness_table_speed_factor = {}) cannot be solved: {e}",
+            max / RPM,
+            m.initial.spin_rpm,
+            m.simulation.stiffness_table_speed_factor
+        )
+    })
 }
 
 /// Run a drop of `m` with the CB stiffness table built from its ball bearing model. A

@@ -17,6 +17,9 @@ use std::path::{Path, PathBuf};
 
 pub use load::{apply_override, load_table, lookup, Overrides};
 pub use spec::MachineSpec;
+pub use validate::{
+    check_history_samples, LOOSE_RELATIVE_TOLERANCE, MAX_END_TIME_S, MAX_HISTORY_SAMPLES,
+};
 
 use crate::bearing::{BallBearing, Material};
 

@@ -4,6 +4,45 @@ use std::path::Path;
 
 use super::{MachineError, MachineSpec};
 
+/// The most time-history samples one drop stores (`end_time_s / output_interval_s`): about
+/// 200 MB of history. A machine implying more is refused, naming the key and the count.
+pub const MAX_HISTORY_SAMPLES: f64 = 1.0e6;
+
+/// The longest simulated time accepted, s: a drop comes to rest in seconds; a longer
+/// `end_time_s` is taken for a typo (it would run for hours without a word).
+pub const MAX_END_TIME_S: f64 = 1000.0;
+
+/// A `relative_tolerance` above this is loose enough to spoil the energy account (a
+/// residual of several percent): accepted with a warning.
+pub const LOOSE_RELATIVE_TOLERANCE: f64 = 1.0e-3;
+
+/// The number of history samples `end_time_s` and `output_interval_s` imply, or an error
+/// (as text: `key = value: message`) when it exceeds [`MAX_HISTORY_SAMPLES`].
+pub fn check_history_samples(end_time_s: f64, output_interval_s: f64) -> Result<f64, String> {
+    let n = (end_time_s / output_interval_s).floor() + 1.0;
+    if n > MAX_HISTORY_SAMPLES {
+        return Err(format!(
+            "simulation.output_interval_s = {output_interval_s}: with end_time_s = \
+             {end_time_s} s it implies {n:.3e} history samples, more than the limit of \
+             {MAX_HISTORY_SAMPLES:.0}; raise output_interval_s to at least {:.3e} s",
+            end_time_s / (MAX_HISTORY_SAMPLES - 1.0)
+        ));
+    }
+    Ok(n)
+}
+
+/// Print a warning once per process (machines are validated once per design in an
+/// optimisation: the same warning would repeat for every design).
+fn warn_once(message: String) {
+    use std::collections::BTreeSet;
+    use std::sync::{Mutex, OnceLock};
+    static SEEN: OnceLock<Mutex<BTreeSet<String>>> = OnceLock::new();
+    let seen = SEEN.get_or_init(|| Mutex::new(BTreeSet::new()));
+    if seen.lock().unwrap_or_else(|e| e.into_inner()).insert(message.clone()) {
+        eprintln!("warning: {message}");
+    }
+}
+
 /// Walk every number of the spec: NaN and infinity are never valid.
 fn check_finite(v: &toml::Value, path: &str, file: &Path) -> Result<(), MachineError> {
     match v {
@@ -101,6 +140,17 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
     }
 
     c.positive("magnetic_bearing.radial_clearance_m", s.magnetic_bearing.radial_clearance_m)?;
+    if s.magnetic_bearing.radial_clearance_m <= s.catcher_bearing.radial_clearance_m {
+        c.fail(
+            "magnetic_bearing.radial_clearance_m",
+            s.magnetic_bearing.radial_clearance_m,
+            format!(
+                "must exceed catcher_bearing.radial_clearance_m = {} (the catcher bearings \
+                 must catch the rotor before it touches the magnetic bearing's stator)",
+                s.catcher_bearing.radial_clearance_m
+            ),
+        )?;
+    }
 
     let b = &s.catcher_bearing;
     let k = |f: &str| format!("catcher_bearing.{f}");
@@ -227,8 +277,29 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
 
     let sim = &s.simulation;
     c.positive("simulation.end_time_s", sim.end_time_s)?;
+    if sim.end_time_s > MAX_END_TIME_S {
+        c.fail(
+            "simulation.end_time_s",
+            sim.end_time_s,
+            format!(
+                "more than {MAX_END_TIME_S} s of simulated time (a drop comes to rest in seconds)"
+            ),
+        )?;
+    }
     c.positive("simulation.output_interval_s", sim.output_interval_s)?;
+    check_history_samples(sim.end_time_s, sim.output_interval_s).map_err(|m| {
+        let msg = m.split_once(": ").map(|(_, b)| b.to_string()).unwrap_or(m);
+        MachineError::field(file, "simulation.output_interval_s", sim.output_interval_s, msg)
+    })?;
     c.range("simulation.relative_tolerance", sim.relative_tolerance, 0.0, 0.1, "(0, 0.1)")?;
+    if sim.relative_tolerance > LOOSE_RELATIVE_TOLERANCE {
+        warn_once(format!(
+            "{}: simulation.relative_tolerance = {} is loose (above {LOOSE_RELATIVE_TOLERANCE}): \
+             the energy account may miss by several percent; the default is 1e-6",
+            file.display(),
+            sim.relative_tolerance
+        ));
+    }
     c.positive("simulation.absolute_tolerance_scale", sim.absolute_tolerance_scale)?;
     c.positive("simulation.max_step_s", sim.max_step_s)?;
     c.positive("simulation.min_step_s", sim.min_step_s)?;

@@ -284,6 +284,56 @@ fn check_key(file: &Path, at: &str, key: &str) -> Result<(), StudyError> {
     Ok(())
 }
 
+/// Check at load that `key` is a key of the machine in `machine_file` (issue 12: a typo
+/// used to surface only at run time, as a failure of every case naming the machine file).
+/// The key is probed with `value` on the machine's table; only an unknown key (or a path
+/// through a non-table) is refused here: a bad value stays a failed case of its own.
+fn check_machine_key(
+    study: &Path,
+    at: &str,
+    machine_file: &Path,
+    tables: &mut BTreeMap<PathBuf, Option<toml::Table>>,
+    key: &str,
+    value: &toml::Value,
+) -> Result<(), StudyError> {
+    let table = tables
+        .entry(machine_file.to_path_buf())
+        .or_insert_with(|| crate::machine::load_table(machine_file).ok());
+    // A machine file that does not load is reported per case, as before.
+    let Some(base) = table else { return Ok(()) };
+    if crate::machine::lookup(base, key).is_some() {
+        return Ok(());
+    }
+    let mut t = base.clone();
+    let text = match value {
+        toml::Value::String(s) => format!("{s:?}"),
+        other => other.to_string(),
+    };
+    let refused = |msg: String| {
+        StudyError::field(
+            study,
+            at,
+            format!("\"{key}\""),
+            format!("is not a key of the machine {}: {msg}", machine_file.display()),
+        )
+    };
+    if let Err(e) = crate::machine::apply_override(&mut t, machine_file, key, &text) {
+        return Err(refused(match e {
+            crate::machine::MachineError::Field { message, .. } => message,
+            other => other.to_string(),
+        }));
+    }
+    match crate::machine::Machine::from_table(t, machine_file) {
+        Err(crate::machine::MachineError::Field { key: k, message, .. })
+            if message.contains("unknown field")
+                && (k == key || key.starts_with(&format!("{k}.")) || k.starts_with(key)) =>
+        {
+            Err(refused(message))
+        }
+        _ => Ok(()),
+    }
+}
+
 fn check_value(file: &Path, key: &str, v: &toml::Value) -> Result<(), StudyError> {
     match v {
         toml::Value::Float(f) if !f.is_finite() => {
@@ -429,6 +479,10 @@ impl StudySpec {
             }
         }
         let fixed = overrides_of(path, &f.set, "set")?;
+        let mut tables = BTreeMap::new();
+        for (k, v) in &fixed {
+            check_machine_key(path, &format!("set.\"{k}\""), &base, &mut tables, k, v)?;
+        }
         for (i, k) in f.record.iter().enumerate() {
             check_key(path, &format!("record[{i}]"), k)?;
         }
@@ -477,6 +531,11 @@ impl StudySpec {
                 }
             };
             let set = overrides_of(path, &c.set, &format!("{at}.set"))?;
+            let machine_file = file.as_ref().unwrap_or(&base);
+            for (k, v) in &set {
+                let at = format!("{at}.set.\"{k}\"");
+                check_machine_key(path, &at, machine_file, &mut tables, k, v)?;
+            }
             if let Some([a, b]) = c.cb_stiffness {
                 if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
                     return Err(StudyError::field(
@@ -508,10 +567,15 @@ impl StudySpec {
                         for x in a {
                             check_value(path, &at, x)?;
                         }
+                        if let Some(x) = a.first() {
+                            check_machine_key(path, &at, &base, &mut tables, &k, x)?;
+                        }
                         a.clone()
                     }
                     toml::Value::Table(_) => {
                         let r = range_of(path, &at, &v, true)?;
+                        let x = toml::Value::Float(r.at(0.0));
+                        check_machine_key(path, &at, &base, &mut tables, &k, &x)?;
                         r.values(r.count.unwrap_or(1)).into_iter().map(toml::Value::Float).collect()
                     }
                     other => {
@@ -545,7 +609,10 @@ impl StudySpec {
             for (k, v) in &entries {
                 let at = format!("sample.ranges.\"{k}\"");
                 check_key(path, &at, k)?;
-                ranges.push((k.clone(), range_of(path, &at, v, false)?));
+                let r = range_of(path, &at, v, false)?;
+                let x = toml::Value::Float(r.at(0.0));
+                check_machine_key(path, &at, &base, &mut tables, k, &x)?;
+                ranges.push((k.clone(), r));
             }
             if ranges.is_empty() {
                 return Err(StudyError::field(path, "sample.ranges", "{}", "no ranges"));
