@@ -66,13 +66,19 @@ pub fn save_json(path: &Path, key: &str, h: &History) -> io::Result<()> {
             })
             .collect(),
     };
-    s.checksum = Some(records_checksum(&s.records));
+    let records = serde_json::to_string(&s.records).map_err(io::Error::other)?;
+    s.checksum = Some(format!("{:016x}", crate::util::fnv1a64(records.as_bytes())));
     write_atomic(path, &serde_json::to_string(&s).map_err(io::Error::other)?)
 }
 
-fn records_checksum(records: &[SavedRecord]) -> String {
-    let text = serde_json::to_string(records).unwrap_or_default();
-    format!("{:016x}", crate::util::fnv1a64(text.as_bytes()))
+/// The checksum of the records as written: FNV-1a 64 of the text of the `records` array
+/// (the last field, so it runs from `"records":` to the closing brace). The text, not the
+/// parsed numbers, so no float parsing can upset it.
+fn records_checksum(text: &str) -> Option<String> {
+    let start = text.find("\"records\":")? + "\"records\":".len();
+    let end = text.rfind('}')?;
+    let records = text.get(start..end)?;
+    Some(format!("{:016x}", crate::util::fnv1a64(records.as_bytes())))
 }
 
 /// Load a saved history if its key matches (else `None`: a different study, start afresh).
@@ -91,7 +97,7 @@ pub fn load_json(path: &Path, key: &str, tol: f64) -> Option<History> {
     if s.key != key {
         return None;
     }
-    if s.checksum.as_deref() != Some(records_checksum(&s.records).as_str()) {
+    if s.checksum.is_none() || s.checksum != records_checksum(&text) {
         eprintln!(
             "warning: {}: the records do not match their checksum (edited or damaged): not \
              replayed, the designs are evaluated again",
