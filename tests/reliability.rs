@@ -1,13 +1,18 @@
 //! Issue 12 (reliability): no lost rows, no wrong "feasible", no hang, no abort. Each test
 //! names the defect of the issue it covers; the concurrent-run, process-group and kill tests
 //! run the real `catcher` binary, with bounded time. External-program tests need `python3`
-//! (and `sh`); they say so and return when it is absent.
+//! (and `sh`); they say so and return when it is absent. Set `CATCHER_TEST_BIN` to run them
+//! against another `catcher` binary.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_catcher");
+/// The binary under test; `CATCHER_TEST_BIN` points the tests at another build (e.g. an
+/// older main, to see each test fail there).
+fn bin() -> String {
+    std::env::var("CATCHER_TEST_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_catcher").into())
+}
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("catcher-rel-{name}-{}", std::process::id()));
@@ -32,7 +37,7 @@ fn case_i2() -> String {
 
 /// Run the binary in `dir`: (exit code, stdout, stderr).
 fn run(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out: Output = Command::new(BIN).args(args).current_dir(dir).output().expect("runs");
+    let out: Output = Command::new(bin()).args(args).current_dir(dir).output().expect("runs");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -41,7 +46,7 @@ fn run(dir: &Path, args: &[&str]) -> (i32, String, String) {
 }
 
 fn spawn(dir: &Path, args: &[&str]) -> Child {
-    Command::new(BIN)
+    Command::new(bin())
         .args(args)
         .current_dir(dir)
         .stdout(Stdio::null())
@@ -457,7 +462,7 @@ fn defect_13_an_edited_history_is_not_replayed() {
         "opt.toml",
         "name = \"t\"\nobjective = \"good.toml\"\noptimizer = \"random\"\nbudget = 4\nseed = 3\n",
     );
-    let (code, _, err) = run(&d, &["optimise", "opt.toml", "--out", "r", "--json"]);
+    let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "r", "--json"]);
     assert_eq!(code, 0, "{err}");
     let before = history_without_wall(&d.join("r/history.csv"));
     // Edit one objective value in the saved history.
@@ -466,13 +471,13 @@ fn defect_13_an_edited_history_is_not_replayed() {
         serde_json::from_str(&std::fs::read_to_string(&h).unwrap()).unwrap();
     v["records"][0]["ok"]["objectives"][0] = serde_json::json!(-1000.0);
     std::fs::write(&h, v.to_string()).unwrap();
-    let (code, _, err) = run(&d, &["optimise", "opt.toml", "--out", "r", "--json"]);
+    let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "r", "--json"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("checksum"), "warned: {err}");
     assert_eq!(history_without_wall(&d.join("r/history.csv")), before, "the edit is not replayed");
     // 9: when no evaluation succeeds, the exit status is 1 (the report is still written).
     write(&d, "model.py", "import sys\nsys.exit(3)\n");
-    let (code, _, err) = run(&d, &["optimise", "opt.toml", "--out", "r2"]);
+    let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "r2"]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("no evaluation succeeded"), "{err}");
     assert!(d.join("r2/README.md").is_file());
@@ -508,10 +513,13 @@ impl Seeded {
     }
 }
 
-fn kill_after(mut c: Child, ms: u64) {
+/// SIGKILL `c` after `ms` (no clean-up at all); whether it was still running then.
+fn kill_after(mut c: Child, ms: u64) -> bool {
     std::thread::sleep(Duration::from_millis(ms));
-    let _ = c.kill(); // SIGKILL: no clean-up at all
+    let running = c.try_wait().ok().flatten().is_none();
+    let _ = c.kill();
     let _ = c.wait();
+    running
 }
 
 #[test]
@@ -524,9 +532,10 @@ fn killed_study_resumes_to_the_uninterrupted_result() {
     let reference = rows_without_wall(&d.join("ref/indices.csv"));
     assert_eq!(reference.len(), 8);
     let mut rng = Seeded(0x5eed_1234);
+    let mut interrupted = 0;
     for _ in 0..4 {
         let c = spawn(&d, &["study", s, "--out", "k", "--jobs", "2"]);
-        kill_after(c, rng.next_ms(20, 400));
+        interrupted += usize::from(kill_after(c, rng.next_ms(20, 400)));
         // Whatever is on disk now: no case twice.
         if let Ok(t) = catcher::study::StudyTable::read(&d.join("k/indices.csv")) {
             let mut names: Vec<&String> = t.rows.iter().map(|r| &r[0]).collect();
@@ -536,6 +545,7 @@ fn killed_study_resumes_to_the_uninterrupted_result() {
             assert_eq!(names.len(), n, "a case twice after a kill");
         }
     }
+    assert!(interrupted > 0, "no kill hit a running study");
     let (code, _, err) = run(&d, &["study", s, "--out", "k", "--jobs", "2"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(rows_without_wall(&d.join("k/indices.csv")), reference);
@@ -555,16 +565,20 @@ fn killed_optimisation_resumes_to_the_uninterrupted_result() {
         "opt.toml",
         "name = \"t\"\nobjective = \"good.toml\"\noptimizer = \"random\"\nbudget = 12\nseed = 7\n",
     );
-    let (code, _, err) = run(&d, &["optimise", "opt.toml", "--out", "ref"]);
+    let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "ref"]);
     assert_eq!(code, 0, "{err}");
     let reference = history_without_wall(&d.join("ref/history.csv"));
     assert_eq!(reference.len(), 12);
+    let feasible = reference.iter().filter(|r| r.iter().any(|c| c == "true")).count();
+    assert!(feasible > 0 && feasible < 12, "a real mix of designs: {feasible} feasible");
     let mut rng = Seeded(0xdead_beef);
+    let mut interrupted = 0;
     for _ in 0..4 {
-        let c = spawn(&d, &["optimise", "opt.toml", "--out", "k"]);
-        kill_after(c, rng.next_ms(30, 600));
+        let c = spawn(&d, &["optimise", "./opt.toml", "--out", "k"]);
+        interrupted += usize::from(kill_after(c, rng.next_ms(30, 600)));
     }
-    let (code, _, err) = run(&d, &["optimise", "opt.toml", "--out", "k"]);
+    assert!(interrupted > 0, "no kill hit a running optimisation");
+    let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "k"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(history_without_wall(&d.join("k/history.csv")), reference);
     std::fs::remove_dir_all(&d).ok();

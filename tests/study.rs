@@ -109,9 +109,9 @@ fn sobol_first_points() {
 method = "sobol"
 count = 8
 [sample.ranges]
-"a.x" = { from = 0.0, to = 1.0 }
-"a.y" = { from = 0.0, to = 1.0 }
-"a.z" = { from = 0.0, to = 1.0 }
+"contact.dynamic_friction" = { from = 0.0, to = 1.0 }
+"contact.static_friction" = { from = 0.0, to = 1.0 }
+"initial.axial_gap_m" = { from = 0.0, to = 1.0 }
 "#,
     )
     .unwrap();
@@ -127,7 +127,9 @@ count = 8
         [0.125, 0.625, 0.375],
     ];
     for (c, e) in s.cases.iter().zip(expect) {
-        assert_eq!([value(c, "a.x"), value(c, "a.y"), value(c, "a.z")], e, "{}", c.name);
+        // Machine keys (every key is checked at load), in alphabetical order.
+        let keys = ["contact.dynamic_friction", "contact.static_friction", "initial.axial_gap_m"];
+        assert_eq!(keys.map(|k| value(c, k)), e, "{}", c.name);
     }
     // Mapped to a range: lo + u (hi - lo).
     let m = sample(&d, "sobol", 1);
