@@ -25,6 +25,11 @@
 //! Failures that come from the design (the program's own `{"error"}`, a non-zero exit, a
 //! bad reply) are cached like results. Failures that come from the environment (the program
 //! cannot be started, a time-out, death by a signal) are not: the next run tries again.
+//! The cache key holds the command, the input, `timeout_s` and a hash of the contents of
+//! every file the command names (the program when it is a file, and any argument naming a
+//! file in the objective's folder, e.g. the script of `["python3", "model.py"]`), so an
+//! edited program or a new time-out is never answered with old outputs. (Files the program
+//! reads on its own are not covered: change the command or clear the cache for those.)
 
 use std::collections::BTreeMap;
 use std::io::{Read, Write};
