@@ -352,6 +352,7 @@ fn defects_4_10_11_12_drop_refuses_impossible_input_and_reports_failure_first() 
     let first = out.lines().next().unwrap_or("");
     assert!(first.contains("FAILED at t =") && first.contains("max_steps"), "{out}");
     assert!(!out.contains("peak_radial_force"), "no PI table: {out}");
+    assert!(d.join("o/history.csv").is_file(), "the history up to the failure: {out}");
     std::fs::remove_dir_all(&d).ok();
 }
 

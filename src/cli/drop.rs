@@ -96,6 +96,16 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             a.case.display()
         );
         println!("no performance indices: the run did not complete");
+        if !r.history.is_empty() {
+            // The time history up to the failure, for diagnosis (no plots, no indices).
+            let dir = a.out.clone().unwrap_or_else(|| super::default_out(&m.name));
+            std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let csv = dir.join("history.csv");
+            report::drop::write_history_csv(&r.history, &csv)
+                .map_err(|e| format!("{}: {e}", csv.display()))?;
+            std::fs::write(dir.join("machine.toml"), m.to_toml()).map_err(|e| e.to_string())?;
+            println!("wrote {} (up to the failure)", csv.display());
+        }
     } else {
         println!(
             "case {} ({}), {} s simulated",
