@@ -40,7 +40,9 @@ value = 0.1
 }
 
 fn field_error(text: &str) -> (String, String, String) {
-    let d = tmpdir("err");
+    // One folder per call: tests run in parallel, and a shared `o.toml` raced.
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let d = tmpdir(&format!("err{}", CALLS.fetch_add(1, Ordering::SeqCst)));
     let p = write(&d, "o.toml", text);
     match DesignProblem::load(&p) {
         Err(ObjectiveError::Field { key, value, message, .. }) => (key, value, message),
