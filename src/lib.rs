@@ -25,4 +25,5 @@ pub mod optim;
 pub mod report;
 pub mod study;
 pub mod surrogate;
+pub mod uncertainty;
 pub mod util;
