@@ -13,9 +13,19 @@ pub struct EvaluateArgs {
     /// (e.g. --x 3500 for C_s = 3500 N s/m).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
     x: Vec<f64>,
-    /// Print JSON {x, objectives, constraints, feasible, outputs} (or {error}) to stdout.
+    /// Print JSON to stdout: {x, samples, failed, objectives: [{output, statistic, value,
+    /// std_error, interval}], constraints: [{output, statistic, value, limit, holds,
+    /// interval}], feasible, outputs} (and error when the evaluation failed).
     #[arg(long)]
     json: bool,
+    /// Samples of the file's [uncertainty] to run the design on (default the file's
+    /// `samples`): e.g. a larger, fresh set to check a design the optimiser chose.
+    #[arg(long)]
+    samples: Option<usize>,
+    /// Seed of that sample set (default the file's `seed`; another seed gives samples the
+    /// optimiser never saw).
+    #[arg(long)]
+    seed: Option<u64>,
     /// Folder of the evaluation cache (default reports/<objective name>/).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -39,73 +49,87 @@ pub fn run(a: EvaluateArgs) -> Result<ExitCode, String> {
             ));
         }
     }
+    let p = match (a.samples, a.seed) {
+        (None, None) => p,
+        (n, seed) => {
+            let u = p.sampled().map(|s| (s.uncertainty.samples, s.uncertainty.seed));
+            let Some((n0, s0)) = u else {
+                return Err(format!(
+                    "--samples/--seed: {} has no [uncertainty] table",
+                    a.objective.display()
+                ));
+            };
+            let n = n.unwrap_or(n0);
+            if n < 2 {
+                return Err(format!("--samples {n}: needs at least 2"));
+            }
+            p.with_samples(n, seed.unwrap_or(s0)).map_err(|e| e.to_string())?
+        }
+    };
     let dir = a.out.unwrap_or_else(|| super::default_out(&p.spec.name));
     let p = p
         .with_cache_file(&dir.join("cache.jsonl"))
         .map_err(|e| format!("{}: {e}", dir.display()))?;
-    let r = p.evaluate_physical(&a.x);
-    let xmap: serde_json::Map<String, serde_json::Value> =
-        p.variables.iter().zip(&a.x).map(|(v, x)| (v.key.clone(), (*x).into())).collect();
-    match &r {
+    let r = p.evaluate_report(&a.x);
+    if a.json {
+        let mut v = p.report_json(&a.x, &r);
+        v["simulations"] = p.simulations().into();
+        v["cache_hits"] = p.cache_hits().into();
+        super::print_json(&v)?;
+        return Ok(if r.evaluation.is_ok() { ExitCode::SUCCESS } else { ExitCode::from(1) });
+    }
+    match &r.evaluation {
         Ok(e) => {
-            let names = catcher::optim::Problem::objective_names(&p);
-            let cnames = catcher::optim::Problem::constraint_names(&p);
             let feasible = e.constraints.iter().all(|g| *g <= 0.0);
-            if a.json {
-                let obj: serde_json::Map<String, serde_json::Value> = names
+            println!(
+                "{} at {}{}",
+                p.spec.name,
+                p.variables
                     .iter()
-                    .zip(&p.spec.objectives)
-                    .map(|(n, g)| {
-                        (n.clone(), e.outputs.get(&g.output).copied().unwrap_or(f64::NAN).into())
-                    })
-                    .collect();
-                let con: serde_json::Map<String, serde_json::Value> = cnames
-                    .iter()
-                    .zip(&e.constraints)
-                    .map(|(n, g)| (n.clone(), (*g).into()))
-                    .collect();
-                super::print_json(&serde_json::json!({
-                    "x": xmap, "objectives": obj, "constraints": con, "feasible": feasible,
-                    "outputs": e.outputs, "simulations": p.simulations(), "cache_hits": p.cache_hits(),
-                }))?;
-            } else {
-                println!(
-                    "{} at {}",
-                    p.spec.name,
-                    p.variables
-                        .iter()
-                        .zip(&a.x)
-                        .map(|(v, x)| format!("{} = {x}", v.key))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-                for (n, g) in names.iter().zip(&p.spec.objectives) {
-                    println!(
-                        "  objective  {n:<28} {:>14.4}",
-                        e.outputs.get(&g.output).copied().unwrap_or(f64::NAN)
-                    );
+                    .zip(&a.x)
+                    .map(|(v, x)| format!("{} = {x}", v.key))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if p.sampled().is_some() {
+                    format!(" on {} samples ({} failed)", p.sample_settings().len(), r.failed)
+                } else {
+                    String::new()
                 }
-                for (n, g) in cnames.iter().zip(&e.constraints) {
-                    println!(
-                        "  constraint {n:<28} {}",
-                        if *g <= 0.0 { "holds".to_string() } else { format!("violated by {g:.4}") }
-                    );
-                }
+            );
+            for s in &r.objectives {
+                let st = &s.estimate;
                 println!(
-                    "  feasible: {feasible}; {} simulations, {} from cache ({})",
-                    p.simulations(),
-                    p.cache_hits(),
-                    dir.join("cache.jsonl").display()
+                    "  objective  {:<44} {:>14.4}  +- {:.4}  [{:.4}, {:.4}]",
+                    format!("{} {}", s.output, s.statistic),
+                    st.value,
+                    st.std_error,
+                    st.interval.0,
+                    st.interval.1
                 );
             }
+            for (s, g) in r.constraints.iter().zip(&e.constraints) {
+                let (op, limit) = s.bound.clone().unwrap_or_default();
+                let st = &s.estimate;
+                println!(
+                    "  constraint {:<44} {:>14.4} {op} {limit}: {}; interval [{:.4}, {:.4}]: {}",
+                    format!("{} {}", s.output, s.statistic),
+                    st.value,
+                    if *g <= 0.0 { "holds".to_string() } else { format!("violated by {g:.4}") },
+                    st.interval.0,
+                    st.interval.1,
+                    if s.holds() == Some(true) { "holds at the interval" } else { "not at the interval" }
+                );
+            }
+            println!(
+                "  feasible: {feasible}; {} simulations, {} from cache ({})",
+                p.simulations(),
+                p.cache_hits(),
+                dir.join("cache.jsonl").display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Err(msg) => {
-            if a.json {
-                super::print_json(&serde_json::json!({"x": xmap, "error": msg}))?;
-            } else {
-                eprintln!("evaluation failed: {msg}");
-            }
+            eprintln!("evaluation failed: {msg}");
             Ok(ExitCode::from(1))
         }
     }

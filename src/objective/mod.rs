@@ -17,6 +17,7 @@
 
 pub mod cache;
 pub mod external;
+pub mod sampled;
 pub mod spec;
 
 use std::collections::BTreeMap;
@@ -28,6 +29,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 pub use cache::Cache;
+pub use sampled::{SampledEvaluation, StatisticReport};
 pub use spec::{Aggregate, ObjectiveSpec, Scale, Sense};
 
 use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
@@ -126,6 +128,9 @@ pub struct DesignProblem {
     /// Resolved variables.
     pub variables: Vec<Variable>,
     scenarios: Vec<Vec<(String, f64)>>,
+    /// With an `[uncertainty]` table: the sample set (then also `scenarios`) and the
+    /// statistics.
+    sampled: Option<sampled::Sampled>,
     cache: Cache,
     simulations: AtomicUsize,
     cache_hits: AtomicUsize,
@@ -284,6 +289,15 @@ impl DesignProblem {
                 }
             }
         }
+        let sampled = sampled::resolve(&spec, path)?;
+        if let Some(sm) = &sampled {
+            if let Kind::Simulator { base } = &kind {
+                for (k, _) in &sm.uncertainty.assignments {
+                    require_key(base, path, &format!("uncertainty.\"{k}\""), k, "1.0")?;
+                }
+            }
+            scenarios = sm.set.settings.clone();
+        }
         if spec.objectives.is_empty() {
             return Err(ferr(path, "objectives", "[]", "at least one objective is needed"));
         }
@@ -375,19 +389,30 @@ impl DesignProblem {
             kind,
             variables,
             scenarios,
+            sampled,
             cache: Cache::memory(),
             simulations: AtomicUsize::new(0),
             cache_hits: AtomicUsize::new(0),
         };
         // Every design variable's bounds must give a valid machine (e.g. no negative mass).
+        // With a sample set: every sample at the centre, the bounds at the first sample.
         if matches!(p.kind, Kind::Simulator { .. }) {
+            let n_checked = if p.sampled.is_some() { 1 } else { p.scenarios.len() };
             for i in 0..p.variables.len() {
                 for u in [0.0, 1.0] {
                     let mut x = vec![0.5; p.variables.len()];
                     x[i] = u;
-                    for s in &p.scenarios {
+                    for s in &p.scenarios[..n_checked] {
                         p.machine_for(&p.physical(&x), s)?;
                     }
+                }
+            }
+            if p.sampled.is_some() {
+                let x = p.physical(&vec![0.5; p.variables.len()]);
+                for (j, s) in p.scenarios.iter().enumerate() {
+                    p.machine_for(&x, s).map_err(|e| {
+                        ferr(path, "uncertainty", format!("sample {}: {s:?}", j + 1), e.to_string())
+                    })?;
                 }
             }
         }
@@ -527,6 +552,9 @@ impl DesignProblem {
 
     /// Evaluate a physical design: every scenario, then aggregate.
     pub fn evaluate_physical(&self, x: &[f64]) -> Result<Evaluation, String> {
+        if self.sampled.is_some() {
+            return self.evaluate_sampled(x).evaluation;
+        }
         let per: Vec<Result<BTreeMap<String, f64>, String>> =
             self.scenarios.par_iter().map(|s| self.run_one(x, s)).collect();
         let mut ok = Vec::with_capacity(per.len());
@@ -622,6 +650,10 @@ impl DesignProblem {
         values: &[Vec<f64>],
     ) -> Result<Self, ObjectiveError> {
         let mut spec = self.spec.clone();
+        // A sampled objective is rechecked on the scenarios alone, without its statistics.
+        spec.uncertainty = None;
+        spec.objectives.iter_mut().for_each(|g| g.statistic = None);
+        spec.constraints.iter_mut().for_each(|c| c.statistic = None);
         spec.scenarios = Some(spec::ScenarioSpec {
             keys: keys.to_vec(),
             values: values.to_vec(),
@@ -659,7 +691,17 @@ impl Objective for DesignProblem {
         self.spec.objectives.iter().map(|g| g.output.clone()).collect()
     }
     fn constraint_names(&self) -> Vec<String> {
-        self.spec.constraints.iter().map(|c| format!("{} {} {}", c.output, c.op, c.value)).collect()
+        let stat = |i: usize| self.sampled.as_ref().map(|s| s.constraints[i].0.as_str());
+        self.spec
+            .constraints
+            .iter()
+            .enumerate()
+            .map(|(i, c)| match stat(i) {
+                Some(t) if t.starts_with("probability") => format!("{t} {} {}", c.op, c.value),
+                Some(t) => format!("{t}({}) {} {}", c.output, c.op, c.value),
+                None => format!("{} {} {}", c.output, c.op, c.value),
+            })
+            .collect()
     }
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
         self.evaluate_physical(&self.physical(u))

@@ -28,6 +28,11 @@ pub struct ObjectiveSpec {
     /// Uncertain parameters as scenarios.
     #[serde(default)]
     pub scenarios: Option<ScenarioSpec>,
+    /// Uncertain parameters as distributions, sampled: see [`crate::uncertainty`] for the
+    /// table's keys. Objectives and constraints then aggregate each output over the samples
+    /// by their `statistic`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<toml::Table>,
     /// Objectives.
     pub objectives: Vec<GoalSpec>,
     /// Constraints.
@@ -147,6 +152,11 @@ pub struct GoalSpec {
     /// scenario's parts).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub max_of: Vec<String>,
+    /// With an `[uncertainty]` table: the statistic over the samples, e.g. `"mean"`,
+    /// `"quantile(0.95)"`, `"cvar(0.9)"` (see [`crate::uncertainty::stats`]); default
+    /// `"mean"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub statistic: Option<String>,
 }
 
 fn one() -> f64 {
@@ -163,4 +173,10 @@ pub struct ConstraintSpec {
     pub op: String,
     /// Bound.
     pub value: f64,
+    /// With an `[uncertainty]` table: the statistic over the samples that is bounded, e.g.
+    /// `"quantile(0.05)"` or a chance constraint `"probability(min_air_gap_mm < 0.1)"`
+    /// with `op = "<="` and `value = 0.05`; default the worst sample (`"min"` for `>=`,
+    /// `"max"` for `<=`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub statistic: Option<String>,
 }

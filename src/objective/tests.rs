@@ -298,3 +298,99 @@ print(json.dumps({"outputs": {"f": max(p, q), "p": p, "q": q, "g": a}}))
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+fn sampled_objective(uncertainty: &str, goal_stat: &str, con: &str) -> String {
+    format!(
+        r#"name = "t"
+machine = "{}"
+t_end = 0.012
+[[variables]]
+key = "support.radial_damping_n_s_per_m"
+lower = 500.0
+upper = 100000.0
+scale = "log"
+[uncertainty]
+{uncertainty}
+[[objectives]]
+output = "peak_radial_force_n"
+{goal_stat}
+[[constraints]]
+output = "min_air_gap_mm"
+{con}
+"#,
+        reference()
+    )
+}
+
+#[test]
+fn sampled_objective_runs_each_sample_once_and_reports_statistics() {
+    let d = tmpdir("sampled");
+    let text = sampled_objective(
+        "samples = 4\nseed = 3\n\"initial.spin_angle_deg\" = \"angle\"\n\
+         \"contact.dynamic_friction\" = \"uniform(0.05, 0.3)\"\n\
+         \"contact.static_friction\" = \"contact.dynamic_friction + 0.2\"",
+        "statistic = \"max\"",
+        "statistic = \"probability(min_air_gap_mm < 0.1)\"\nop = \"<=\"\nvalue = 0.05",
+    );
+    let p = write(&d, "o.toml", &text);
+    let o = DesignProblem::load(&p).unwrap().with_cache_file(&d.join("cache.jsonl")).unwrap();
+    let r = o.evaluate_sampled(&[3000.0]);
+    assert_eq!(o.simulations(), 4, "one drop per sample");
+    assert_eq!(r.failed, 0);
+    let peaks = r.values("peak_radial_force_n");
+    let e = r.evaluation.as_ref().unwrap();
+    let max = peaks.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(e.objectives[0], max, "statistic max over the samples");
+    assert!(peaks.iter().any(|p| *p != max), "samples differ: {peaks:?}");
+    assert_eq!(e.outputs["samples"], 4.0);
+    let gaps = r.values("min_air_gap_mm");
+    let frac = gaps.iter().filter(|g| **g < 0.1).count() as f64 / 4.0;
+    assert_eq!(e.constraints[0], frac - 0.05);
+    let c = &r.constraints[0];
+    assert!(c.estimate.interval.0 <= frac && frac <= c.estimate.interval.1);
+    // 4 samples cannot show P <= 0.05 at 95 % confidence: the interval's top is >= 0.6.
+    assert_eq!(c.holds(), Some(false));
+    // mu_s follows mu_d + 0.2 in every sample.
+    for s in o.sample_settings() {
+        let get = |k: &str| s.iter().find(|(n, _)| n == k).unwrap().1;
+        assert!((get("contact.static_friction") - get("contact.dynamic_friction") - 0.2).abs() < 1e-12);
+    }
+    // The same design again: all from the cache; a fresh seed: new drops.
+    let again = o.evaluate_physical(&[3000.0]).unwrap();
+    assert_eq!((o.simulations(), o.cache_hits()), (4, 4));
+    assert_eq!(&again, e);
+    let fresh = o.with_samples(3, 11).unwrap().with_cache_file(&d.join("cache.jsonl")).unwrap();
+    fresh.evaluate_physical(&[3000.0]).unwrap();
+    assert_eq!(fresh.simulations(), 3);
+    let j = o.report_json(&[3000.0], &r);
+    assert_eq!(j["samples"], 4);
+    assert_eq!(j["objectives"][0]["statistic"], "max");
+    assert_eq!(j["constraints"][0]["holds"], false);
+    assert_eq!(j["constraints"][0]["limit"], 0.05);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bad_uncertainty_and_statistics_name_file_key_and_value() {
+    let base = "\"initial.spin_angle_deg\" = \"angle\"";
+    let cases = [
+        (sampled_objective("\"contact.dynamic_friction\" = \"normal(0.1, -1)\"", "", "op = \">=\"\nvalue = 0.1"),
+         "uncertainty.\"contact.dynamic_friction\"", "sd > 0"),
+        (sampled_objective("\"contact.no_such_key\" = \"uniform(0, 1)\"", "", "op = \">=\"\nvalue = 0.1"),
+         "uncertainty.\"contact.no_such_key\"", "not a key"),
+        (sampled_objective(base, "statistic = \"quantile(1.5)\"", "op = \">=\"\nvalue = 0.1"),
+         "objectives[0].statistic", "inside (0, 1)"),
+        (sampled_objective(base, "statistic = \"median\"", "op = \">=\"\nvalue = 0.1"),
+         "objectives[0].statistic", "unknown statistic"),
+        (sampled_objective(base, "", "statistic = \"probability(peak_radial_force_n > 1)\"\nop = \"<=\"\nvalue = 0.1"),
+         "constraints[0].statistic", "this entry's output"),
+        (objective("", "peak_radial_force_n").replace("[[constraints]]", "[[constraints]]\nstatistic = \"mean\""),
+         "constraints[0].statistic", "needs an [uncertainty]"),
+    ];
+    for (text, key, msg) in cases {
+        let (k, v, m) = field_error(&text);
+        assert_eq!(k, key, "{m}");
+        assert!(m.contains(msg), "{key}: {m}");
+        assert!(!v.is_empty(), "{key}");
+    }
+}

@@ -1,0 +1,376 @@
+//! Sampled evaluation: an objective file with an `[uncertainty]` table runs every design on
+//! the same sample set (common random numbers, so differences between designs are not
+//! sampling noise) and aggregates each objective and constraint over the samples by its
+//! statistic, with the statistic's sampling error.
+//!
+//! The work is a batch of independent (design, sample) evaluations: [`DesignProblem::run_sample`]
+//! runs one (through the cache: one entry per design and sample), and
+//! [`DesignProblem::combine_samples`] turns their results into statistics. Evaluating a
+//! design runs the batch in parallel over the samples (rayon); another executor may run
+//! the same batch elsewhere and combine it the same way. Samples that fail are counted
+//! (`samples_failed`) and left out of the statistics; a design fails only when fewer than
+//! two samples succeed.
+//!
+//! Outputs of a sampled evaluation, beside each output's mean over the samples: the
+//! objective's statistic under the output's own name, and for every objective and
+//! constraint `LABEL`, `LABEL.std_error`, `LABEL.lo`, `LABEL.hi` with `LABEL` =
+//! `OUTPUT.STATISTIC` (e.g. `peak_radial_force_n.quantile(0.95)`) or, for a probability,
+//! the statistic itself (`probability(min_air_gap_mm < 0.1)`); `samples` and
+//! `samples_failed`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use super::spec::{ObjectiveSpec, Sense};
+use super::{ferr, DesignProblem, Evaluation, ObjectiveError};
+use crate::uncertainty::{Estimate, SampleSet, Statistic, Uncertainty};
+
+/// The resolved `[uncertainty]` of an objective file.
+#[derive(Debug, Clone)]
+pub struct Sampled {
+    /// The table.
+    pub uncertainty: Uncertainty,
+    /// The sample set every design runs on.
+    pub set: SampleSet,
+    /// Each objective's statistic (text as written, parsed).
+    pub objectives: Vec<(String, Statistic)>,
+    /// Each constraint's statistic.
+    pub constraints: Vec<(String, Statistic)>,
+}
+
+/// One statistic of a design with its error, for reports and `catcher evaluate --json`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatisticReport {
+    /// The output.
+    pub output: String,
+    /// The statistic as written (e.g. `quantile(0.95)`).
+    pub statistic: String,
+    /// Value, standard error and interval.
+    pub estimate: Estimate,
+    /// For a constraint: `>=` or `<=` and the limit.
+    pub bound: Option<(String, f64)>,
+}
+
+impl StatisticReport {
+    /// For a constraint: whether it holds at the interval's confidence (the whole interval
+    /// on the feasible side of the limit), not only at the point estimate.
+    pub fn holds(&self) -> Option<bool> {
+        let (op, limit) = self.bound.as_ref()?;
+        let (lo, hi) = self.estimate.interval;
+        Some(if op == "<=" { hi <= *limit } else { lo >= *limit })
+    }
+}
+
+/// A design evaluated on a sample set.
+#[derive(Debug, Clone)]
+pub struct SampledEvaluation {
+    /// Each sample's outputs (or its failure), in sample order.
+    pub per_sample: Vec<Result<BTreeMap<String, f64>, String>>,
+    /// Samples that failed.
+    pub failed: usize,
+    /// The evaluation the optimisers see.
+    pub evaluation: Result<Evaluation, String>,
+    /// Each objective's statistic (empty when the evaluation failed).
+    pub objectives: Vec<StatisticReport>,
+    /// Each constraint's statistic.
+    pub constraints: Vec<StatisticReport>,
+}
+
+impl SampledEvaluation {
+    /// One output's values over the successful samples (NaN for a failed sample).
+    pub fn values(&self, output: &str) -> Vec<f64> {
+        self.per_sample
+            .iter()
+            .map(|r| r.as_ref().ok().and_then(|o| o.get(output).copied()).unwrap_or(f64::NAN))
+            .collect()
+    }
+}
+
+/// The outputs' key of a statistic (see the module docs).
+pub fn statistic_label(output: &str, statistic: &str) -> String {
+    if statistic.trim_start().starts_with("probability") {
+        statistic.to_string()
+    } else {
+        format!("{output}.{statistic}")
+    }
+}
+
+/// Resolve the `[uncertainty]` table and the statistics of a spec (`None` without the
+/// table; then no `statistic` may be given).
+pub(super) fn resolve(spec: &ObjectiveSpec, path: &Path) -> Result<Option<Sampled>, ObjectiveError> {
+    let Some(table) = &spec.uncertainty else {
+        for (i, g) in spec.objectives.iter().enumerate() {
+            if let Some(s) = &g.statistic {
+                return Err(ferr(path, &format!("objectives[{i}].statistic"), s, "needs an [uncertainty] table"));
+            }
+        }
+        for (i, c) in spec.constraints.iter().enumerate() {
+            if let Some(s) = &c.statistic {
+                return Err(ferr(path, &format!("constraints[{i}].statistic"), s, "needs an [uncertainty] table"));
+            }
+        }
+        return Ok(None);
+    };
+    if spec.scenarios.is_some() {
+        return Err(ferr(path, "scenarios", "[scenarios]", "give [scenarios] or [uncertainty], not both"));
+    }
+    let uncertainty = Uncertainty::from_table(table).map_err(|e| ferr(path, &e.key, e.value, e.message))?;
+    let set = uncertainty
+        .sample(uncertainty.samples, uncertainty.seed)
+        .map_err(|m| ferr(path, "uncertainty", "", m))?;
+    let parse = |key: String, output: &str, text: &str| -> Result<Statistic, ObjectiveError> {
+        let s = Statistic::parse(text).map_err(|m| ferr(path, &key, text, m))?;
+        if let Statistic::Probability { output: o, .. } = &s {
+            if o != output {
+                return Err(ferr(
+                    path,
+                    &key,
+                    text,
+                    format!("the probability must be about this entry's output `{output}`"),
+                ));
+            }
+        }
+        Ok(s)
+    };
+    let mut objectives = Vec::new();
+    for (i, g) in spec.objectives.iter().enumerate() {
+        if !g.max_of.is_empty() {
+            return Err(ferr(
+                path,
+                &format!("objectives[{i}].max_of"),
+                format!("{:?}", g.max_of),
+                "is not supported with [uncertainty] (a statistic of a maximum has no parts)",
+            ));
+        }
+        let text = g.statistic.clone().unwrap_or_else(|| "mean".into());
+        let s = parse(format!("objectives[{i}].statistic"), &g.output, &text)?;
+        objectives.push((text, s));
+    }
+    let mut constraints = Vec::new();
+    for (i, c) in spec.constraints.iter().enumerate() {
+        let text = c
+            .statistic
+            .clone()
+            .unwrap_or_else(|| if c.op == ">=" { "min".into() } else { "max".into() });
+        let s = parse(format!("constraints[{i}].statistic"), &c.output, &text)?;
+        constraints.push((text, s));
+    }
+    Ok(Some(Sampled { uncertainty, set, objectives, constraints }))
+}
+
+impl DesignProblem {
+    /// The `[uncertainty]` of the file, resolved (`None` without one).
+    pub fn sampled(&self) -> Option<&Sampled> {
+        self.sampled.as_ref()
+    }
+
+    /// The same problem on another sample set of the file's `[uncertainty]`: `samples`
+    /// samples drawn from `seed` (a fresh set the optimiser never saw). Errors when the file
+    /// has no `[uncertainty]` table. The copy has a memory cache: attach the file's with
+    /// [`DesignProblem::with_cache_file`].
+    pub fn with_samples(&self, samples: usize, seed: u64) -> Result<Self, ObjectiveError> {
+        let mut spec = self.spec.clone();
+        let Some(t) = spec.uncertainty.as_mut() else {
+            return Err(ferr(&self.path, "uncertainty", "(missing)", "--samples and --seed need an [uncertainty] table"));
+        };
+        t.insert("samples".into(), toml::Value::Integer(samples as i64));
+        t.insert("seed".into(), toml::Value::Integer(seed as i64));
+        DesignProblem::from_spec(spec, &self.path)
+    }
+
+    /// The same problem on given unit-cube points of the sample space (e.g. a Saltelli
+    /// design, [`crate::uncertainty::sensitivity::saltelli_points`]).
+    pub fn with_sample_points(mut self, unit: Vec<Vec<f64>>) -> Self {
+        if let Some(s) = self.sampled.as_mut() {
+            s.set = s.uncertainty.at_points(unit);
+            self.scenarios = s.set.settings.clone();
+        }
+        self
+    }
+
+    /// The machine settings of each sample (or scenario): the batch behind one design.
+    pub fn sample_settings(&self) -> &[Vec<(String, f64)>] {
+        &self.scenarios
+    }
+
+    /// One (design, sample) evaluation, through the cache: sample `i` of
+    /// [`DesignProblem::sample_settings`] at physical design `x`.
+    pub fn run_sample(&self, x: &[f64], i: usize) -> Result<BTreeMap<String, f64>, String> {
+        let s = self.scenarios.get(i).ok_or_else(|| format!("no sample {i}"))?;
+        self.run_one(x, s)
+    }
+
+    /// Evaluate a physical design on the sample set, in parallel over the samples.
+    pub fn evaluate_sampled(&self, x: &[f64]) -> SampledEvaluation {
+        let per: Vec<_> = (0..self.scenarios.len()).into_par_iter().map(|i| self.run_sample(x, i)).collect();
+        self.combine_samples(per)
+    }
+
+    /// The statistics of a design from its samples' results (in sample order).
+    pub fn combine_samples(&self, per_sample: Vec<Result<BTreeMap<String, f64>, String>>) -> SampledEvaluation {
+        let failed = per_sample.iter().filter(|r| r.is_err()).count();
+        let fail = |msg: String| SampledEvaluation {
+            per_sample: per_sample.clone(),
+            failed,
+            evaluation: Err(msg),
+            objectives: Vec::new(),
+            constraints: Vec::new(),
+        };
+        let Some(sm) = &self.sampled else {
+            return fail("this objective has no [uncertainty] table".into());
+        };
+        let ok: Vec<&BTreeMap<String, f64>> = per_sample.iter().filter_map(|r| r.as_ref().ok()).collect();
+        let n = per_sample.len();
+        if ok.len() < 2 {
+            let first = per_sample.iter().find_map(|r| r.as_ref().err()).cloned().unwrap_or_default();
+            return fail(format!("{failed} of {n} samples failed (first: {first})"));
+        }
+        let values = |name: &str| -> Vec<f64> {
+            ok.iter().map(|o| o.get(name).copied().unwrap_or(f64::NAN)).filter(|v| !v.is_nan()).collect()
+        };
+        let conf = sm.uncertainty.confidence;
+        let mut outputs = BTreeMap::new();
+        let put = |outputs: &mut BTreeMap<String, f64>, label: &str, e: &Estimate| {
+            outputs.insert(label.to_string(), e.value);
+            outputs.insert(format!("{label}.std_error"), e.std_error);
+            outputs.insert(format!("{label}.lo"), e.interval.0);
+            outputs.insert(format!("{label}.hi"), e.interval.1);
+        };
+        let mut objectives = Vec::new();
+        let mut reports_o = Vec::new();
+        for (i, (g, (text, stat))) in self.spec.objectives.iter().zip(&sm.objectives).enumerate() {
+            let v = values(&g.output);
+            if v.len() < 2 {
+                return fail(format!("output `{}` missing from the samples", g.output));
+            }
+            let e = stat.estimate(&v, g.sense == Sense::Minimize, conf, i as u64);
+            put(&mut outputs, &statistic_label(&g.output, text), &e);
+            outputs.insert(g.output.clone(), e.value);
+            objectives.push(if g.sense == Sense::Maximize { -e.value } else { e.value });
+            reports_o.push(StatisticReport { output: g.output.clone(), statistic: text.clone(), estimate: e, bound: None });
+        }
+        let mut constraints = Vec::new();
+        let mut reports_c = Vec::new();
+        for (i, (c, (text, stat))) in self.spec.constraints.iter().zip(&sm.constraints).enumerate() {
+            let v = values(&c.output);
+            if v.len() < 2 {
+                return fail(format!("output `{}` missing from the samples", c.output));
+            }
+            let e = stat.estimate(&v, c.op == "<=", conf, 1000 + i as u64);
+            put(&mut outputs, &statistic_label(&c.output, text), &e);
+            constraints.push(if c.op == ">=" { c.value - e.value } else { e.value - c.value });
+            reports_c.push(StatisticReport {
+                output: c.output.clone(),
+                statistic: text.clone(),
+                estimate: e,
+                bound: Some((c.op.clone(), c.value)),
+            });
+        }
+        for name in ok[0].keys() {
+            if !outputs.contains_key(name) {
+                let v = values(name);
+                outputs.insert(name.clone(), v.iter().sum::<f64>() / v.len().max(1) as f64);
+            }
+        }
+        outputs.insert("samples".into(), n as f64);
+        outputs.insert("samples_failed".into(), failed as f64);
+        SampledEvaluation {
+            per_sample,
+            failed,
+            evaluation: Ok(Evaluation { objectives, constraints, outputs }),
+            objectives: reports_o,
+            constraints: reports_c,
+        }
+    }
+}
+
+impl DesignProblem {
+    /// Evaluate a physical design with every objective and constraint as a statistic with
+    /// its error: on the sample set for a file with `[uncertainty]`; otherwise the plain
+    /// evaluation (statistic `value`, or the scenarios' aggregate `worst` / `mean`, with a
+    /// zero error and a point interval).
+    pub fn evaluate_report(&self, x: &[f64]) -> SampledEvaluation {
+        if self.sampled.is_some() {
+            return self.evaluate_sampled(x);
+        }
+        let evaluation = self.evaluate_physical(x);
+        let n = self.scenarios.len();
+        let point = |v: f64| Estimate { value: v, std_error: 0.0, interval: (v, v) };
+        let (mut objectives, mut constraints) = (Vec::new(), Vec::new());
+        if let Ok(e) = &evaluation {
+            let agg = match (&self.spec.scenarios, n) {
+                (_, 1) | (None, _) => "value",
+                (Some(s), _) if s.aggregate == super::Aggregate::Mean => "mean",
+                _ => "worst",
+            };
+            for g in &self.spec.objectives {
+                let v = e.outputs.get(&g.output).copied().unwrap_or(f64::NAN);
+                objectives.push(StatisticReport {
+                    output: g.output.clone(),
+                    statistic: agg.into(),
+                    estimate: point(v),
+                    bound: None,
+                });
+            }
+            for (c, g) in self.spec.constraints.iter().zip(&e.constraints) {
+                let v = if c.op == ">=" { c.value - g } else { g + c.value };
+                constraints.push(StatisticReport {
+                    output: c.output.clone(),
+                    statistic: if n > 1 { "worst".into() } else { "value".into() },
+                    estimate: point(v),
+                    bound: Some((c.op.clone(), c.value)),
+                });
+            }
+        }
+        let failed = usize::from(evaluation.is_err()) * n;
+        SampledEvaluation { per_sample: Vec::new(), failed, evaluation, objectives, constraints }
+    }
+
+    /// The JSON of `catcher evaluate --json` (and of a report's `best.json`) for physical
+    /// design `x` and its [`DesignProblem::evaluate_report`]:
+    /// `{"x": {key: value}, "samples": N, "failed": K, "objectives": [{"output",
+    /// "statistic", "value", "std_error", "interval": [lo, hi]}], "constraints": [{"output",
+    /// "statistic", "value", "limit", "holds", "interval": [lo, hi]}]}`, plus `"op"` of each
+    /// constraint, `"holds_point"` (at the point estimate), `"feasible"` (every constraint
+    /// at its point estimate, what the optimisers use), `"outputs"` and, when the
+    /// evaluation failed, `"error"`.
+    pub fn report_json(&self, x: &[f64], r: &SampledEvaluation) -> serde_json::Value {
+        use serde_json::json;
+        let xmap: serde_json::Map<String, serde_json::Value> =
+            self.variables.iter().zip(x).map(|(v, x)| (v.key.clone(), (*x).into())).collect();
+        let objectives: Vec<_> = r
+            .objectives
+            .iter()
+            .map(|s| {
+                json!({"output": s.output, "statistic": s.statistic, "value": s.estimate.value,
+                       "std_error": s.estimate.std_error,
+                       "interval": [s.estimate.interval.0, s.estimate.interval.1]})
+            })
+            .collect();
+        let constraints: Vec<_> = r
+            .constraints
+            .iter()
+            .map(|s| {
+                let (op, limit) = s.bound.clone().unwrap_or_default();
+                let point = if op == "<=" { s.estimate.value <= limit } else { s.estimate.value >= limit };
+                json!({"output": s.output, "statistic": s.statistic, "value": s.estimate.value,
+                       "limit": limit, "op": op, "holds": s.holds(), "holds_point": point,
+                       "interval": [s.estimate.interval.0, s.estimate.interval.1]})
+            })
+            .collect();
+        let mut v = json!({
+            "x": xmap, "samples": self.scenarios.len(), "failed": r.failed,
+            "objectives": objectives, "constraints": constraints,
+        });
+        match &r.evaluation {
+            Ok(e) => {
+                v["feasible"] = json!(e.constraints.iter().all(|g| *g <= 0.0));
+                v["outputs"] = json!(e.outputs);
+            }
+            Err(msg) => v["error"] = json!(msg),
+        }
+        v
+    }
+}
