@@ -117,7 +117,11 @@ pub fn run(a: EvaluateArgs) -> Result<ExitCode, String> {
                     if *g <= 0.0 { "holds".to_string() } else { format!("violated by {g:.4}") },
                     st.interval.0,
                     st.interval.1,
-                    if s.holds() == Some(true) { "holds at the interval" } else { "not at the interval" }
+                    if s.holds() == Some(true) {
+                        "holds at the interval"
+                    } else {
+                        "not at the interval"
+                    }
                 );
             }
             println!(

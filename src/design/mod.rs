@@ -7,6 +7,7 @@
 pub mod history;
 pub mod optimise;
 pub mod pareto;
+pub mod population;
 
 /// Read a study file into its spec: unknown keys, wrong types and TOML syntax are errors
 /// naming the file and the key path.

@@ -52,6 +52,10 @@ pub struct OptimiseSpec {
     /// phases, and tabulate them: is the optimum robust or an accident of one drop?
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robustness: Option<RobustnessSpec>,
+    /// For a sampled objective: re-evaluate the optimum and named designs on a fresh,
+    /// larger sample set, with Sobol indices at the optimum ([`super::population`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub population: Option<super::population::PopulationSpec>,
 }
 
 /// The `[robustness]` table of a study: conditions to recheck the optimum under, as
@@ -222,6 +226,8 @@ pub struct OptimiseOutcome {
     pub part_models: Vec<(String, Kriging)>,
     /// The `[robustness]` recheck, when asked for.
     pub robustness: Option<Robustness>,
+    /// The `[population]` recheck on a fresh sample set, when asked for.
+    pub population: Option<super::population::Population>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -272,6 +278,9 @@ impl OptimiseStudy {
                     path.display()
                 )
             })?;
+        }
+        if let Some(pop) = &spec.population {
+            pop.check(path, &problem)?;
         }
         if let Some(s) = &spec.sweep {
             if s.points < 2 {
@@ -444,6 +453,20 @@ impl OptimiseStudy {
             }
             None => None,
         };
+        let optimum = run.best_record().filter(|b| b.feasible).map(|b| me.problem.physical(&b.x));
+        let population = match &me.spec.population {
+            Some(ps) => Some(ps.run(&me.problem, optimum.clone(), &out.join("cache.jsonl"))?),
+            None => None,
+        };
+        // `best.json`: the optimum as `catcher evaluate --json` prints it (from the cache).
+        if let Some(b) = run.best_record() {
+            let x = me.problem.physical(&b.x);
+            let r = me.problem.evaluate_report(&x);
+            let text = serde_json::to_string_pretty(&me.problem.report_json(&x, &r))
+                .map_err(|e| e.to_string())?;
+            let path = out.join("best.json");
+            std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+        }
         let outcome = OptimiseOutcome {
             run,
             simulations,
@@ -454,6 +477,7 @@ impl OptimiseStudy {
             model,
             part_models,
             robustness,
+            population,
             wall_seconds: t0.elapsed().as_secs_f64(),
             history_csv,
         };

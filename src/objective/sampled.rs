@@ -99,24 +99,43 @@ pub fn statistic_label(output: &str, statistic: &str) -> String {
 
 /// Resolve the `[uncertainty]` table and the statistics of a spec (`None` without the
 /// table; then no `statistic` may be given).
-pub(super) fn resolve(spec: &ObjectiveSpec, path: &Path) -> Result<Option<Sampled>, ObjectiveError> {
+pub(super) fn resolve(
+    spec: &ObjectiveSpec,
+    path: &Path,
+) -> Result<Option<Sampled>, ObjectiveError> {
     let Some(table) = &spec.uncertainty else {
         for (i, g) in spec.objectives.iter().enumerate() {
             if let Some(s) = &g.statistic {
-                return Err(ferr(path, &format!("objectives[{i}].statistic"), s, "needs an [uncertainty] table"));
+                return Err(ferr(
+                    path,
+                    &format!("objectives[{i}].statistic"),
+                    s,
+                    "needs an [uncertainty] table",
+                ));
             }
         }
         for (i, c) in spec.constraints.iter().enumerate() {
             if let Some(s) = &c.statistic {
-                return Err(ferr(path, &format!("constraints[{i}].statistic"), s, "needs an [uncertainty] table"));
+                return Err(ferr(
+                    path,
+                    &format!("constraints[{i}].statistic"),
+                    s,
+                    "needs an [uncertainty] table",
+                ));
             }
         }
         return Ok(None);
     };
     if spec.scenarios.is_some() {
-        return Err(ferr(path, "scenarios", "[scenarios]", "give [scenarios] or [uncertainty], not both"));
+        return Err(ferr(
+            path,
+            "scenarios",
+            "[scenarios]",
+            "give [scenarios] or [uncertainty], not both",
+        ));
     }
-    let uncertainty = Uncertainty::from_table(table).map_err(|e| ferr(path, &e.key, e.value, e.message))?;
+    let uncertainty =
+        Uncertainty::from_table(table).map_err(|e| ferr(path, &e.key, e.value, e.message))?;
     let set = uncertainty
         .sample(uncertainty.samples, uncertainty.seed)
         .map_err(|m| ferr(path, "uncertainty", "", m))?;
@@ -150,10 +169,13 @@ pub(super) fn resolve(spec: &ObjectiveSpec, path: &Path) -> Result<Option<Sample
     }
     let mut constraints = Vec::new();
     for (i, c) in spec.constraints.iter().enumerate() {
-        let text = c
-            .statistic
-            .clone()
-            .unwrap_or_else(|| if c.op == ">=" { "min".into() } else { "max".into() });
+        let text = c.statistic.clone().unwrap_or_else(|| {
+            if c.op == ">=" {
+                "min".into()
+            } else {
+                "max".into()
+            }
+        });
         let s = parse(format!("constraints[{i}].statistic"), &c.output, &text)?;
         constraints.push((text, s));
     }
@@ -173,7 +195,12 @@ impl DesignProblem {
     pub fn with_samples(&self, samples: usize, seed: u64) -> Result<Self, ObjectiveError> {
         let mut spec = self.spec.clone();
         let Some(t) = spec.uncertainty.as_mut() else {
-            return Err(ferr(&self.path, "uncertainty", "(missing)", "--samples and --seed need an [uncertainty] table"));
+            return Err(ferr(
+                &self.path,
+                "uncertainty",
+                "(missing)",
+                "--samples and --seed need an [uncertainty] table",
+            ));
         };
         t.insert("samples".into(), toml::Value::Integer(samples as i64));
         t.insert("seed".into(), toml::Value::Integer(seed as i64));
@@ -204,12 +231,16 @@ impl DesignProblem {
 
     /// Evaluate a physical design on the sample set, in parallel over the samples.
     pub fn evaluate_sampled(&self, x: &[f64]) -> SampledEvaluation {
-        let per: Vec<_> = (0..self.scenarios.len()).into_par_iter().map(|i| self.run_sample(x, i)).collect();
+        let per: Vec<_> =
+            (0..self.scenarios.len()).into_par_iter().map(|i| self.run_sample(x, i)).collect();
         self.combine_samples(per)
     }
 
     /// The statistics of a design from its samples' results (in sample order).
-    pub fn combine_samples(&self, per_sample: Vec<Result<BTreeMap<String, f64>, String>>) -> SampledEvaluation {
+    pub fn combine_samples(
+        &self,
+        per_sample: Vec<Result<BTreeMap<String, f64>, String>>,
+    ) -> SampledEvaluation {
         let failed = per_sample.iter().filter(|r| r.is_err()).count();
         let fail = |msg: String| SampledEvaluation {
             per_sample: per_sample.clone(),
@@ -221,14 +252,19 @@ impl DesignProblem {
         let Some(sm) = &self.sampled else {
             return fail("this objective has no [uncertainty] table".into());
         };
-        let ok: Vec<&BTreeMap<String, f64>> = per_sample.iter().filter_map(|r| r.as_ref().ok()).collect();
+        let ok: Vec<&BTreeMap<String, f64>> =
+            per_sample.iter().filter_map(|r| r.as_ref().ok()).collect();
         let n = per_sample.len();
         if ok.len() < 2 {
-            let first = per_sample.iter().find_map(|r| r.as_ref().err()).cloned().unwrap_or_default();
+            let first =
+                per_sample.iter().find_map(|r| r.as_ref().err()).cloned().unwrap_or_default();
             return fail(format!("{failed} of {n} samples failed (first: {first})"));
         }
         let values = |name: &str| -> Vec<f64> {
-            ok.iter().map(|o| o.get(name).copied().unwrap_or(f64::NAN)).filter(|v| !v.is_nan()).collect()
+            ok.iter()
+                .map(|o| o.get(name).copied().unwrap_or(f64::NAN))
+                .filter(|v| !v.is_nan())
+                .collect()
         };
         let conf = sm.uncertainty.confidence;
         let mut outputs = BTreeMap::new();
@@ -249,11 +285,17 @@ impl DesignProblem {
             put(&mut outputs, &statistic_label(&g.output, text), &e);
             outputs.insert(g.output.clone(), e.value);
             objectives.push(if g.sense == Sense::Maximize { -e.value } else { e.value });
-            reports_o.push(StatisticReport { output: g.output.clone(), statistic: text.clone(), estimate: e, bound: None });
+            reports_o.push(StatisticReport {
+                output: g.output.clone(),
+                statistic: text.clone(),
+                estimate: e,
+                bound: None,
+            });
         }
         let mut constraints = Vec::new();
         let mut reports_c = Vec::new();
-        for (i, (c, (text, stat))) in self.spec.constraints.iter().zip(&sm.constraints).enumerate() {
+        for (i, (c, (text, stat))) in self.spec.constraints.iter().zip(&sm.constraints).enumerate()
+        {
             let v = values(&c.output);
             if v.len() < 2 {
                 return fail(format!("output `{}` missing from the samples", c.output));
@@ -354,7 +396,8 @@ impl DesignProblem {
             .iter()
             .map(|s| {
                 let (op, limit) = s.bound.clone().unwrap_or_default();
-                let point = if op == "<=" { s.estimate.value <= limit } else { s.estimate.value >= limit };
+                let point =
+                    if op == "<=" { s.estimate.value <= limit } else { s.estimate.value >= limit };
                 json!({"output": s.output, "statistic": s.statistic, "value": s.estimate.value,
                        "limit": limit, "op": op, "holds": s.holds(), "holds_point": point,
                        "interval": [s.estimate.interval.0, s.estimate.interval.1]})

@@ -353,7 +353,9 @@ fn sampled_objective_runs_each_sample_once_and_reports_statistics() {
     // mu_s follows mu_d + 0.2 in every sample.
     for s in o.sample_settings() {
         let get = |k: &str| s.iter().find(|(n, _)| n == k).unwrap().1;
-        assert!((get("contact.static_friction") - get("contact.dynamic_friction") - 0.2).abs() < 1e-12);
+        assert!(
+            (get("contact.static_friction") - get("contact.dynamic_friction") - 0.2).abs() < 1e-12
+        );
     }
     // The same design again: all from the cache; a fresh seed: new drops.
     let again = o.evaluate_physical(&[3000.0]).unwrap();
@@ -374,18 +376,49 @@ fn sampled_objective_runs_each_sample_once_and_reports_statistics() {
 fn bad_uncertainty_and_statistics_name_file_key_and_value() {
     let base = "\"initial.spin_angle_deg\" = \"angle\"";
     let cases = [
-        (sampled_objective("\"contact.dynamic_friction\" = \"normal(0.1, -1)\"", "", "op = \">=\"\nvalue = 0.1"),
-         "uncertainty.\"contact.dynamic_friction\"", "sd > 0"),
-        (sampled_objective("\"contact.no_such_key\" = \"uniform(0, 1)\"", "", "op = \">=\"\nvalue = 0.1"),
-         "uncertainty.\"contact.no_such_key\"", "not a key"),
-        (sampled_objective(base, "statistic = \"quantile(1.5)\"", "op = \">=\"\nvalue = 0.1"),
-         "objectives[0].statistic", "inside (0, 1)"),
-        (sampled_objective(base, "statistic = \"median\"", "op = \">=\"\nvalue = 0.1"),
-         "objectives[0].statistic", "unknown statistic"),
-        (sampled_objective(base, "", "statistic = \"probability(peak_radial_force_n > 1)\"\nop = \"<=\"\nvalue = 0.1"),
-         "constraints[0].statistic", "this entry's output"),
-        (objective("", "peak_radial_force_n").replace("[[constraints]]", "[[constraints]]\nstatistic = \"mean\""),
-         "constraints[0].statistic", "needs an [uncertainty]"),
+        (
+            sampled_objective(
+                "\"contact.dynamic_friction\" = \"normal(0.1, -1)\"",
+                "",
+                "op = \">=\"\nvalue = 0.1",
+            ),
+            "uncertainty.\"contact.dynamic_friction\"",
+            "sd > 0",
+        ),
+        (
+            sampled_objective(
+                "\"contact.no_such_key\" = \"uniform(0, 1)\"",
+                "",
+                "op = \">=\"\nvalue = 0.1",
+            ),
+            "uncertainty.\"contact.no_such_key\"",
+            "not a key",
+        ),
+        (
+            sampled_objective(base, "statistic = \"quantile(1.5)\"", "op = \">=\"\nvalue = 0.1"),
+            "objectives[0].statistic",
+            "inside (0, 1)",
+        ),
+        (
+            sampled_objective(base, "statistic = \"median\"", "op = \">=\"\nvalue = 0.1"),
+            "objectives[0].statistic",
+            "unknown statistic",
+        ),
+        (
+            sampled_objective(
+                base,
+                "",
+                "statistic = \"probability(peak_radial_force_n > 1)\"\nop = \"<=\"\nvalue = 0.1",
+            ),
+            "constraints[0].statistic",
+            "this entry's output",
+        ),
+        (
+            objective("", "peak_radial_force_n")
+                .replace("[[constraints]]", "[[constraints]]\nstatistic = \"mean\""),
+            "constraints[0].statistic",
+            "needs an [uncertainty]",
+        ),
     ];
     for (text, key, msg) in cases {
         let (k, v, m) = field_error(&text);

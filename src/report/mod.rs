@@ -6,3 +6,4 @@ pub mod optimise;
 pub mod paper;
 pub mod pareto;
 pub mod plot;
+pub mod population;

@@ -215,7 +215,7 @@ pub fn write(
         study.spec.seed,
         study.spec.batch_size
     );
-    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0) + o.seed_simulations + o.robustness.as_ref().map_or(0, |r| r.simulations));
+    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0) + o.seed_simulations + o.robustness.as_ref().map_or(0, |r| r.simulations) + o.population.as_ref().map_or(0, |r| r.simulations));
     match o.run.best_record() {
         Some(b) if b.feasible => {
             let _ = writeln!(md, "## Optimum\n");
@@ -525,7 +525,8 @@ pub fn write(
             );
         }
     }
-    let _ = writeln!(md, "\n## Files\n\n- `convergence.svg`: best feasible objective vs evaluations.\n- `surrogate.svg`: the Kriging model's mean and +-2 sd over the design variable, the evaluations and the sweep (1-D studies).\n- `history.csv`: every evaluation (design in physical units, objectives, constraints g <= 0, outputs).\n- `sweep.csv`: the dense sweep.\n- `history.json`, `cache.jsonl`, `study.toml`: what resumes and reproduces the run.");
+    super::population::section(&mut md, study, o, out)?;
+    let _ = writeln!(md, "\n## Files\n\n- `convergence.svg`: best feasible objective vs evaluations.\n- `surrogate.svg`: the Kriging model's mean and +-2 sd over the design variable, the evaluations and the sweep (1-D studies).\n- `history.csv`: every evaluation (design in physical units, objectives, constraints g <= 0, outputs).\n- `sweep.csv`: the dense sweep.\n- `best.json`: the optimum as `catcher evaluate --json` prints it (each statistic with its error and interval).\n- `history.json`, `cache.jsonl`, `study.toml`: what resumes and reproduces the run.");
     let readme = out.join("README.md");
     std::fs::write(&readme, md)?;
     Ok(readme)

@@ -251,3 +251,67 @@ fn ishigami_sobol_indices_match_the_closed_form() {
         assert!(s.first[i].std_error > 0.0 && s.first[i].std_error < 0.05);
     }
 }
+
+/// f(x, u) = (x - 1)^2 + x u with u ~ normal(0, 1), x in [0, 3]. The deterministic optimum
+/// (u at its nominal 0) is x = 1; the 0.9-quantile of f is (x - 1)^2 + x z_0.9 (f rises with
+/// u for x >= 0), minimised at x = 1 - z_0.9 / 2 = 0.359.
+struct RobustAnalytic {
+    u: Vec<f64>,
+    statistic: Statistic,
+}
+
+impl crate::objective::Objective for RobustAnalytic {
+    fn name(&self) -> String {
+        "robust-analytic".into()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(0.0, 3.0)]
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<crate::objective::Evaluation, String> {
+        let f: Vec<f64> = self.u.iter().map(|u| (x[0] - 1.0).powi(2) + x[0] * u).collect();
+        Ok(crate::objective::Evaluation {
+            objectives: vec![self.statistic.point(&f, true)],
+            ..Default::default()
+        })
+    }
+}
+
+#[test]
+fn robust_optimisation_finds_the_robust_optimum_not_the_deterministic_one() {
+    use crate::optim::{optimize_with, Driver, RunSettings};
+    let d = Distribution::parse("normal(0, 1)").unwrap();
+    let u: Vec<f64> =
+        unit_points(64, 1, Sampling::Sobol, 1).unwrap().iter().map(|p| d.quantile(p[0])).collect();
+    let q = Statistic::Quantile(0.9).point(&u, true);
+    let exact = 1.0 - normal_quantile(0.9) / 2.0;
+    assert!(
+        (1.0 - q / 2.0 - exact).abs() < 0.03,
+        "the sample set's optimum {} vs {exact}",
+        1.0 - q / 2.0
+    );
+    let p = RobustAnalytic { u, statistic: Statistic::Quantile(0.9) };
+    let nominal = RobustAnalytic { u: vec![0.0, 0.0], statistic: Statistic::Mean };
+    for estimate_nugget in [false, true] {
+        let ego = crate::optim::ego::Ego {
+            settings: crate::optim::ego::EgoSettings { estimate_nugget, ..Default::default() },
+        };
+        let settings = RunSettings {
+            budget: 20,
+            seed: 1,
+            batch_size: 1,
+            initial_points: Vec::new(),
+            target: None,
+        };
+        let r = optimize_with(Driver::new(&p, settings.clone()), &ego);
+        let x = r.best_record().unwrap().x[0];
+        assert!(
+            (x - (1.0 - q / 2.0)).abs() < 0.03,
+            "nugget {estimate_nugget}: robust x {x}, want {}",
+            1.0 - q / 2.0
+        );
+        let r = optimize_with(Driver::new(&nominal, settings), &ego);
+        let xd = r.best_record().unwrap().x[0];
+        assert!((xd - 1.0).abs() < 0.03, "deterministic x {xd}");
+        assert!((x - xd).abs() > 0.5);
+    }
+}
