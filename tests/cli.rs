@@ -134,3 +134,50 @@ fn help_explains_every_command() {
         assert!(out.contains(c), "{c} missing from --help");
     }
 }
+
+#[test]
+fn evaluate_json_on_fresh_samples_has_the_documented_keys() {
+    let dir = std::env::temp_dir().join(format!("catcher-cli-sampled-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("objectives/robust-damping.toml"),
+    )
+    .unwrap()
+    .replace(
+        "machine = \"../studies/reference-machine.toml\"",
+        &format!(
+            "machine = \"{}/studies/reference-machine.toml\"\nt_end = 0.012",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    );
+    let obj = dir.join("o.toml");
+    std::fs::write(&obj, text).unwrap();
+    let o = obj.to_str().unwrap();
+    let d = dir.to_str().unwrap();
+    let args =
+        ["evaluate", o, "--x", "10000", "--samples", "3", "--seed", "5", "--json", "--out", d];
+    let (code, out, err) = catcher(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["samples"], 3);
+    assert_eq!(v["failed"], 0);
+    assert!(v["x"]["support.radial_damping_n_s_per_m"].is_number());
+    let g = &v["objectives"][0];
+    assert_eq!(g["output"], "peak_radial_force_n");
+    assert_eq!(g["statistic"], "quantile(0.95)");
+    for k in ["value", "std_error"] {
+        assert!(g[k].is_number(), "objectives[0].{k}");
+    }
+    assert_eq!(g["interval"].as_array().unwrap().len(), 2);
+    let c = &v["constraints"][0];
+    assert_eq!(c["statistic"], "probability(min_air_gap_mm < 0.1)");
+    assert_eq!(c["limit"], 0.05);
+    assert!(c["value"].is_number() && c["holds"].is_boolean());
+    assert_eq!(c["interval"].as_array().unwrap().len(), 2);
+    // --samples on a file without [uncertainty] is refused.
+    let (code, _, err) =
+        catcher(&["evaluate", "objectives/peak-force.toml", "--x", "3500", "--samples", "8"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("no [uncertainty]"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

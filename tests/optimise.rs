@@ -91,6 +91,12 @@ fn study_with_parts_sweep_seeds_and_robustness_recheck() {
         assert!(text.contains(needle), "README lacks {needle:?}");
     }
     assert!(out.join("surrogate.svg").exists() && out.join("history.csv").exists());
+    // best.json: the optimum as `catcher evaluate --json` prints it.
+    let bj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("best.json")).unwrap()).unwrap();
+    assert_eq!(bj["objectives"][0]["value"].as_f64(), Some(best.f()));
+    assert_eq!(bj["objectives"][0]["statistic"], "value");
+    assert_eq!(bj["constraints"][0]["holds"], true);
     // A rerun is answered from the history and the cache: no new simulation.
     let (_, again) = OptimiseStudy::load(&s).unwrap().run(&out, None).unwrap();
     assert_eq!(again.simulations, 0);

@@ -50,6 +50,10 @@ pub struct NamedDesign {
     pub x: Vec<f64>,
 }
 
+/// Sobol indices at the optimum: the output, the inputs' names, the Saltelli base size and
+/// the indices (or why there are none).
+pub type SobolAtOptimum = (String, Vec<String>, usize, Result<SobolIndices, String>);
+
 /// What the `[population]` recheck found.
 pub struct Population {
     /// The fresh set's size and seed.
@@ -60,7 +64,7 @@ pub struct Population {
     pub designs: Vec<(String, Vec<f64>, SampledEvaluation)>,
     /// The indices at the optimum: the output, the inputs' names, the base size, the
     /// indices (or why there are none).
-    pub sobol: Option<(String, Vec<String>, usize, Result<SobolIndices, String>)>,
+    pub sobol: Option<SobolAtOptimum>,
     /// Simulations it needed (beyond the cache).
     pub simulations: usize,
 }

@@ -160,11 +160,11 @@ pub fn section(
             let holds = best.constraints.iter().all(|c| c.holds() == Some(true));
             let _ = writeln!(
                 md,
-                "\nThe robust optimum's `{}` {} on the fresh samples: {:.1}, {}; its constraints {} at confidence.",
+                "\nThe robust optimum's `{}` {} on the fresh samples: {:.1}{}; its constraints {} at confidence.",
                 g.output,
                 b.statistic,
                 b.estimate.value,
-                lines.join(", "),
+                if lines.is_empty() { String::new() } else { format!(", {}", lines.join(", ")) },
                 if holds { "all hold" } else { "do not all hold" }
             );
         }

@@ -216,7 +216,7 @@ impl Distribution {
                     return Err("weights must be finite and >= 0".into());
                 }
                 let s: f64 = w.iter().sum();
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     return Err(format!("weights sum to {s}: they must sum to a positive number"));
                 }
                 Distribution::Discrete {

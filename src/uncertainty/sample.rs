@@ -57,7 +57,7 @@ pub fn unit_points(
                     "Sobol sampling supports up to {SOBOL_MAX_DIM} uncertain inputs, {d} given"
                 ));
             }
-            let mut rng = crate::util::rng(seed, 0x5090_1);
+            let mut rng = crate::util::rng(seed, 0x0005_0901);
             let shift: Vec<u32> = (0..d).map(|_| rng.random::<u32>()).collect();
             let pts = sobol_points(n, d.max(1))?;
             Ok(pts

@@ -3,7 +3,8 @@
 //! Two independent sample matrices A and B (N rows, d columns: the first and the last d
 //! coordinates of a 2d-dimensional digitally shifted Sobol sequence) and, for each input
 //! i, the matrix AB_i (A with column i from B). With f over all N (d + 2) rows:
-//! first-order `S_i = mean(f_B (f_ABi - f_A)) / V` (Saltelli et al. 2010, Table 2 (b)),
+//! first-order `S_i = mean((f_B - mean f) (f_ABi - f_A)) / V` (Saltelli et al. 2010,
+//! Table 2 (b), with f_B centred, which leaves the expectation and cuts the variance),
 //! total `ST_i = mean((f_A - f_ABi)^2) / (2 V)` (Jansen 1999), V the variance of f over
 //! A and B. Errors: a seeded bootstrap over the N rows. The indices assume independent
 //! inputs; with a correlated pair they describe the independent unit-cube coordinates
@@ -65,7 +66,9 @@ fn indices(f: &[f64], rows: &[usize], n: usize, d: usize) -> (Vec<f64>, Vec<f64>
     let mut s1 = Vec::with_capacity(d);
     let mut st = Vec::with_capacity(d);
     for i in 0..d {
-        let a = rows.iter().map(|&r| fb(r) * (fab(i, r) - fa(r))).sum::<f64>() / m;
+        // f_B centred on the mean: the same expectation (E[f_ABi - f_A] = 0) with a far
+        // smaller variance when the output's mean is large against its spread.
+        let a = rows.iter().map(|&r| (fb(r) - mean) * (fab(i, r) - fa(r))).sum::<f64>() / m;
         let t = rows.iter().map(|&r| (fa(r) - fab(i, r)).powi(2)).sum::<f64>() / (2.0 * m);
         s1.push(a / var);
         st.push(t / var);
@@ -92,7 +95,7 @@ pub fn sobol_indices(
         return Err(format!("only {} complete rows of {n}", rows.len()));
     }
     let (s1, st, variance) = indices(f, &rows, n, d);
-    if !(variance > 0.0) {
+    if variance.is_nan() || variance <= 0.0 {
         return Err("the output does not vary over the samples".into());
     }
     let mut rng = crate::util::rng(seed, 0x5a17_e111);

@@ -16,7 +16,7 @@ fn normal_cdf_and_quantile_agree_with_tables() {
     assert!((normal_cdf(1.0) - 0.841_344_746).abs() < 2e-7);
     for p in [1e-6, 0.01, 0.3, 0.5, 0.9, 0.999] {
         assert!(
-            (normal_cdf(normal_quantile(p)) - p).abs() < 2e-7 * p.max(1e-3).min(1.0) + 1e-9,
+            (normal_cdf(normal_quantile(p)) - p).abs() < 2e-7 * p.clamp(1e-3, 1.0) + 1e-9,
             "p {p}"
         );
     }
