@@ -531,12 +531,15 @@ fn kill_after(mut c: Child, ms: u64) -> bool {
 #[test]
 fn killed_study_resumes_to_the_uninterrupted_result() {
     let d = tmp("killstudy");
-    let s = study_file(&d, 8, 0.05);
+    // Long enough (12 one-second drops: about 1.2 s on 2 idle cores today, and still longer
+    // than the latest seeded kill, 354 ms, at 0.08 s per drop) that a kill lands while the
+    // study runs on a quiet machine too, not only on a loaded one.
+    let s = study_file(&d, 12, 1.0);
     let s = s.to_str().unwrap();
     let (code, _, err) = run(&d, &["study", s, "--out", "ref", "--jobs", "1"]);
     assert_eq!(code, 0, "{err}");
     let reference = rows_without_wall(&d.join("ref/indices.csv"));
-    assert_eq!(reference.len(), 8);
+    assert_eq!(reference.len(), 12);
     let mut rng = Seeded(0x5eed_1234);
     let mut interrupted = 0;
     for _ in 0..4 {
@@ -564,7 +567,9 @@ fn killed_optimisation_resumes_to_the_uninterrupted_result() {
         return;
     }
     let d = tmp("killopt");
-    write(&d, "model.py", MODEL);
+    // Each evaluation takes at least 50 ms, so the 12-evaluation run outlasts the first
+    // seeded kill (144 ms) however fast the machine.
+    write(&d, "model.py", &format!("import time\ntime.sleep(0.05)\n{MODEL}"));
     external_objective(&d, "[[constraints]]\noutput = \"g\"\nop = \"<=\"\nvalue = 0.8\n", 5.0);
     write(
         &d,
