@@ -19,6 +19,7 @@
 pub mod bearing;
 pub mod design;
 pub mod drop;
+pub mod executor;
 pub mod machine;
 pub mod objective;
 pub mod optim;

@@ -14,6 +14,7 @@ mod optimise;
 mod pareto;
 mod report;
 mod study;
+mod worker;
 
 /// catcher: design the catcher bearings of machines on active magnetic bearings.
 ///
@@ -74,6 +75,12 @@ enum Command {
     Study(study::StudyArgs),
     /// Write a report from results on disk (e.g. `report paper`).
     Report(report::ReportArgs),
+    /// Evaluate one Slurm array task's requests (what `--executor slurm` submits).
+    ///
+    /// Reads DIR/batches/<batch>.json, evaluates the requests of task --task (default
+    /// $SLURM_ARRAY_TASK_ID) that have no result yet and writes DIR/results/<key>.json
+    /// atomically. Not for interactive use.
+    Worker(worker::WorkerArgs),
 }
 
 /// Run a parsed command line.
@@ -88,6 +95,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Bench(a) => bench::run(a),
         Command::Study(a) => study::run(a),
         Command::Report(a) => report::run(a),
+        Command::Worker(a) => worker::run(a),
     }
 }
 

@@ -1,0 +1,63 @@
+//! The local executor: a rayon pool on this machine (the default).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::{evaluate, Callbacks, Executor, ExecutorError, QueueCounts, Request};
+
+/// Evaluates a batch on a rayon pool of `jobs` threads. Each thread takes the next request
+/// from a shared counter, so requests start in batch order (callers order them, e.g. longest
+/// first); results do not depend on the thread count.
+pub struct LocalExecutor {
+    pool: rayon::ThreadPool,
+}
+
+impl LocalExecutor {
+    /// A pool of `jobs` threads (default: all cores).
+    pub fn new(jobs: Option<usize>) -> Result<Self, String> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.unwrap_or(0))
+            .build()
+            .map_err(|e| format!("thread pool: {e}"))?;
+        Ok(LocalExecutor { pool })
+    }
+}
+
+impl Executor for LocalExecutor {
+    fn run_batch(&self, requests: &[Request], callbacks: &Callbacks) -> Result<(), ExecutorError> {
+        let next = AtomicUsize::new(0);
+        let done = AtomicUsize::new(0);
+        let failed = AtomicUsize::new(0);
+        let threads = self.pool.current_num_threads();
+        let counts = |d: usize, f: usize| {
+            if let Some(c) = callbacks.on_counts {
+                let running = threads.min(requests.len() - d);
+                c(QueueCounts {
+                    queued: requests.len() - d - running,
+                    running,
+                    done: d,
+                    failed: f,
+                });
+            }
+        };
+        counts(0, 0);
+        self.pool.broadcast(|_| loop {
+            let k = next.fetch_add(1, Ordering::SeqCst);
+            let Some(r) = requests.get(k) else { break };
+            let resp = evaluate(r);
+            let bad = usize::from(!resp.ok());
+            (callbacks.on_result)(k, resp);
+            let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+            let f = failed.fetch_add(bad, Ordering::SeqCst) + bad;
+            counts(d, f);
+        });
+        Ok(())
+    }
+
+    fn describe(&self) -> String {
+        format!("local, {} threads", self.pool.current_num_threads())
+    }
+
+    fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+}
