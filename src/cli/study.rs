@@ -5,7 +5,8 @@ use std::process::ExitCode;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use catcher::study::{bench_parallel, run_study, Progress, RunConfig, StudySpec};
+use catcher::executor::ExecutorKind;
+use catcher::study::{bench_parallel, parse_shard, run_study, Progress, RunConfig, StudySpec};
 
 #[derive(Args, Debug)]
 pub struct StudyArgs {
@@ -32,6 +33,34 @@ pub struct StudyArgs {
     /// --bench 1,2) in temporary folders and print the wall times and the speed-up.
     #[arg(long, value_delimiter = ',')]
     bench: Vec<usize>,
+    /// Where the cases run: local (this machine's cores) or slurm (array jobs; the study
+    /// file's [executor] table, else its defaults). Default: the study file's, else local.
+    #[arg(long, value_enum)]
+    executor: Option<ExecutorArg>,
+    /// Run only every N-th case, starting with case K (1-based), into
+    /// DIR/indices.shard-K-of-N.csv (for schedulers other than Slurm: one job per shard on a
+    /// shared DIR). A run without --shard merges the shard files it finds in DIR first.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+}
+
+/// `--executor` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum ExecutorArg {
+    /// Threads on this machine.
+    Local,
+    /// Slurm array jobs.
+    Slurm,
+}
+
+impl ExecutorArg {
+    /// The executor kind.
+    pub fn kind(self) -> ExecutorKind {
+        match self {
+            ExecutorArg::Local => ExecutorKind::Local,
+            ExecutorArg::Slurm => ExecutorKind::Slurm,
+        }
+    }
 }
 
 pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
@@ -64,6 +93,9 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
         return Ok(ExitCode::SUCCESS);
     }
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&spec.name));
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let exec_spec = spec.executor.clone().with_override(a.executor.map(ExecutorArg::kind));
+    let executor = catcher::executor::build(&exec_spec, &out, a.jobs, &spec.name)?;
     let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(0);
         b.set_style(
@@ -81,14 +113,39 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
                 Progress::Started { to_run, .. } => b.set_length(*to_run as u64),
                 Progress::Finished { done, failed, .. } => {
                     b.set_position(*done as u64);
-                    b.set_message(format!("{failed} failed"));
+                    if executor.threads() > 0 {
+                        b.set_message(format!("{failed} failed"));
+                    }
                 }
+                Progress::Queue(q) if executor.threads() == 0 => b.set_message(format!(
+                    "{} queued, {} running, {} done, {} failed",
+                    q.queued, q.running, q.done, q.failed
+                )),
+                Progress::Queue(_) => {}
             }
         }
     };
-    let config =
-        RunConfig { jobs: a.jobs, limit: a.limit, fresh: a.fresh, progress: Some(&progress) };
-    let o = run_study(&spec, &out, &config).map_err(|e| e.to_string())?;
+    let config = RunConfig {
+        jobs: a.jobs,
+        limit: a.limit,
+        fresh: a.fresh,
+        progress: Some(&progress),
+        executor: Some(&*executor),
+        shard,
+    };
+    let o = match run_study(&spec, &out, &config) {
+        Ok(o) => o,
+        Err(e) => {
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            if catcher::executor::interrupted() {
+                eprintln!("catcher: {e}");
+                return Ok(ExitCode::from(130));
+            }
+            return Err(e.to_string());
+        }
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -96,8 +153,14 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
         println!("{:#}", o.table.to_json());
     } else {
         println!(
-            "study {}: {} cases, {} run now, {} finished before, {} failed; {:.1} s on {} threads",
-            spec.name, o.total, o.ran, o.skipped, o.failed, o.wall_seconds, o.threads
+            "study {}: {} cases, {} run now, {} finished before, {} failed; {:.1} s ({})",
+            spec.name,
+            o.total,
+            o.ran,
+            o.skipped,
+            o.failed,
+            o.wall_seconds,
+            executor.describe()
         );
         let st = o.table.column("status").expect("status column");
         for r in o.table.rows.iter().filter(|r| r[st] != "ok") {

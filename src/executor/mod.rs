@@ -223,22 +223,31 @@ impl ExecutorSpec {
     /// Read an `[executor]` table of `file` (the whole file's table is given; a missing
     /// table gives the local default). Errors name the file, the key and the value.
     pub fn from_file_table(table: &toml::Table, file: &Path) -> Result<Self, String> {
+        Self::from_table(table).map_err(|e| format!("{}: {e}", file.display()))
+    }
+
+    /// [`ExecutorSpec::from_file_table`] without the file name in the error.
+    pub fn from_table(table: &toml::Table) -> Result<Self, SpecError> {
         let Some(v) = table.get("executor") else { return Ok(ExecutorSpec::default()) };
         let spec: ExecutorSpec = serde_path_to_error::deserialize(v.clone()).map_err(|e| {
             let mut key = e.path().to_string();
             let msg = e.into_inner().to_string();
             if let Some(f) = msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
-                key =
-                    if key == "." || key.is_empty() { f.to_string() } else { format!("{key}.{f}") };
+                if key == "." || key.is_empty() {
+                    key = f.to_string();
+                } else if key != f && !key.ends_with(&format!(".{f}")) {
+                    key = format!("{key}.{f}");
+                }
             }
             let value = v
                 .as_table()
                 .and_then(|t| t.get(key.split('.').next().unwrap_or("")))
                 .map(|v| v.to_string())
                 .unwrap_or_else(|| v.to_string());
-            format!("{}: executor.{key} = {value}: {msg}", file.display())
+            let key = if key == "." { "executor".into() } else { format!("executor.{key}") };
+            SpecError { key, value, message: msg }
         })?;
-        spec.validate().map_err(|e| format!("{}: {e}", file.display()))?;
+        spec.validate()?;
         Ok(spec)
     }
 
@@ -299,7 +308,7 @@ impl Request {
 
 /// How an evaluation ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "status", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(tag = "status", rename_all = "snake_case")]
 pub enum Status {
     /// The drop ran to its end.
     Completed,
@@ -321,7 +330,6 @@ pub enum Status {
 
 /// The outputs of one evaluation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Response {
     /// How it ended.
     #[serde(flatten)]

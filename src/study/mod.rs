@@ -54,7 +54,9 @@ pub mod sobol;
 pub mod spec;
 pub mod table;
 
-pub use runner::{bench_parallel, run_study, Progress, RunConfig, StudyOutcome};
+pub use runner::{
+    bench_parallel, parse_shard, run_study, shard_file_name, Progress, RunConfig, StudyOutcome,
+};
 pub use spec::{machine_hash, CaseSpec, Range, ResolvedCase, SampleMethod, Scale, StudySpec};
 pub use table::StudyTable;
 

@@ -2,7 +2,6 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::Write;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -11,7 +10,8 @@ use std::time::Instant;
 use super::spec::{ResolvedCase, StudySpec};
 use super::table::{csv_line, header, StudyTable};
 use super::StudyError;
-use crate::drop::{simulate, simulate_with, ConstantStiffness, RunOptions, RunStatus, PI_NAMES};
+use crate::drop::PI_NAMES;
+use crate::executor::{Callbacks, Executor, LocalExecutor, QueueCounts, Request, Response, Status};
 
 /// What the runner reports while it works (for progress bars).
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +36,8 @@ pub enum Progress<'a> {
         /// Of those, failed ones.
         failed: usize,
     },
+    /// Where the cases of this run are (queued, running, done, failed), when it changes.
+    Queue(QueueCounts),
 }
 
 /// How to run a study.
@@ -51,6 +53,29 @@ pub struct RunConfig<'a> {
     pub fresh: bool,
     /// Called after each case, from worker threads.
     pub progress: Option<&'a (dyn Fn(&Progress) + Sync)>,
+    /// Where the cases run (default: a [`LocalExecutor`] of `jobs` threads).
+    pub executor: Option<&'a dyn Executor>,
+    /// Run only shard `K` of `N` (1-based): the cases whose index is `K-1` modulo `N`, into
+    /// `DIR/indices.shard-K-of-N.csv`. A run without a shard merges every shard file it
+    /// finds in `DIR` before running what is missing.
+    pub shard: Option<(usize, usize)>,
+}
+
+/// The file name of shard `k` of `n`'s table.
+pub fn shard_file_name(k: usize, n: usize) -> String {
+    format!("indices.shard-{k}-of-{n}.csv")
+}
+
+/// Parse `K/N` (1 <= K <= N).
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("--shard {s}: must be K/N with 1 <= K <= N, e.g. 2/8");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) =
+        (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
 }
 
 /// What a run did.
@@ -144,60 +169,42 @@ fn values_of(
         .collect()
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".to_string()
-    }
+/// A case's row (after the varied-key values) from its invalid machine.
+fn invalid_row(error: &str, mut row: Vec<String>) -> Vec<String> {
+    row.extend(std::iter::repeat_n(String::new(), PI_NAMES.len() + 3));
+    row.push(format!("invalid machine: {error}"));
+    row.push(String::new());
+    row
 }
 
-/// Simulate one case into its row (after the varied-key values).
-fn run_case(case: &ResolvedCase, mut row: Vec<String>) -> (Vec<String>, bool) {
-    let blank = PI_NAMES.len() + 3;
-    match &case.machine {
-        Err(e) => {
-            row.extend(std::iter::repeat_n(String::new(), blank));
-            row.push(format!("invalid machine: {e}"));
-            row.push(String::new());
+/// A case's row (after the varied-key values) from its evaluation.
+fn response_row(case: &ResolvedCase, r: &Response, mut row: Vec<String>) -> (Vec<String>, bool) {
+    let wall = r.wall_seconds;
+    match &r.status {
+        Status::Error { message } => {
+            row.extend(std::iter::repeat_n(String::new(), PI_NAMES.len() + 2));
+            row.push(format!("{wall}"));
+            row.push(message.clone());
+            row.push(case.hash.clone());
             (row, false)
         }
-        Ok(m) => {
-            let start = Instant::now();
-            let opts = RunOptions { t_end: Some(case.t_end), ..Default::default() };
-            let r = catch_unwind(AssertUnwindSafe(|| match case.cb_stiffness {
-                Some((kr, ka)) => simulate_with(m, Box::new(ConstantStiffness(kr, ka)), &opts),
-                None => simulate(m, &opts),
-            }));
-            let wall = start.elapsed().as_secs_f64();
-            match r {
-                Err(p) => {
-                    row.extend(std::iter::repeat_n(String::new(), blank - 1));
-                    row.push(format!("{wall}"));
-                    row.push(format!("simulator panicked: {}", panic_message(&*p)));
-                    row.push(case.hash.clone());
-                    (row, false)
-                }
-                Ok(r) => {
-                    for (_, v) in r.indices.pis() {
-                        row.push(format!("{v}"));
-                    }
-                    row.push(format!("{}", r.indices.backward_whirl_rpm));
-                    row.push(format!("{}", r.energy.residual_percent));
-                    row.push(format!("{wall}"));
-                    let ok = r.status == RunStatus::Completed;
-                    row.push(match &r.status {
-                        RunStatus::Completed => "ok".to_string(),
-                        RunStatus::Failed { t, reason } => {
-                            format!("simulation failed at t = {t} s: {reason}")
-                        }
-                    });
-                    row.push(case.hash.clone());
-                    (row, ok)
-                }
+        status => {
+            let v = |n: &str| r.values.get(n).map(|v| format!("{v}")).unwrap_or_default();
+            for n in PI_NAMES {
+                row.push(v(n));
             }
+            row.push(v("backward_whirl_rpm"));
+            row.push(v("energy_residual_percent"));
+            row.push(format!("{wall}"));
+            let ok = *status == Status::Completed;
+            row.push(match status {
+                Status::SimulationFailed { t, reason } => {
+                    format!("simulation failed at t = {t} s: {reason}")
+                }
+                _ => "ok".to_string(),
+            });
+            row.push(case.hash.clone());
+            (row, ok)
         }
     }
 }
@@ -233,7 +240,28 @@ pub fn run_study(
     let study_toml = out.join("study.toml");
     std::fs::write(&study_toml, spec.to_toml(out))
         .map_err(|e| StudyError::output(&study_toml, e))?;
-    let csv_path = out.join("indices.csv");
+    let csv_path = match config.shard {
+        Some((k, n)) => out.join(shard_file_name(k, n)),
+        None => out.join("indices.csv"),
+    };
+    let in_shard = |c: &ResolvedCase| config.shard.is_none_or(|(k, n)| c.index % n == k - 1);
+    // Tables to resume from: this run's own, and for a run without a shard every shard
+    // file in the folder (`catcher study --shard K/N` elsewhere, copied here).
+    let mut sources = vec![csv_path.clone()];
+    if config.shard.is_none() {
+        let mut shards: Vec<PathBuf> = std::fs::read_dir(out)
+            .map_err(|e| StudyError::output(out, e))?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                    n.starts_with("indices.shard-") && n.ends_with(".csv") && n.contains("-of-")
+                })
+            })
+            .collect();
+        shards.sort();
+        sources.extend(shards);
+    }
 
     // Resume: rows of an earlier run with the same case name and machine hash.
     let mut rows: Vec<Option<Vec<String>>> = vec![None; cases.len()];
@@ -249,17 +277,17 @@ pub fn run_study(
             }
         }
     }
-    if csv_path.exists() && !config.fresh {
-        let old = StudyTable::read(&csv_path)?;
+    for src in sources.iter().filter(|p| p.exists() && !config.fresh) {
+        let old = StudyTable::read(src)?;
         let (Some(ci), Some(hi)) = (old.column("case"), old.column("machine_hash")) else {
             return Err(StudyError::output(
-                &csv_path,
+                src,
                 "exists but has no case or machine_hash column: not a study table",
             ));
         };
         for r in &old.rows {
             let Some(c) = cases.iter().find(|c| c.name == r[ci]) else { continue };
-            if c.hash.is_empty() || c.hash != r[hi] || rows[c.index].is_some() {
+            if c.hash.is_empty() || c.hash != r[hi] || rows[c.index].is_some() || !in_shard(c) {
                 continue;
             }
             let mut row = vec![c.name.clone()];
@@ -275,7 +303,7 @@ pub fn run_study(
     kept.write_atomic(&csv_path)?;
 
     let mut pending: Vec<&ResolvedCase> =
-        cases.iter().filter(|c| rows[c.index].is_none()).collect();
+        cases.iter().filter(|c| rows[c.index].is_none() && in_shard(c)).collect();
     if let Some(l) = config.limit {
         pending.truncate(l);
     }
@@ -297,21 +325,8 @@ pub fn run_study(
     let file = Mutex::new(file);
     let done = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.jobs.unwrap_or(0))
-        .build()
-        .map_err(|e| StudyError::output(out, format!("thread pool: {e}")))?;
-    let threads = pool.current_num_threads();
-    // Each pool thread takes the next pending case from a shared counter, so the cases start
-    // in `pending` order (rayon's splitting of a parallel iterator would not keep it).
-    let next = AtomicUsize::new(0);
     let results: Mutex<Vec<CaseOutcome>> = Mutex::new(Vec::new());
-    pool.broadcast(|_| loop {
-        let k = next.fetch_add(1, Ordering::SeqCst);
-        let Some(c) = pending.get(k) else { break };
-        let mut row = vec![c.name.clone()];
-        row.extend(values_of(c, flats[c.index].as_ref(), &keys));
-        let (row, ok) = run_case(c, row);
+    let finished = |c: &ResolvedCase, row: Vec<String>, ok: bool| {
         debug_assert_eq!(row.len(), n_head);
         let written = {
             let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
@@ -325,14 +340,58 @@ pub fn run_study(
             p(&Progress::Finished { case: &c.name, ok, done: d, failed: fl });
         }
         results.lock().unwrap_or_else(|e| e.into_inner()).push(written.map(|_| (c.index, row)));
-    });
+    };
+    let row_start = |c: &ResolvedCase| {
+        let mut row = vec![c.name.clone()];
+        row.extend(values_of(c, flats[c.index].as_ref(), &keys));
+        row
+    };
+    // Invalid machines are rows at once; the others go to the executor as one batch, in
+    // `pending` order (the local executor starts them in that order).
+    let mut batch: Vec<&ResolvedCase> = Vec::new();
+    let mut requests: Vec<Request> = Vec::new();
+    for c in &pending {
+        match &c.machine {
+            Err(e) => finished(c, invalid_row(e, row_start(c)), false),
+            Ok(m) => {
+                requests.push(Request::drop(m, c.t_end, c.cb_stiffness));
+                batch.push(c);
+            }
+        }
+    }
+    let local;
+    let executor: &dyn Executor = match config.executor {
+        Some(e) => e,
+        None => {
+            local = LocalExecutor::new(config.jobs).map_err(|e| StudyError::output(out, e))?;
+            &local
+        }
+    };
+    let threads = executor.threads();
+    let on_result = |k: usize, r: Response| {
+        let c = batch[k];
+        let (row, ok) = response_row(c, &r, row_start(c));
+        finished(c, row, ok);
+    };
+    let on_counts = |q: QueueCounts| {
+        if let Some(p) = config.progress {
+            p(&Progress::Queue(q));
+        }
+    };
+    let run = if requests.is_empty() {
+        Ok(())
+    } else {
+        executor
+            .run_batch(&requests, &Callbacks { on_result: &on_result, on_counts: Some(&on_counts) })
+    };
+    run.map_err(|e| StudyError::output(out, e))?;
     let results = results.into_inner().unwrap_or_else(|e| e.into_inner());
     let ran = results.len();
     for r in results {
         let (i, row) = r?;
         rows[i] = Some(row);
     }
-    let complete = rows.iter().all(|r| r.is_some());
+    let complete = cases.iter().all(|c| !in_shard(c) || rows[c.index].is_some());
     let status = head.iter().position(|h| h == "status").expect("status column");
     let table = StudyTable { header: head, rows: rows.into_iter().flatten().collect() };
     if complete {
@@ -348,6 +407,8 @@ pub fn run_study(
         "failed": n_failed,
         "complete": complete,
         "threads": threads,
+        "executor": executor.describe(),
+        "shard": config.shard.map(|(k, n)| format!("{k}/{n}")),
         "wall_seconds": wall_seconds,
         "load_average_at_end": std::fs::read_to_string("/proc/loadavg")
             .ok()
@@ -358,7 +419,10 @@ pub fn run_study(
             .filter_map(|r| r[n_head - 3].parse::<f64>().ok())
             .sum::<f64>(),
     });
-    let run_json = out.join("run.json");
+    let run_json = match config.shard {
+        Some((k, n)) => out.join(format!("run.shard-{k}-of-{n}.json")),
+        None => out.join("run.json"),
+    };
     std::fs::write(&run_json, format!("{summary:#}\n"))
         .map_err(|e| StudyError::output(&run_json, e))?;
     Ok(StudyOutcome {

@@ -186,6 +186,8 @@ pub struct StudySpec {
     pub cases: Vec<CaseSpec>,
     /// The study file it was read from, if any.
     pub source: Option<PathBuf>,
+    /// Where the cases run (the file's `[executor]` table; default local).
+    pub executor: crate::executor::ExecutorSpec,
 }
 
 /// A case after resolution: its machine (or why it is invalid) and its hash.
@@ -236,6 +238,10 @@ struct StudyFile {
     grid: Option<toml::Table>,
     #[serde(default)]
     sample: Option<SampleEntry>,
+    /// Checked by `ExecutorSpec::from_file_table`.
+    #[serde(default)]
+    #[allow(dead_code)]
+    executor: Option<toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -339,6 +345,7 @@ impl StudySpec {
             record: Vec::new(),
             cases: Vec::new(),
             source: None,
+            executor: Default::default(),
         }
     }
 
@@ -614,6 +621,8 @@ impl StudySpec {
             record: f.record,
             cases,
             source: Some(path.to_path_buf()),
+            executor: crate::executor::ExecutorSpec::from_table(&table)
+                .map_err(|e| StudyError::field(path, &e.key, e.value, e.message))?,
         })
     }
 
