@@ -18,10 +18,17 @@ pub struct OptimiseArgs {
     /// Print {"best": {"x", "objectives", "constraints"}, "evaluations", "history_csv"}.
     #[arg(long)]
     json: bool,
+    /// Where the drops run: local (this machine) or slurm (each optimiser batch of q designs
+    /// times the scenarios as one array job; the file's [executor] table, else its
+    /// defaults). Default: the study file's, else local.
+    #[arg(long, value_enum)]
+    executor: Option<super::study::ExecutorArg>,
 }
 
 pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
-    let study = OptimiseStudy::load(&a.study)?;
+    let mut study = OptimiseStudy::load(&a.study)?;
+    study.spec.executor =
+        study.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
     let budget = study.spec.budget as u64;
     let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {

@@ -17,10 +17,17 @@ pub struct ParetoArgs {
     /// Print the front as a JSON array of {eval, x, objectives, constraints} on stdout.
     #[arg(long)]
     json: bool,
+    /// Where the drops run: local (this machine) or slurm (each optimiser batch of q designs
+    /// times the scenarios as one array job; the file's [executor] table, else its
+    /// defaults). Default: the study file's, else local.
+    #[arg(long, value_enum)]
+    executor: Option<super::study::ExecutorArg>,
 }
 
 pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
-    let study = ParetoStudy::load(&a.study)?;
+    let mut study = ParetoStudy::load(&a.study)?;
+    study.spec.executor =
+        study.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
     let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(study.spec.budget as u64);

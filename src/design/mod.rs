@@ -20,3 +20,20 @@ pub(crate) fn read_spec<T: serde::de::DeserializeOwned>(
     serde_path_to_error::deserialize(toml::Value::Table(table))
         .map_err(|e| format!("{}: {}: {}", path.display(), e.path(), e.inner()))
 }
+
+/// Run `problem`'s drops through the executor `spec` asks for (nothing to do for the local
+/// default: the problem evaluates in parallel itself). Slurm's shared folder is `out/slurm/`.
+pub(crate) fn attach_executor(
+    problem: crate::objective::DesignProblem,
+    spec: &crate::executor::ExecutorSpec,
+    out: &std::path::Path,
+    name: &str,
+) -> Result<crate::objective::DesignProblem, String> {
+    match spec.kind {
+        crate::executor::ExecutorKind::Local => Ok(problem),
+        crate::executor::ExecutorKind::Slurm => {
+            let e = crate::executor::SlurmExecutor::new(spec.clone(), out, name)?;
+            problem.with_executor(std::sync::Arc::new(e))
+        }
+    }
+}

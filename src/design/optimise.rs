@@ -52,6 +52,10 @@ pub struct OptimiseSpec {
     /// phases, and tabulate them: is the optimum robust or an accident of one drop?
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robustness: Option<RobustnessSpec>,
+    /// Where the drops run (`[executor]`: local by default, or Slurm array jobs). Not part
+    /// of the resume key: a Slurm run resumes a local one and gives the same history.
+    #[serde(default, skip_serializing)]
+    pub executor: crate::executor::ExecutorSpec,
 }
 
 /// The `[robustness]` table of a study: conditions to recheck the optimum under, as
@@ -240,6 +244,7 @@ impl OptimiseStudy {
         if spec.budget == 0 {
             return Err(format!("{}: budget = 0: must be at least 1", path.display()));
         }
+        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
         if spec.batch_size == 0 {
             return Err(format!("{}: batch_size = 0: must be at least 1", path.display()));
         }
@@ -315,6 +320,7 @@ impl OptimiseStudy {
         let OptimiseStudy { spec, path, problem } = self;
         let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
         let problem = prepare_output(out, problem, &study_toml)?;
+        let problem = super::attach_executor(problem, &spec.executor, out, &spec.name)?;
         let me = OptimiseStudy { spec, path, problem };
         let key = me.resume_key();
         let json = out.join("history.json");

@@ -94,6 +94,10 @@ pub struct ParetoSpec {
     /// (default true; ignored for external-program objectives).
     #[serde(default = "yes")]
     pub knee_drop: bool,
+    /// Where the drops run (`[executor]`: local by default, or Slurm array jobs). Not part
+    /// of the resume key: a Slurm run resumes a local one and gives the same history.
+    #[serde(default, skip_serializing)]
+    pub executor: crate::executor::ExecutorSpec,
 }
 
 fn parego() -> String {
@@ -227,6 +231,7 @@ impl ParetoStudy {
         if spec.budget < 2 {
             return fail("budget", &spec.budget, "must be at least 2");
         }
+        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
         if spec.batch_size == 0 {
             return fail("batch_size", &0, "must be at least 1");
         }
@@ -274,6 +279,7 @@ impl ParetoStudy {
         let ParetoStudy { spec, path, problem } = self;
         let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
         let problem = prepare_output(out, problem, &study_toml)?;
+        let problem = super::attach_executor(problem, &spec.executor, out, &spec.name)?;
         let me = ParetoStudy { spec, path, problem };
         let key = me.resume_key();
         let json = out.join("history.json");

@@ -129,6 +129,8 @@ pub struct DesignProblem {
     cache: Cache,
     simulations: AtomicUsize,
     cache_hits: AtomicUsize,
+    /// Where batches of drops run when not here (see [`DesignProblem::with_executor`]).
+    executor: Option<std::sync::Arc<dyn crate::executor::Executor>>,
 }
 
 fn ferr(file: &Path, key: &str, value: impl ToString, msg: impl Into<String>) -> ObjectiveError {
@@ -378,6 +380,7 @@ impl DesignProblem {
             cache: Cache::memory(),
             simulations: AtomicUsize::new(0),
             cache_hits: AtomicUsize::new(0),
+            executor: None,
         };
         // Every design variable's bounds must give a valid machine (e.g. no negative mass).
         if matches!(p.kind, Kind::Simulator { .. }) {
@@ -527,8 +530,28 @@ impl DesignProblem {
 
     /// Evaluate a physical design: every scenario, then aggregate.
     pub fn evaluate_physical(&self, x: &[f64]) -> Result<Evaluation, String> {
+        if let Some(e) = &self.executor {
+            return self.evaluate_physical_batch_on(&**e, &[x.to_vec()]).remove(0);
+        }
         let per: Vec<Result<BTreeMap<String, f64>, String>> =
             self.scenarios.par_iter().map(|s| self.run_one(x, s)).collect();
+        self.aggregate(per)
+    }
+
+    /// Evaluate physical designs (every scenario of each), through the executor when one is
+    /// set (one batch of designs x scenarios), else in parallel here.
+    pub fn evaluate_physical_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        match &self.executor {
+            Some(e) => self.evaluate_physical_batch_on(&**e, xs),
+            None => xs.par_iter().map(|x| self.evaluate_physical(x)).collect(),
+        }
+    }
+
+    /// Aggregate one design's per-scenario outputs into its evaluation.
+    fn aggregate(
+        &self,
+        per: Vec<Result<BTreeMap<String, f64>, String>>,
+    ) -> Result<Evaluation, String> {
         let mut ok = Vec::with_capacity(per.len());
         for (i, r) in per.into_iter().enumerate() {
             match r {
@@ -627,7 +650,9 @@ impl DesignProblem {
             values: values.to_vec(),
             aggregate: Aggregate::Worst,
         });
-        DesignProblem::from_spec(spec, &self.path)
+        let mut p = DesignProblem::from_spec(spec, &self.path)?;
+        p.executor = self.executor.clone();
+        Ok(p)
     }
 
     /// A single-objective view: the weighted sum of `objective / scale`.
@@ -663,6 +688,10 @@ impl Objective for DesignProblem {
     }
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
         self.evaluate_physical(&self.physical(u))
+    }
+    fn evaluate_batch(&self, us: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        let xs: Vec<Vec<f64>> = us.iter().map(|u| self.physical(u)).collect();
+        self.evaluate_physical_batch(&xs)
     }
     fn objective_components(&self, e: &Evaluation) -> Option<Vec<f64>> {
         let names = self.objective_part_names();
@@ -707,8 +736,17 @@ impl Objective for Scalarized<'_> {
         let parts = self.0.objective_components(e)?;
         Some(parts.into_iter().map(|v| g.weight * v / g.scale).collect())
     }
+    fn evaluate_batch(&self, us: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        self.0.evaluate_batch(us).into_iter().map(|e| self.scalarize(e?)).collect()
+    }
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
-        let mut e = self.0.evaluate(u)?;
+        self.scalarize(self.0.evaluate(u)?)
+    }
+}
+
+impl Scalarized<'_> {
+    /// The weighted sum of an evaluation's objectives.
+    fn scalarize(&self, mut e: Evaluation) -> Result<Evaluation, String> {
         let s: f64 = e
             .objectives
             .iter()
@@ -772,6 +810,7 @@ fn set_value(
     apply_override(t, file, key, &text).map_err(ObjectiveError::Machine)
 }
 
+mod remote;
 #[cfg(test)]
 mod tests;
 

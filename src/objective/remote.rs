@@ -1,0 +1,115 @@
+//! Evaluating designs through an [`Executor`] (e.g. Slurm): a batch of q designs times the
+//! objective's scenarios goes out as one batch of drop requests; the cache is consulted
+//! before and filled after, as for a local evaluation, so the numbers and the cache are the
+//! same whichever executor ran the drops.
+
+use std::collections::BTreeMap;
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+
+use super::{DesignProblem, Evaluation, Kind, SIMULATOR_VERSION};
+use crate::executor::{run_collect, Executor, ExecutorError, Request, Status};
+
+type Outputs = Result<BTreeMap<String, f64>, String>;
+
+impl DesignProblem {
+    /// Run this problem's drops through `executor` from now on (every evaluation, single or
+    /// batch; the robustness and sweep checks too). Only drop-simulator objectives: an
+    /// objective running an external program is refused.
+    ///
+    /// An interrupt while a batch is out (Ctrl-C: the Slurm executor cancels its jobs)
+    /// ends the process with status 130 after saying so: the history and cache written so
+    /// far stand, and a rerun resumes from them and from the results on disk.
+    pub fn with_executor(mut self, executor: Arc<dyn Executor>) -> Result<Self, String> {
+        if matches!(self.kind, Kind::External { .. }) {
+            return Err(format!(
+                "{}: [executor]: {} can only run the drop simulator; this objective runs an \
+                 external program (use the local executor)",
+                self.path.display(),
+                executor.describe()
+            ));
+        }
+        self.executor = Some(executor);
+        Ok(self)
+    }
+
+    /// Evaluate physical designs with every scenario's drop run by `executor`.
+    pub(super) fn evaluate_physical_batch_on(
+        &self,
+        executor: &dyn Executor,
+        xs: &[Vec<f64>],
+    ) -> Vec<Result<Evaluation, String>> {
+        let ns = self.scenarios.len();
+        // Per design and scenario: the outputs (cache hit or invalid machine), or a request.
+        let mut per: Vec<Vec<Option<Outputs>>> = vec![vec![None; ns]; xs.len()];
+        let mut requests = Vec::new();
+        let mut slots: Vec<(usize, usize, String)> = Vec::new();
+        for (i, x) in xs.iter().enumerate() {
+            for (j, sc) in self.scenarios.iter().enumerate() {
+                let m = match self.machine_for(x, sc) {
+                    Ok(m) => m,
+                    Err(e) => {
+                        per[i][j] = Some(Err(e.to_string()));
+                        continue;
+                    }
+                };
+                let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
+                let key = format!(
+                    "{:016x}",
+                    crate::util::fnv1a64(
+                        format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
+                    )
+                );
+                if let Some(v) = self.cache.get(&key) {
+                    self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                    per[i][j] = Some(v);
+                    continue;
+                }
+                requests.push(Request::drop(&m, t_end, None));
+                slots.push((i, j, key));
+            }
+        }
+        if !requests.is_empty() {
+            self.simulations.fetch_add(requests.len(), Ordering::SeqCst);
+            let responses = match run_collect(executor, &requests) {
+                Ok(r) => r,
+                Err(ExecutorError::Interrupted { jobs }) => {
+                    eprintln!(
+                        "catcher: interrupted: cancelled Slurm job(s) {jobs}; run again to \
+                         resume from the history and the results on disk"
+                    );
+                    std::process::exit(130);
+                }
+                Err(e) => {
+                    let msg = e.to_string();
+                    requests.iter().map(|_| crate::executor::Response::error(&msg)).collect()
+                }
+            };
+            for ((i, j, key), r) in slots.into_iter().zip(responses) {
+                let out: Outputs = match r.status {
+                    Status::Completed => Ok(r.values),
+                    Status::SimulationFailed { reason, .. } => {
+                        Err(format!("simulation failed: {reason}"))
+                    }
+                    Status::Error { message } => Err(message),
+                };
+                // Only the simulator's own answers are cached (a lost Slurm task is not).
+                let cacheable =
+                    out.is_ok() || out.as_ref().is_err_and(|e| e.starts_with("simulation failed"));
+                if cacheable {
+                    if let Err(e) = self.cache.put(&key, &out) {
+                        eprintln!("warning: cache not written: {e}");
+                    }
+                }
+                per[i][j] = Some(out);
+            }
+        }
+        per.into_iter()
+            .map(|row| {
+                let row: Vec<Outputs> =
+                    row.into_iter().map(|o| o.expect("every scenario answered")).collect();
+                self.aggregate(row)
+            })
+            .collect()
+    }
+}
