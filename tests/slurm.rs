@@ -1,0 +1,336 @@
+//! Studies and optimisations through a real Slurm cluster (`ci/slurm-up.sh` starts a
+//! single-node one; `.ci/run` then sets `CATCHER_SLURM_TESTS=1`). Without that variable, or
+//! without `sbatch`, every test here says why it is skipped and passes.
+//!
+//! What is checked: a shortened copy of the paper study through Slurm gives the local
+//! `indices.csv` (apart from the timing column); an EGO run with batches of 3 gives the local
+//! history; a cancelled array task is resubmitted and the study completes; a case that fails
+//! in the simulator is one failed row, and a task that always fails ends, after its retries,
+//! as one failed row naming the Slurm state, exit code and stderr; an interrupted
+//! `catcher study` leaves no job in the queue and a rerun completes from the results on disk.
+//! Drops are 10-20 ms of simulated time.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use catcher::executor::{ExecutorKind, ExecutorSpec, SlurmExecutor};
+use catcher::study::{run_study, RunConfig, StudySpec, StudyTable};
+
+const CATCHER: &str = env!("CARGO_BIN_EXE_catcher");
+
+/// Why the Slurm tests cannot run here, if they cannot.
+fn skip(test: &str) -> bool {
+    let why = if std::env::var("CATCHER_SLURM_TESTS").ok().as_deref() != Some("1") {
+        Some("CATCHER_SLURM_TESTS=1 is not set (ci/slurm-up.sh starts a test cluster; .ci/run sets it)")
+    } else if !catcher::executor::slurm::sbatch_available() {
+        Some("sbatch is not on the PATH")
+    } else {
+        None
+    };
+    if let Some(w) = why {
+        eprintln!("skipped {test}: {w}");
+        return true;
+    }
+    false
+}
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("catcher-slurm-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn slurm(worker: Vec<String>, tasks_per_job: usize, retries: usize) -> ExecutorSpec {
+    ExecutorSpec {
+        kind: ExecutorKind::Slurm,
+        tasks_per_job,
+        retries,
+        worker_command: Some(worker),
+        poll_seconds: 0.25,
+        time_limit: "00:05:00".into(),
+        ..Default::default()
+    }
+}
+
+/// The worker after a pause of `s` seconds (so a test can act while tasks run).
+fn slow_worker(s: f64) -> Vec<String> {
+    vec!["sh".into(), "-c".into(), format!("sleep {s}; exec \"$0\" \"$@\""), CATCHER.into()]
+}
+
+/// A table without its timing column.
+fn without_timing(t: &StudyTable) -> Vec<Vec<String>> {
+    let w = t.column("wall_seconds").unwrap();
+    t.rows
+        .iter()
+        .map(|r| r.iter().enumerate().filter(|(i, _)| *i != w).map(|(_, v)| v.clone()).collect())
+        .collect()
+}
+
+/// Jobs of `name` in the queue.
+fn queued(name: &str) -> Vec<String> {
+    let o = Command::new("squeue").args(["-h", "-r", "-n", name, "-o", "%i %T"]).output().unwrap();
+    String::from_utf8_lossy(&o.stdout).lines().map(|l| l.trim().to_string()).collect()
+}
+
+fn wait_for(what: &str, limit: Duration, mut f: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !f() {
+        assert!(t0.elapsed() < limit, "{what}: not within {limit:?}");
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
+/// A small list study on the reference machine.
+fn small_study(name: &str, n: usize, t_end: f64) -> StudySpec {
+    let mut s = StudySpec::new(name, repo("studies/reference-machine.toml"))
+        .with_t_end(t_end)
+        .with_fixed("magnetic_bearing.side_load_x_n", 0.0);
+    for i in 0..n {
+        s = s.case(
+            catcher::study::CaseSpec::new(format!("c{i}"))
+                .set("support.radial_damping_n_s_per_m", 1000.0 * (1.0 + 3.0 * i as f64)),
+        );
+    }
+    s
+}
+
+#[test]
+fn paper_study_through_slurm_equals_the_local_run() {
+    if skip("paper_study_through_slurm_equals_the_local_run") {
+        return;
+    }
+    let text = std::fs::read_to_string(repo("studies/paper.toml")).unwrap();
+    let text = text
+        .replace("t_end = 1.0", "t_end = 0.02")
+        .replace("name = \"paper\"", "name = \"paper-slurm-test\"");
+    assert!(text.contains("t_end = 0.02"));
+    let spec = StudySpec::parse(&text, &repo("studies/paper.toml")).unwrap();
+    assert_eq!(spec.cases.len(), 19);
+    let d = tmp("paper");
+    let t0 = Instant::now();
+    let local = run_study(&spec, &d.join("local"), &RunConfig::default()).unwrap();
+    let local_wall = t0.elapsed().as_secs_f64();
+    let exec = SlurmExecutor::new(slurm(vec![CATCHER.into()], 4, 1), &d.join("slurm"), &spec.name)
+        .unwrap();
+    let t0 = Instant::now();
+    let remote = run_study(
+        &spec,
+        &d.join("slurm"),
+        &RunConfig { executor: Some(&exec), ..Default::default() },
+    )
+    .unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    assert!(remote.complete && local.complete);
+    assert_eq!(remote.failed, local.failed);
+    assert_eq!(without_timing(&remote.table), without_timing(&local.table));
+    // Same file on disk, apart from the timing column.
+    let a = StudyTable::read(&d.join("local/indices.csv")).unwrap();
+    let b = StudyTable::read(&d.join("slurm/indices.csv")).unwrap();
+    assert_eq!(a.header, b.header);
+    assert_eq!(without_timing(&a), without_timing(&b));
+    // 19 cases, 4 per task: 5 array tasks in one job.
+    let batch = std::fs::read_to_string(d.join("slurm/slurm/batches/b0001.json")).unwrap();
+    let batch: catcher::executor::worker::BatchFile = serde_json::from_str(&batch).unwrap();
+    assert_eq!((batch.requests.len(), batch.n_tasks()), (19, 5));
+    assert!(!d.join("slurm/slurm/batches/b0002.json").exists(), "nothing was resubmitted");
+    let cpus = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) as f64;
+    eprintln!(
+        "paper study (19 cases, t_end 0.02 s): local {local_wall:.2} s, through Slurm {wall:.2} s \
+         (5 array tasks of 4 cases on {cpus} CPUs): overhead {:.2} s per array task",
+        (wall - local_wall) * cpus / 5.0
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn ego_batches_through_slurm_give_the_local_history() {
+    if skip("ego_batches_through_slurm_give_the_local_history") {
+        return;
+    }
+    let d = tmp("ego");
+    std::fs::write(
+        d.join("obj.toml"),
+        format!(
+            r#"name = "ego-slurm-test"
+machine = "{}"
+t_end = 0.01
+[fixed]
+"magnetic_bearing.side_load_x_n" = 0.0
+[[variables]]
+key = "support.radial_damping_n_s_per_m"
+lower = 500.0
+upper = 100000.0
+scale = "log"
+[scenarios]
+keys = ["contact.dynamic_friction"]
+values = [[0.1], [0.3]]
+aggregate = "worst"
+[[objectives]]
+output = "peak_radial_force_n"
+sense = "minimize"
+"#,
+            repo("studies/reference-machine.toml").display()
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("study.toml"),
+        "name = \"ego-slurm-test\"\nobjective = \"obj.toml\"\noptimizer = \"ego\"\nbudget = 9\n\
+         seed = 3\nbatch_size = 3\n[ego]\nn_init = 3\n",
+    )
+    .unwrap();
+    let study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
+    let (_, local) = study.run(&d.join("local"), None).unwrap();
+    let mut study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
+    study.spec.executor = slurm(vec![CATCHER.into()], 2, 1);
+    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
+    let (a, b) = (&local.run.history.records, &remote.run.history.records);
+    assert_eq!(a.len(), 9);
+    assert_eq!(a.len(), b.len());
+    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
+        assert_eq!(ra.x, rb.x, "design {i}");
+        assert_eq!(ra.result, rb.result, "design {i}");
+    }
+    // Initial design of 3 then two batches of 3, each one array job of 6 drops (3 designs x
+    // 2 scenarios).
+    for b in ["b0001", "b0002", "b0003"] {
+        let t = std::fs::read_to_string(d.join(format!("slurm/slurm/batches/{b}.json"))).unwrap();
+        let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
+        assert_eq!(f.requests.len(), 6, "{b}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_cancelled_task_is_resubmitted_and_the_study_completes() {
+    if skip("a_cancelled_task_is_resubmitted_and_the_study_completes") {
+        return;
+    }
+    let d = tmp("cancel");
+    let spec = small_study("cancel-slurm-test", 4, 0.01);
+    let exec =
+        SlurmExecutor::new(slurm(slow_worker(4.0), 1, 2), &d.join("slurm"), &spec.name).unwrap();
+    let name = exec.job_name().to_string();
+    let killed = std::thread::scope(|s| {
+        let h = s.spawn(|| {
+            run_study(
+                &spec,
+                &d.join("slurm"),
+                &RunConfig { executor: Some(&exec), ..Default::default() },
+            )
+        });
+        let mut victim = String::new();
+        wait_for("a running task", Duration::from_secs(120), || {
+            if let Some(l) = queued(&name).iter().find(|l| l.ends_with("RUNNING")) {
+                victim = l.split_whitespace().next().unwrap().to_string();
+                true
+            } else {
+                false
+            }
+        });
+        let st = Command::new("scancel").arg(&victim).status().unwrap();
+        assert!(st.success());
+        (h.join().unwrap().unwrap(), victim)
+    });
+    let (o, victim) = killed;
+    assert!(o.complete, "complete after {victim} was cancelled");
+    assert_eq!(o.failed, 0, "{:?}", o.table.rows);
+    assert!(d.join("slurm/slurm/batches/b0002.json").exists(), "a second array job resubmitted it");
+    let local = run_study(&spec, &d.join("local"), &RunConfig::default()).unwrap();
+    assert_eq!(without_timing(&o.table), without_timing(&local.table));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run() {
+    if skip("failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run") {
+        return;
+    }
+    let d = tmp("fail");
+    // A case the simulator gives up on (its step budget runs out): one failed row, no retry.
+    let spec = small_study("diverge-slurm-test", 2, 0.01)
+        .case(catcher::study::CaseSpec::new("diverges").set("simulation.max_steps", 20i64));
+    let exec =
+        SlurmExecutor::new(slurm(vec![CATCHER.into()], 2, 2), &d.join("a"), &spec.name).unwrap();
+    let o =
+        run_study(&spec, &d.join("a"), &RunConfig { executor: Some(&exec), ..Default::default() })
+            .unwrap();
+    assert!(o.complete);
+    assert_eq!(o.failed, 1);
+    let st = o.table.text("diverges", "status").unwrap();
+    assert!(st.starts_with("simulation failed"), "{st}");
+    assert!(!d.join("a/slurm/batches/b0002.json").exists(), "a simulator failure is not retried");
+    // A task that always fails: retried once, then one failed row with Slurm's account.
+    let spec = small_study("always-fails-slurm-test", 1, 0.01);
+    let worker = vec!["sh".into(), "-c".into(), "echo 'node on fire' >&2; exit 3".into()];
+    let exec = SlurmExecutor::new(slurm(worker, 1, 1), &d.join("b"), &spec.name).unwrap();
+    let t0 = Instant::now();
+    let o =
+        run_study(&spec, &d.join("b"), &RunConfig { executor: Some(&exec), ..Default::default() })
+            .unwrap();
+    assert!(t0.elapsed() < Duration::from_secs(120));
+    assert!(o.complete);
+    assert_eq!(o.failed, 1);
+    let st = o.table.text("c0", "status").unwrap();
+    for want in ["after 2 attempts", "state FAILED", "exit code 3:0", "node on fire"] {
+        assert!(st.contains(want), "{want:?} not in {st}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn an_interrupted_study_leaves_no_job_and_resumes() {
+    if skip("an_interrupted_study_leaves_no_job_and_resumes") {
+        return;
+    }
+    let d = tmp("interrupt");
+    let name = "interrupt-slurm-test";
+    let worker: Vec<String> = slow_worker(3.0);
+    let study = format!(
+        "name = \"{name}\"\nbase = \"{}\"\nt_end = 0.01\n[grid]\n\"support.radial_damping_n_s_per_m\" = [900.0, 3000.0, 9000.0, 27000.0]\n\
+         [executor]\nkind = \"slurm\"\ntasks_per_job = 1\npoll_seconds = 0.25\nworker_command = {:?}\n",
+        repo("studies/reference-machine.toml").display(),
+        worker
+    );
+    std::fs::write(d.join("s.toml"), study).unwrap();
+    let out = d.join("out");
+    let mut child = Command::new(CATCHER)
+        .args(["study", d.join("s.toml").to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let job = format!("catcher-{name}");
+    wait_for("the array job in the queue", Duration::from_secs(60), || !queued(&job).is_empty());
+    let st = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(st.success());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted: cancelled Slurm job(s)"), "{err}");
+    wait_for("an empty queue", Duration::from_secs(30), || queued(&job).is_empty());
+    // Rerun: completes, and equals a local run.
+    let again = Command::new(CATCHER)
+        .args(["study", d.join("s.toml").to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let local = Command::new(CATCHER)
+        .args(["study", d.join("s.toml").to_str().unwrap(), "--out"])
+        .arg(d.join("local"))
+        .args(["--executor", "local"])
+        .output()
+        .unwrap();
+    assert!(local.status.success());
+    let a = StudyTable::read(&out.join("indices.csv")).unwrap();
+    let b = StudyTable::read(&d.join("local/indices.csv")).unwrap();
+    assert_eq!(a.rows.len(), 4);
+    assert_eq!(without_timing(&a), without_timing(&b));
+    let _ = std::fs::remove_dir_all(&d);
+}
