@@ -32,8 +32,8 @@ pub(crate) fn attach_executor(
     match spec.kind {
         crate::executor::ExecutorKind::Local => Ok(problem),
         crate::executor::ExecutorKind::Slurm => {
-            let e = crate::executor::SlurmExecutor::new(spec.clone(), out, name)?;
-            problem.with_executor(std::sync::Arc::new(e))
+            let e = crate::executor::build(spec, out, None, name)?;
+            problem.with_executor(std::sync::Arc::from(e))
         }
     }
 }

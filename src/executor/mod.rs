@@ -498,7 +498,14 @@ pub fn build(
 ) -> Result<Box<dyn Executor>, String> {
     match spec.kind {
         ExecutorKind::Local => Ok(Box::new(LocalExecutor::new(jobs)?)),
-        ExecutorKind::Slurm => Ok(Box::new(SlurmExecutor::new(spec.clone(), out, name)?)),
+        ExecutorKind::Slurm => {
+            if !slurm::sbatch_available() {
+                return Err("executor slurm: `sbatch --version` does not run here: is this a \
+                            Slurm login node (sbatch on the PATH)?"
+                    .into());
+            }
+            Ok(Box::new(SlurmExecutor::new(spec.clone(), out, name)?))
+        }
     }
 }
 

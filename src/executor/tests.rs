@@ -144,3 +144,23 @@ fn the_worker_writes_results_that_the_watcher_reads() {
     assert!(e.contains("task 1 does not exist"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_study_files_executor_table_is_validated_with_the_file_key_and_value() {
+    let base = format!("{}/studies/reference-machine.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = |exec: &str| {
+        format!("name = \"s\"\nbase = \"{base}\"\n[[case]]\nname = \"a\"\n[executor]\n{exec}\n")
+    };
+    let p = Path::new("/x/study.toml");
+    let s =
+        crate::study::StudySpec::parse(&text("kind = \"slurm\"\ntasks_per_job = 8"), p).unwrap();
+    assert_eq!((s.executor.kind, s.executor.tasks_per_job), (ExecutorKind::Slurm, 8));
+    let e = crate::study::StudySpec::parse(&text("time_limit = \"soon\""), p).unwrap_err();
+    let e = e.to_string();
+    assert!(
+        e.starts_with("/x/study.toml: executor.time_limit = \"soon\": must be a Slurm time limit"),
+        "{e}"
+    );
+    let e = crate::study::StudySpec::parse(&text("max_concurent = 3"), p).unwrap_err().to_string();
+    assert!(e.contains("executor.max_concurent = 3: unknown field"), "{e}");
+}

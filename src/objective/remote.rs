@@ -17,7 +17,8 @@ impl DesignProblem {
     /// batch; the robustness and sweep checks too). Only drop-simulator objectives: an
     /// objective running an external program is refused.
     ///
-    /// An interrupt while a batch is out (Ctrl-C: the Slurm executor cancels its jobs)
+    /// An executor that fails (sbatch refuses a job) ends the process with status 2, and
+    /// an interrupt while a batch is out (Ctrl-C: the Slurm executor cancels its jobs)
     /// ends the process with status 130 after saying so: the history and cache written so
     /// far stand, and a rerun resumes from them and from the results on disk.
     pub fn with_executor(mut self, executor: Arc<dyn Executor>) -> Result<Self, String> {
@@ -81,8 +82,9 @@ impl DesignProblem {
                     std::process::exit(130);
                 }
                 Err(e) => {
-                    let msg = e.to_string();
-                    requests.iter().map(|_| crate::executor::Response::error(&msg)).collect()
+                    // Not a failed design: recording it as one would poison the history.
+                    eprintln!("error: {e}");
+                    std::process::exit(2);
                 }
             };
             for ((i, j, key), r) in slots.into_iter().zip(responses) {
