@@ -42,7 +42,7 @@ chmod 0755 /run/munge
 chmod 0400 /etc/munge/munge.key
 if ! munge -n >/dev/null 2>&1; then
     log "starting munged"
-    runuser -u munge -- /usr/sbin/munged
+    runuser -u munge -- /usr/sbin/munged --force
     for _ in $(seq 50); do munge -n >/dev/null 2>&1 && break; sleep 0.1; done
 fi
 munge -n | unmunge >/dev/null

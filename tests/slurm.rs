@@ -29,7 +29,10 @@ fn skip(test: &str) -> bool {
         None
     };
     if let Some(w) = why {
-        eprintln!("skipped {test}: {w}");
+        // Straight to stderr (not eprintln!, which the test harness captures): a skipped
+        // test says so in a plain `cargo test` too.
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr(), "skipped {test}: {w}");
         return true;
     }
     false
