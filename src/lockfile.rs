@@ -27,6 +27,7 @@ pub const LOCK_FILE: &str = "catcher.lock";
 pub struct DirLock {
     dir: PathBuf,
     file: File,
+    shared: bool,
 }
 
 impl DirLock {
@@ -39,7 +40,11 @@ impl DirLock {
 impl Drop for DirLock {
     fn drop(&mut self) {
         // Leave the file (see the module docs); empty it so it names no pid, then unlock.
-        let _ = self.file.set_len(0);
+        // (A shared holder leaves the pids: the others may still run; the next exclusive
+        // holder rewrites the file.)
+        if !self.shared {
+            let _ = self.file.set_len(0);
+        }
         let _ = self.file.unlock();
     }
 }
@@ -53,13 +58,28 @@ fn held() -> &'static Mutex<HashMap<PathBuf, Weak<DirLock>>> {
 /// it (the message names that process's pid) or when the lock file cannot be created; the
 /// message does not repeat the folder: callers prefix it.
 pub fn lock_dir(dir: &Path) -> Result<Arc<DirLock>, String> {
+    take(dir, LOCK_FILE, false)
+}
+
+/// The locks of one shard of a study (`catcher study --shard K/N`): a **shared** lock on the
+/// folder's `catcher.lock`, so that the shards of one study run side by side in one folder
+/// while a plain (merging) run of that folder is refused until they end, and an exclusive
+/// lock on `catcher.shard-K-of-N.lock`, so that the same shard never runs twice at once.
+pub fn lock_shard(dir: &Path, k: usize, n: usize) -> Result<[Arc<DirLock>; 2], String> {
+    let folder = take(dir, LOCK_FILE, true)?;
+    let own = take(dir, &format!("catcher.shard-{k}-of-{n}.lock"), false)?;
+    Ok([folder, own])
+}
+
+/// Take lock file `name` in `dir`, exclusive or shared.
+fn take(dir: &Path, name: &str, shared: bool) -> Result<Arc<DirLock>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create the folder: {e}"))?;
     let canon = dir.canonicalize().map_err(|e| e.to_string())?;
+    let path = canon.join(name);
     let mut map = held().lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(l) = map.get(&canon).and_then(Weak::upgrade) {
+    if let Some(l) = map.get(&path).and_then(Weak::upgrade) {
         return Ok(l);
     }
-    let path = canon.join(LOCK_FILE);
     let mut file = OpenOptions::new()
         .read(true)
         .write(true)
@@ -67,14 +87,17 @@ pub fn lock_dir(dir: &Path) -> Result<Arc<DirLock>, String> {
         .truncate(false)
         .open(&path)
         .map_err(|e| format!("cannot open the lock file {}: {e}", path.display()))?;
-    match file.try_lock() {
+    let attempt = if shared { file.try_lock_shared() } else { file.try_lock() };
+    match attempt {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
             let mut text = String::new();
             let _ = file.read_to_string(&mut text);
-            let holder = match text.trim().parse::<u32>() {
-                Ok(pid) => format!("pid {pid}"),
-                Err(_) => "a process that is just starting".to_string(),
+            let pids: Vec<&str> = text.split_whitespace().collect();
+            let holder = if pids.is_empty() || pids.iter().any(|p| p.parse::<u32>().is_err()) {
+                "a process that is just starting".to_string()
+            } else {
+                format!("pid {}", pids.join(", pid "))
             };
             return Err(format!(
                 "this output folder is in use by another catcher run ({holder}, lock file \
@@ -87,15 +110,20 @@ pub fn lock_dir(dir: &Path) -> Result<Arc<DirLock>, String> {
         }
     }
     let write_pid = |f: &mut File| -> std::io::Result<()> {
-        f.set_len(0)?;
-        f.seek(SeekFrom::Start(0))?;
+        if shared {
+            // Several holders: each appends its pid (the file names them all while they run).
+            f.seek(SeekFrom::End(0))?;
+        } else {
+            f.set_len(0)?;
+            f.seek(SeekFrom::Start(0))?;
+        }
         writeln!(f, "{}", std::process::id())?;
         f.flush()
     };
     write_pid(&mut file).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    let lock = Arc::new(DirLock { dir: canon.clone(), file });
+    let lock = Arc::new(DirLock { dir: canon, file, shared });
     map.retain(|_, w| w.strong_count() > 0);
-    map.insert(canon, Arc::downgrade(&lock));
+    map.insert(path, Arc::downgrade(&lock));
     Ok(lock)
 }
 
@@ -123,6 +151,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shards_share_the_folder_but_a_plain_run_and_the_same_shard_are_refused() {
+        let dir = std::env::temp_dir().join(format!("catcher-shardlock-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let held = lock_shard(&dir, 1, 2).unwrap();
+        let open = |name: &str| OpenOptions::new().read(true).write(true).open(dir.join(name));
+        // What other processes see: shard 2 can take its shared lock on the folder ...
+        let other_shard = open(LOCK_FILE).unwrap();
+        other_shard.try_lock_shared().unwrap();
+        other_shard.unlock().unwrap();
+        // ... a plain run cannot, nor can a second copy of shard 1.
+        let plain = open(LOCK_FILE).unwrap();
+        assert!(matches!(plain.try_lock(), Err(std::fs::TryLockError::WouldBlock)));
+        let same = open("catcher.shard-1-of-2.lock").unwrap();
+        assert!(matches!(same.try_lock(), Err(std::fs::TryLockError::WouldBlock)));
+        drop(held);
+        plain.try_lock().unwrap();
+        plain.unlock().unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn reentrant_in_process_and_released_on_drop() {

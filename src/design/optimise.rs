@@ -56,6 +56,10 @@ pub struct OptimiseSpec {
     /// larger sample set, with Sobol indices at the optimum ([`super::population`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub population: Option<super::population::PopulationSpec>,
+    /// Where the drops run (`[executor]`: local by default, or Slurm array jobs). Not part
+    /// of the resume key: a Slurm run resumes a local one and gives the same history.
+    #[serde(default, skip_serializing)]
+    pub executor: crate::executor::ExecutorSpec,
 }
 
 /// The `[robustness]` table of a study: conditions to recheck the optimum under, as
@@ -255,6 +259,7 @@ impl OptimiseStudy {
         if spec.budget == 0 {
             return Err(format!("{}: budget = 0: must be at least 1", path.display()));
         }
+        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
         if spec.batch_size == 0 {
             return Err(format!("{}: batch_size = 0: must be at least 1", path.display()));
         }
@@ -333,6 +338,7 @@ impl OptimiseStudy {
         let OptimiseStudy { spec, path, problem } = self;
         let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
         let problem = prepare_output(out, problem, &study_toml)?;
+        let problem = super::attach_executor(problem, &spec.executor, out, &spec.name)?;
         let me = OptimiseStudy { spec, path, problem };
         let key = me.resume_key();
         let json = out.join("history.json");

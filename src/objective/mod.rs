@@ -136,6 +136,8 @@ pub struct DesignProblem {
     cache_hits: AtomicUsize,
     /// The output folder's lock, held as long as the problem writes there.
     lock: Option<std::sync::Arc<crate::lockfile::DirLock>>,
+    /// Where batches of drops run when not here (see [`DesignProblem::with_executor`]).
+    executor: Option<std::sync::Arc<dyn crate::executor::Executor>>,
 }
 
 fn ferr(file: &Path, key: &str, value: impl ToString, msg: impl Into<String>) -> ObjectiveError {
@@ -424,6 +426,7 @@ impl DesignProblem {
             simulations: AtomicUsize::new(0),
             cache_hits: AtomicUsize::new(0),
             lock: None,
+            executor: None,
         };
         // Every design variable's bounds must give a valid machine (e.g. no negative mass).
         // With a sample set: every sample at the centre, the bounds at the first sample.
@@ -635,10 +638,31 @@ impl DesignProblem {
     /// Evaluate a physical design: every scenario, then aggregate.
     pub fn evaluate_physical(&self, x: &[f64]) -> Result<Evaluation, String> {
         if self.sampled.is_some() {
+            // Sample sets run here (rayon over the samples); not yet through an executor.
             return self.evaluate_sampled(x).evaluation;
+        }
+        if let Some(e) = &self.executor {
+            return self.evaluate_physical_batch_on(&**e, &[x.to_vec()]).remove(0);
         }
         let per: Vec<Result<BTreeMap<String, f64>, String>> =
             self.scenarios.par_iter().map(|s| self.run_one(x, s)).collect();
+        self.aggregate(per)
+    }
+
+    /// Evaluate physical designs (every scenario of each), through the executor when one is
+    /// set (one batch of designs x scenarios), else in parallel here.
+    pub fn evaluate_physical_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        match &self.executor {
+            Some(e) if self.sampled.is_none() => self.evaluate_physical_batch_on(&**e, xs),
+            _ => xs.par_iter().map(|x| self.evaluate_physical(x)).collect(),
+        }
+    }
+
+    /// Aggregate one design's per-scenario outputs into its evaluation.
+    fn aggregate(
+        &self,
+        per: Vec<Result<BTreeMap<String, f64>, String>>,
+    ) -> Result<Evaluation, String> {
         let mut ok = Vec::with_capacity(per.len());
         for (i, r) in per.into_iter().enumerate() {
             match r {
@@ -741,7 +765,9 @@ impl DesignProblem {
             values: values.to_vec(),
             aggregate: Aggregate::Worst,
         });
-        DesignProblem::from_spec(spec, &self.path)
+        let mut p = DesignProblem::from_spec(spec, &self.path)?;
+        p.executor = self.executor.clone();
+        Ok(p)
     }
 
     /// A single-objective view: the weighted sum of `objective / scale`.
@@ -788,6 +814,10 @@ impl Objective for DesignProblem {
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
         self.evaluate_physical(&self.physical(u))
     }
+    fn evaluate_batch(&self, us: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        let xs: Vec<Vec<f64>> = us.iter().map(|u| self.physical(u)).collect();
+        self.evaluate_physical_batch(&xs)
+    }
     fn objective_components(&self, e: &Evaluation) -> Option<Vec<f64>> {
         let names = self.objective_part_names();
         if names.is_empty() {
@@ -831,8 +861,17 @@ impl Objective for Scalarized<'_> {
         let parts = self.0.objective_components(e)?;
         Some(parts.into_iter().map(|v| g.weight * v / g.scale).collect())
     }
+    fn evaluate_batch(&self, us: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+        self.0.evaluate_batch(us).into_iter().map(|e| self.scalarize(e?)).collect()
+    }
     fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
-        let mut e = self.0.evaluate(u)?;
+        self.scalarize(self.0.evaluate(u)?)
+    }
+}
+
+impl Scalarized<'_> {
+    /// The weighted sum of an evaluation's objectives.
+    fn scalarize(&self, mut e: Evaluation) -> Result<Evaluation, String> {
         let s: f64 = e
             .objectives
             .iter()
@@ -896,6 +935,7 @@ fn set_value(
     apply_override(t, file, key, &text).map_err(ObjectiveError::Machine)
 }
 
+mod remote;
 #[cfg(test)]
 mod tests;
 
