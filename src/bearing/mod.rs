@@ -18,6 +18,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod ball_stress;
 pub mod bench;
 pub mod drag;
 pub mod hertz;
