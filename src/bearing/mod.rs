@@ -4,6 +4,10 @@
 //! * [`quasi_static`]: the quasi-static model with ball centrifugal force (Eqs. 19-25).
 //! * [`stiffness_table`]: radial and axial stiffness over inner race speed, interpolated.
 //! * [`drag`]: Palmgren's drag torques (Eqs. 14-16).
+//! * [`ball_stress`]: every ball's loads, contact angles and Hertz stress under one load
+//!   case, and the lazily solved stress table the drop uses.
+//! * [`fatigue`]: rainflow counting (ASTM E1049-85), stress-life curve, Miner's rule.
+//! * [`thermal`]: the lumped thermal network of one CB.
 //! * [`table`]: the `catcher bearing` table (Fig. 8 of the paper as numbers).
 //! * [`mod@bench`]: timings of the table and of a stiffness table build.
 //!
@@ -21,10 +25,12 @@ use serde::{Deserialize, Serialize};
 pub mod ball_stress;
 pub mod bench;
 pub mod drag;
+pub mod fatigue;
 pub mod hertz;
 pub mod quasi_static;
 pub mod stiffness_table;
 pub mod table;
+pub mod thermal;
 
 pub use bench::{bench, BenchFigures};
 pub use drag::PalmgrenDrag;

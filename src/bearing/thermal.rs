@@ -1,0 +1,148 @@
+//! A lumped thermal model of one catcher bearing: inner race, ball set and outer race as three
+//! thermal masses in a chain of conductances to the housing, which stays at ambient.
+//!
+//! ```text
+//!   P_i            P_b            P_o
+//!    |              |              |
+//! [inner] --G_ib-- [balls] --G_bo-- [outer] --G_oh-- housing (ambient)
+//!   C_i            C_b            C_o
+//! ```
+//!
+//! In temperature rises `T` over ambient: `C dT/dt = P - G T` with the conductance matrix
+//! `G = [[G_ib, -G_ib, 0], [-G_ib, G_ib + G_bo, -G_bo], [0, -G_bo, G_bo + G_oh]]`.
+//! Its steady state has the closed form of a series network: all the heat leaves through
+//! `G_oh`, so `T_o = (P_i + P_b + P_o) / G_oh`, `T_b = T_o + (P_i + P_b) / G_bo`,
+//! `T_i = T_b + P_i / G_ib`.
+//!
+//! [`ThermalNetwork::step`] advances it by backward Euler with the heat of the interval given
+//! as energy: `(C + dt G) T_new = C T_old + Q`. This is unconditionally stable, conserves
+//! energy exactly (the heat put in equals the heat stored plus the heat conducted out, with
+//! the end-of-step temperatures), and reaches the exact steady state. The drop model's heat
+//! quadratures give that energy per CB and interval without loss.
+//!
+//! Thermal masses: `C = m c` from the race masses and the materials' specific heats (bearing
+//! steel AISI 52100: 475 J/(kg K), ASM Handbook vol. 1; silicon nitride: 700 J/(kg K) at room
+//! temperature). The default conductances (machine keys under `catcher_bearing.thermal`) are
+//! estimates of the order of magnitude only: ball/race conduction through the Hertz contacts
+//! of a small bearing, a few tenths of a W/K per CB (Harris & Kotzalas, *Rolling Bearing
+//! Analysis*, 5th ed., vol. 1, ch. 14, thermal network method), and outer race to housing
+//! through a fit of a few square centimetres, a few W/K.
+
+/// The three-node network of one CB (module docs). Index 0 inner race, 1 balls, 2 outer race.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalNetwork {
+    /// Heat capacities C_i, C_b, C_o, J/K.
+    pub capacity_j_per_k: [f64; 3],
+    /// Conductances G_ib (inner-balls), G_bo (balls-outer), G_oh (outer-housing), W/K.
+    pub conductance_w_per_k: [f64; 3],
+}
+
+impl ThermalNetwork {
+    fn matrix(&self) -> [[f64; 3]; 3] {
+        let [g1, g2, g3] = self.conductance_w_per_k;
+        [[g1, -g1, 0.0], [-g1, g1 + g2, -g2], [0.0, -g2, g2 + g3]]
+    }
+
+    /// The steady temperature rises under constant powers `power_w` (inner, balls, outer), K.
+    /// Needs `G_oh > 0` (else there is no steady state: infinite).
+    pub fn steady_state(&self, power_w: [f64; 3]) -> [f64; 3] {
+        let [g1, g2, g3] = self.conductance_w_per_k;
+        let [pi, pb, po] = power_w;
+        let to = (pi + pb + po) / g3;
+        let tb = to + (pi + pb) / g2;
+        [tb + pi / g1, tb, to]
+    }
+
+    /// Advances the rises `t` by `dt` (s, >= 0) with the heat `heat_j` (J per node) put in
+    /// over the interval: backward Euler, `(C + dt G) T_new = C T_old + Q` (module docs).
+    pub fn step(&self, t: &mut [f64; 3], heat_j: [f64; 3], dt: f64) {
+        let g = self.matrix();
+        let c = self.capacity_j_per_k;
+        let mut a = [[0.0; 3]; 3];
+        let mut rhs = [0.0; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i][j] = dt * g[i][j];
+            }
+            a[i][i] += c[i];
+            rhs[i] = c[i] * t[i] + heat_j[i];
+        }
+        // Thomas algorithm on the tridiagonal system.
+        let mut diag = [a[0][0], a[1][1], a[2][2]];
+        let lower = [0.0, a[1][0], a[2][1]];
+        let upper = [a[0][1], a[1][2], 0.0];
+        for i in 1..3 {
+            let w = lower[i] / diag[i - 1];
+            diag[i] -= w * upper[i - 1];
+            rhs[i] -= w * rhs[i - 1];
+        }
+        t[2] = rhs[2] / diag[2];
+        t[1] = (rhs[1] - upper[1] * t[2]) / diag[1];
+        t[0] = (rhs[0] - upper[0] * t[1]) / diag[0];
+    }
+
+    /// Heat stored at rises `t`, J.
+    pub fn stored_j(&self, t: &[f64; 3]) -> f64 {
+        t.iter().zip(self.capacity_j_per_k).map(|(t, c)| t * c).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn net() -> ThermalNetwork {
+        ThermalNetwork {
+            capacity_j_per_k: [49.4, 4.7, 292.0],
+            conductance_w_per_k: [0.5, 0.5, 5.0],
+        }
+    }
+
+    #[test]
+    fn steady_state_equals_the_networks_closed_form() {
+        let n = net();
+        let p = [3.0, 1.5, 0.5];
+        let want = n.steady_state(p);
+        // Closed form by hand: T_o = 5/5 = 1, T_b = 1 + 4.5/0.5 = 10, T_i = 10 + 3/0.5 = 16.
+        assert_eq!(want, [16.0, 10.0, 1.0]);
+        // G T = P holds for it.
+        let g = n.matrix();
+        for i in 0..3 {
+            let r: f64 = (0..3).map(|j| g[i][j] * want[j]).sum();
+            assert!((r - p[i]).abs() < 1e-12);
+        }
+        // Time stepping under constant power converges to it (time constants are minutes:
+        // integrate hours in 10 s steps).
+        let mut t = [0.0; 3];
+        let dt = 10.0;
+        for _ in 0..5000 {
+            n.step(&mut t, [p[0] * dt, p[1] * dt, p[2] * dt], dt);
+        }
+        for i in 0..3 {
+            assert!((t[i] - want[i]).abs() < 1e-6 * want[0], "node {i}: {} vs {}", t[i], want[i]);
+        }
+    }
+
+    #[test]
+    fn no_heat_stays_at_ambient_and_heat_is_conserved() {
+        let n = net();
+        let mut t = [0.0; 3];
+        for _ in 0..1000 {
+            n.step(&mut t, [0.0; 3], 1e-3);
+        }
+        assert_eq!(t, [0.0; 3]);
+        // Insulated (G = 0): every joule put in is stored.
+        let ins = ThermalNetwork { conductance_w_per_k: [0.0; 3], ..n };
+        let mut t = [0.0; 3];
+        ins.step(&mut t, [10.0, 2.0, 1.0], 0.01);
+        assert!((ins.stored_j(&t) - 13.0).abs() < 1e-12);
+        assert!((t[0] - 10.0 / 49.4).abs() < 1e-12);
+        // Connected: stored + conducted out (backward Euler, end temperatures) = heat in.
+        let mut t = [0.0; 3];
+        let dt = 0.5;
+        n.step(&mut t, [10.0, 0.0, 0.0], dt);
+        let out = dt * n.conductance_w_per_k[2] * t[2];
+        assert!((n.stored_j(&t) + out - 10.0).abs() < 1e-12);
+        assert!(t[0] > t[1] && t[1] > t[2] && t[2] > 0.0);
+    }
+}
