@@ -113,16 +113,29 @@ pub fn split_rows(
 ) -> Vec<(f64, f64)> {
     let n = rows.max(1);
     let loaded = n.div_ceil(2);
+    let (fr, up, down) = row_pair(rows, preload_n, radial_n, axial_external_n);
+    (0..n).map(|r| (fr, if r < loaded { up } else { down })).collect()
+}
+
+/// [`split_rows`] without the list: `(radial per row, axial of a loaded row, axial of a
+/// mirrored row)` (the two axial loads are equal for a single row).
+#[inline]
+pub fn row_pair(
+    rows: usize,
+    preload_n: f64,
+    radial_n: f64,
+    axial_external_n: f64,
+) -> (f64, f64, f64) {
+    let n = rows.max(1);
     let fr = radial_n / n as f64;
     let fa = axial_external_n.max(0.0);
-    let floor = MIN_ROW_AXIAL_SHARE * preload_n;
     if n == 1 {
-        return vec![(fr, preload_n + fa)];
+        return (fr, preload_n + fa, preload_n + fa);
     }
     let share = fa / n as f64;
-    let up = (preload_n + share).max(fa / loaded as f64);
-    let down = (preload_n - share).max(floor);
-    (0..n).map(|r| (fr, if r < loaded { up } else { down })).collect()
+    let up = (preload_n + share).max(fa / n.div_ceil(2) as f64);
+    let down = (preload_n - share).max(MIN_ROW_AXIAL_SHARE * preload_n);
+    (fr, up, down)
 }
 
 /// Maximum Hertz pressure of a ball/`race` contact under load `q` at contact angle `alpha`,
@@ -227,11 +240,11 @@ impl RowPeak {
 type NodeValue = [f64; 3];
 
 /// Grid step of the radial axis in `asinh(F_r / P)`.
-const RADIAL_STEP: f64 = 0.125;
+const RADIAL_STEP: f64 = 0.25;
 /// Axial nodes per doubling of the axial load.
-const AXIAL_PER_OCTAVE: f64 = 6.0;
+const AXIAL_PER_OCTAVE: f64 = 3.0;
 /// Speed nodes (in omega^2) from 0 to the reference speed.
-const SPEED_STEPS: f64 = 8.0;
+const SPEED_STEPS: f64 = 4.0;
 
 /// A row's worst ball load and contact stresses over (radial load, axial load, speed), solved
 /// at grid nodes on first use and interpolated (module docs). Not thread-safe by design: one
@@ -246,7 +259,23 @@ pub struct StressTable {
     /// The last solved node's solution, the warm start of the next.
     warm: HashMap<(i32, i32, i32), RowSolution>,
     failures: usize,
+    solve_seconds: f64,
+    /// The corner values of the last few cells used (consecutive samples mostly stay in a
+    /// cell: no hashing then), replaced round robin.
+    recent: [Cell; RECENT_CELLS],
+    next_recent: usize,
 }
+
+/// One grid cell: its bounds (radial, axial, speed^2 in steps: low and high of each) and
+/// its eight corner values (bit 0 radial, bit 1 axial, bit 2 speed).
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    bounds: [f64; 6],
+    corners: [NodeValue; 8],
+}
+
+/// Cells remembered by [`StressTable::at`] (a run looks up about four streams at once).
+const RECENT_CELLS: usize = 8;
 
 impl StressTable {
     /// The table of bearing `b` (its preload sets the load scales) for speeds whose nodes
@@ -262,12 +291,20 @@ impl StressTable {
             nodes: HashMap::new(),
             warm: HashMap::new(),
             failures: 0,
+            solve_seconds: 0.0,
+            recent: [Cell { bounds: [f64::NAN; 6], corners: [[0.0; 3]; 8] }; RECENT_CELLS],
+            next_recent: 0,
         })
     }
 
     /// Nodes solved so far.
     pub fn solved_nodes(&self) -> usize {
         self.nodes.len()
+    }
+
+    /// Wall time spent solving nodes, s.
+    pub fn solve_seconds(&self) -> f64 {
+        self.solve_seconds
     }
 
     /// Nodes whose quasi-static solve failed (their values are NaN).
@@ -292,6 +329,7 @@ impl StressTable {
         if let Some(v) = self.nodes.get(&key) {
             return *v;
         }
+        let clock = std::time::Instant::now();
         let (i, k, l) = key;
         let load = [self.radial_at(i), 0.0, self.axial_at(k), 0.0, 0.0];
         let w = self.speed_at(l);
@@ -318,6 +356,7 @@ impl StressTable {
             }
         };
         self.nodes.insert(key, v);
+        self.solve_seconds += clock.elapsed().as_secs_f64();
         v
     }
 
@@ -334,30 +373,65 @@ impl StressTable {
                 outer_stress_pa: f64::NAN,
             };
         }
-        let u = (fr / p).asinh() / RADIAL_STEP;
-        let i = u.floor() as i32;
-        let (r0, r1) = (self.radial_at(i), self.radial_at(i + 1));
-        let tr = ((fr - r0) / (r1 - r0)).clamp(0.0, 1.0);
-        let kv = (fa / p).log2() * AXIAL_PER_OCTAVE;
-        // Snap to a node within rounding (the preload itself is node 0).
-        let k = if (kv - kv.round()).abs() < 1e-9 { kv.round() as i32 } else { kv.floor() as i32 };
-        let (a0, a1) = (self.axial_at(k), self.axial_at(k + 1));
-        let ta = ((fa - a0) / (a1 - a0)).clamp(0.0, 1.0);
         let s = speed_rad_s * speed_rad_s / self.speed_sq_step;
-        let l = s.floor() as i32;
-        let ts = (s - l as f64).clamp(0.0, 1.0);
+        // A recent cell that holds the point: no transcendental functions, no hashing.
+        let hit = self.recent.iter().find(|c| {
+            c.bounds[0] <= fr
+                && fr < c.bounds[1]
+                && c.bounds[2] <= fa
+                && (fa < c.bounds[3] || fa == c.bounds[2])
+                && c.bounds[4] <= s
+                && s < c.bounds[5]
+        });
+        let cell = match hit {
+            Some(c) => *c,
+            None => {
+                let i = ((fr / p).asinh() / RADIAL_STEP).floor() as i32;
+                let kv = (fa / p).log2() * AXIAL_PER_OCTAVE;
+                // Snap to a node within rounding (the preload itself is node 0).
+                let k = if (kv - kv.round()).abs() < 1e-9 {
+                    kv.round() as i32
+                } else {
+                    kv.floor() as i32
+                };
+                let l = s.floor() as i32;
+                let (r0, r1) = (self.radial_at(i), self.radial_at(i + 1));
+                let (a0, mut a1) = (self.axial_at(k), self.axial_at(k + 1));
+                // On an axial node (a row under the preload alone, the common case), a cell
+                // flat in the axial direction: half the nodes.
+                let flat = fa == a0;
+                if flat {
+                    a1 = a0;
+                }
+                let mut corners = [[0.0; 3]; 8];
+                for n in 0..8 {
+                    let (di, dk, dl) = ((n & 1) as i32, ((n >> 1) & 1) as i32, (n >> 2) as i32);
+                    corners[n] = if flat && dk == 1 {
+                        corners[n - 2]
+                    } else {
+                        self.node((i + di, k + dk, l + dl))
+                    };
+                }
+                let c =
+                    Cell { bounds: [r0, r1, a0.min(fa), a1, l as f64, l as f64 + 1.0], corners };
+                self.recent[self.next_recent] = c;
+                self.next_recent = (self.next_recent + 1) % RECENT_CELLS;
+                c
+            }
+        };
+        let b = &cell.bounds;
+        let tr = ((fr - b[0]) / (b[1] - b[0])).clamp(0.0, 1.0);
+        let ta = if b[3] > b[2] { ((fa - b[2]) / (b[3] - b[2])).clamp(0.0, 1.0) } else { 0.0 };
+        let ts = (s - b[4]).clamp(0.0, 1.0);
+        let corners = cell.corners;
         let mut acc = [0.0; 3];
-        for (di, wi) in [(0, 1.0 - tr), (1, tr)] {
-            for (dk, wk) in [(0, 1.0 - ta), (1, ta)] {
-                for (dl, wl) in [(0, 1.0 - ts), (1, ts)] {
-                    let w = wi * wk * wl;
-                    if w == 0.0 {
-                        continue;
-                    }
-                    let v = self.node((i + di, k + dk, l + dl));
-                    for (a, x) in acc.iter_mut().zip(v) {
-                        *a += w * x;
-                    }
+        for (n, c) in corners.iter().enumerate() {
+            let w = if n & 1 == 1 { tr } else { 1.0 - tr }
+                * if (n >> 1) & 1 == 1 { ta } else { 1.0 - ta }
+                * if n >> 2 == 1 { ts } else { 1.0 - ts };
+            if w != 0.0 {
+                for (a, x) in acc.iter_mut().zip(c) {
+                    *a += w * x;
                 }
             }
         }

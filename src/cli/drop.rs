@@ -75,6 +75,7 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             },
             "solver": r.solver,
             "events": r.events,
+            "life": r.life,
             "friction_law": r.friction_law,
         });
         super::print_json(&v)?;

@@ -1,4 +1,5 @@
-//! The paper's 15 performance indices (section 4), plus a smooth backward-whirl measure.
+//! The paper's 15 performance indices (section 4), plus a smooth backward-whirl measure and
+//! the catcher bearing's stress, fatigue and temperature outputs (`drop::life`).
 
 use serde::{Deserialize, Serialize};
 
@@ -56,6 +57,20 @@ pub struct Indices {
     pub peak_radial_force_bottom_n: f64,
     /// When PI 1 occurred (the end of the integrator step that holds it), s.
     pub peak_radial_force_time_s: f64,
+    /// Largest contact load on any ball of either CB, N (`drop::life`).
+    pub max_ball_load_n: f64,
+    /// Largest ball/inner race Hertz contact stress, Pa.
+    pub max_contact_stress_inner_pa: f64,
+    /// Largest ball/outer race Hertz contact stress, Pa.
+    pub max_contact_stress_outer_pa: f64,
+    /// Time any contact stress spends above `catcher_bearing.stress_limit_pa`, s.
+    pub time_above_stress_limit_s: f64,
+    /// Fatigue damage of the drop (Miner, worst row; 1 = failure).
+    pub stress_damage_per_drop: f64,
+    /// Drops the bearing can take, 1 / damage.
+    pub drops_to_failure: f64,
+    /// Largest inner race temperature rise over ambient, either CB, K.
+    pub max_inner_race_temperature_rise_k: f64,
 }
 
 /// The 15 PI names in the paper's order.
@@ -79,15 +94,23 @@ pub const PI_NAMES: [&str; 15] = [
 
 /// Every output name an objective may use: the 15 PIs, the extra measures and the energy
 /// residual.
-pub const OUTPUT_NAMES: [&str; 22] = concat_names(PI_NAMES, EXTRA_NAMES);
+pub const OUTPUT_NAMES: [&str; 29] = concat_names(PI_NAMES, EXTRA_NAMES);
 
-/// The outputs beyond the 15 PIs, in the order of [`OUTPUT_NAMES`].
-const EXTRA_NAMES: [&str; 7] = [
+/// The outputs beyond the 15 PIs, in the order of [`OUTPUT_NAMES`] (`energy_residual_percent`
+/// and `wall_seconds`, which the run adds itself, stay last).
+const EXTRA_NAMES: [&str; 14] = [
     "backward_whirl_rpm",
     "contact_time_fraction",
     "peak_radial_force_top_n",
     "peak_radial_force_bottom_n",
     "peak_radial_force_time_s",
+    "max_ball_load_n",
+    "max_contact_stress_inner_pa",
+    "max_contact_stress_outer_pa",
+    "time_above_stress_limit_s",
+    "stress_damage_per_drop",
+    "drops_to_failure",
+    "max_inner_race_temperature_rise_k",
     "energy_residual_percent",
     "wall_seconds",
 ];
@@ -136,6 +159,13 @@ impl Indices {
             "peak_radial_force_top_n" => self.peak_radial_force_top_n,
             "peak_radial_force_bottom_n" => self.peak_radial_force_bottom_n,
             "peak_radial_force_time_s" => self.peak_radial_force_time_s,
+            "max_ball_load_n" => self.max_ball_load_n,
+            "max_contact_stress_inner_pa" => self.max_contact_stress_inner_pa,
+            "max_contact_stress_outer_pa" => self.max_contact_stress_outer_pa,
+            "time_above_stress_limit_s" => self.time_above_stress_limit_s,
+            "stress_damage_per_drop" => self.stress_damage_per_drop,
+            "drops_to_failure" => self.drops_to_failure,
+            "max_inner_race_temperature_rise_k" => self.max_inner_race_temperature_rise_k,
             _ => return None,
         })
     }

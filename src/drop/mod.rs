@@ -5,11 +5,13 @@
 //! * [`contact`]: Eqs. 1-3 and the slip/roll logic of Eqs. 7-12.
 //! * [`integrator`]: Dormand-Prince 5(4), PI control, dense output.
 //! * [`indices`]: the 15 performance indices.
+//! * [`life`]: ball contact stress, fatigue damage and race temperature per drop.
 //! * [`run`]: a whole drop: loop, divergence checks, history, energy account.
 
 pub mod contact;
 pub mod indices;
 pub mod integrator;
+pub mod life;
 pub mod model;
 pub mod run;
 pub mod state;

@@ -8,6 +8,7 @@ use serde::Serialize;
 use super::contact::hertz;
 use super::indices::Indices;
 use super::integrator::{Counters, Method, Settings, StepFailure, Stepper, System};
+use super::life::{self, LifeSample, LifeSummary, LifeTracker};
 use super::model::{CbStiffness, EnergyTerms, Forces, Model};
 use super::state::*;
 use crate::bearing::stiffness_table::StiffnessTable;
@@ -172,9 +173,14 @@ pub struct DropResult {
     pub friction_law: String,
     /// Discrete events.
     pub events: Events,
+    /// Ball stress, fatigue and temperature (`drop::life`); its numbers are also indices.
+    pub life: LifeSummary,
     /// Time history (empty unless requested).
     #[serde(skip)]
     pub history: Vec<Sample>,
+    /// The life model's time history at the output times (empty unless requested).
+    #[serde(skip)]
+    pub life_history: Vec<LifeSample>,
     /// The state at the end of the run (layout: [`super::state`]).
     #[serde(skip)]
     pub final_state: Vec<f64>,
@@ -310,6 +316,8 @@ pub fn simulate_with(
     let mut next_out = 0.0;
     let mut status = RunStatus::Completed;
     let mut next_progress = 0.0;
+    // The life model reads the state at every output time (history recorded or not).
+    let mut life = LifeTracker::new(m, opts.record_history).ok();
 
     let excursion2 = |y: &[f64; N]| -> f64 {
         let (a, b, _, _) = model.rotor_at(y, zmb1);
@@ -534,11 +542,16 @@ pub fn simulate_with(
             }
             alpha_prev = a;
         }
-        if opts.record_history {
+        if opts.record_history || life.is_some() {
             while next_out <= tb + 1e-12 && next_out <= t_end + 1e-12 {
                 st.dense_all(next_out.min(tb), &mut scratch);
                 let fo = model.eval(next_out, &scratch, &mut dscratch);
-                sample(next_out, &scratch, &fo, &mut history);
+                if opts.record_history {
+                    sample(next_out, &scratch, &fo, &mut history);
+                }
+                if let Some(l) = life.as_mut() {
+                    l.feed(next_out, &life::input_at(m, &scratch, &fo));
+                }
                 next_out += out_dt;
             }
         }
@@ -568,6 +581,14 @@ pub fn simulate_with(
     ix.peak_radial_force_bottom_n = cb_force(s_peak_cb[1]);
     ix.backward_whirl_rpm = 0.5 * (y[Q_BW1] + y[Q_BW2]) / t_done.max(1e-12) / RPM;
     ix.contact_time_fraction = y[Q_TCONT] / t_done.max(1e-12);
+    let (life, life_history) = life.map(LifeTracker::finish).unwrap_or_default();
+    ix.max_ball_load_n = life.max_ball_load_n;
+    ix.max_contact_stress_inner_pa = life.max_contact_stress_inner_pa;
+    ix.max_contact_stress_outer_pa = life.max_contact_stress_outer_pa;
+    ix.time_above_stress_limit_s = life.time_above_stress_limit_s;
+    ix.stress_damage_per_drop = life.stress_damage_per_drop;
+    ix.drops_to_failure = life.drops_to_failure;
+    ix.max_inner_race_temperature_rise_k = life.max_inner_race_temperature_rise_k;
 
     let e = model.energy(&y);
     let drop = e0.rotor_mechanical - e.rotor_mechanical + e.input_work - e0.input_work;
@@ -596,7 +617,9 @@ pub fn simulate_with(
             model.contact.band
         ),
         events,
+        life,
         history,
+        life_history,
         final_state: y.to_vec(),
     }
 }
@@ -625,7 +648,9 @@ fn failed_at_start(reason: String) -> DropResult {
         solver: SolverStats::default(),
         friction_law: String::new(),
         events: Events::default(),
+        life: LifeSummary::default(),
         history: Vec::new(),
+        life_history: Vec::new(),
         final_state: Vec::new(),
     }
 }

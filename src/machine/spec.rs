@@ -179,6 +179,87 @@ pub struct CatcherBearingSpec {
     pub race_material: MaterialSpec,
     /// Lubricant and Palmgren factors.
     pub lubricant: LubricantSpec,
+    /// Contact stress limit of the balls, Pa: `time_above_stress_limit_s` counts the time
+    /// above it. Default 4.2e9 Pa, the ISO 76 static limit for ball bearings.
+    #[serde(default = "default_stress_limit")]
+    pub stress_limit_pa: f64,
+    /// Stress-life curve of the race contacts (`bearing::fatigue`).
+    #[serde(default)]
+    pub fatigue: FatigueSpec,
+    /// Lumped thermal model of each CB (`bearing::thermal`).
+    #[serde(default)]
+    pub thermal: ThermalSpec,
+}
+
+fn default_stress_limit() -> f64 {
+    4.2e9
+}
+
+/// Stress-life curve `N = N_ref (S_ref / S)^m` in the contact stress range, with a fatigue
+/// limit; defaults and their sources in `bearing::fatigue`. The constants dominate the
+/// damage; the ranking of designs is the robust part.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FatigueSpec {
+    /// Exponent m (9: Lundberg-Palmgren, point contact).
+    pub stress_life_exponent: f64,
+    /// Reference stress range S_ref, Pa (5.5e9).
+    pub reference_stress_pa: f64,
+    /// Cycles to failure at S_ref (1e7).
+    pub reference_cycles: f64,
+    /// Ranges below this do no damage, Pa (1.5e9, ISO 281:2007).
+    pub fatigue_limit_pa: f64,
+}
+
+impl Default for FatigueSpec {
+    fn default() -> Self {
+        Self {
+            stress_life_exponent: 9.0,
+            reference_stress_pa: 5.5e9,
+            reference_cycles: 1e7,
+            fatigue_limit_pa: 1.5e9,
+        }
+    }
+}
+
+/// The thermal network of each CB: inner race, balls and outer race in a chain to the
+/// housing (`bearing::thermal`; the conductances are order-of-magnitude estimates).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ThermalSpec {
+    /// Specific heat of the races, J/(kg K) (475: AISI 52100).
+    pub race_specific_heat_j_per_kg_k: f64,
+    /// Specific heat of the balls, J/(kg K) (700: silicon nitride; 475 for steel balls).
+    pub ball_specific_heat_j_per_kg_k: f64,
+    /// Conductance inner race to balls, both rows, W/K.
+    pub inner_to_balls_w_per_k: f64,
+    /// Conductance balls to outer race, both rows, W/K.
+    pub balls_to_outer_w_per_k: f64,
+    /// Conductance outer race to housing (at ambient), W/K.
+    pub outer_to_housing_w_per_k: f64,
+    /// Share of the shaft-to-race sliding heat that enters the inner race (the rest goes
+    /// into the journal); 0.5 is Blok's partition for like materials. Drag heat goes to the
+    /// balls.
+    pub contact_heat_to_race_share: f64,
+    /// Linear thermal expansion of the races, 1/K (11.5e-6: AISI 52100).
+    pub thermal_expansion_per_k: f64,
+    /// Warn when the inner race's radial growth exceeds this share of the radial clearance.
+    pub growth_warning_share: f64,
+}
+
+impl Default for ThermalSpec {
+    fn default() -> Self {
+        Self {
+            race_specific_heat_j_per_kg_k: 475.0,
+            ball_specific_heat_j_per_kg_k: 700.0,
+            inner_to_balls_w_per_k: 0.5,
+            balls_to_outer_w_per_k: 0.5,
+            outer_to_housing_w_per_k: 5.0,
+            contact_heat_to_race_share: 0.5,
+            thermal_expansion_per_k: 11.5e-6,
+            growth_warning_share: 0.1,
+        }
+    }
 }
 
 /// An elastic material.

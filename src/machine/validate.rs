@@ -183,6 +183,31 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
     c.positive(&k("lubricant.viscosity_cst"), b.lubricant.viscosity_cst)?;
     c.non_negative(&k("lubricant.drag_load_factor"), b.lubricant.drag_load_factor)?;
     c.non_negative(&k("lubricant.drag_viscous_factor"), b.lubricant.drag_viscous_factor)?;
+    c.positive(&k("stress_limit_pa"), b.stress_limit_pa)?;
+    let fa = &b.fatigue;
+    c.positive(&k("fatigue.stress_life_exponent"), fa.stress_life_exponent)?;
+    c.positive(&k("fatigue.reference_stress_pa"), fa.reference_stress_pa)?;
+    c.positive(&k("fatigue.reference_cycles"), fa.reference_cycles)?;
+    c.non_negative(&k("fatigue.fatigue_limit_pa"), fa.fatigue_limit_pa)?;
+    let th = &b.thermal;
+    for (f, v) in [
+        ("thermal.race_specific_heat_j_per_kg_k", th.race_specific_heat_j_per_kg_k),
+        ("thermal.ball_specific_heat_j_per_kg_k", th.ball_specific_heat_j_per_kg_k),
+        ("thermal.inner_to_balls_w_per_k", th.inner_to_balls_w_per_k),
+        ("thermal.balls_to_outer_w_per_k", th.balls_to_outer_w_per_k),
+        ("thermal.outer_to_housing_w_per_k", th.outer_to_housing_w_per_k),
+        ("thermal.growth_warning_share", th.growth_warning_share),
+    ] {
+        c.positive(&k(f), v)?;
+    }
+    c.non_negative(&k("thermal.thermal_expansion_per_k"), th.thermal_expansion_per_k)?;
+    if !(0.0..=1.0).contains(&th.contact_heat_to_race_share) {
+        c.fail(
+            &k("thermal.contact_heat_to_race_share"),
+            th.contact_heat_to_race_share,
+            "must be in [0, 1]",
+        )?;
+    }
 
     let su = &s.support;
     c.positive("support.radial_stiffness_n_per_m", su.radial_stiffness_n_per_m)?;

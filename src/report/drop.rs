@@ -19,6 +19,20 @@ pub fn format_indices(r: &DropResult) -> String {
             s.push_str(&format!("     {n:<26} {v:>14.4}\n"));
         }
     }
+    let l = &r.life;
+    s.push_str(&format!(
+        "bearing life: inner race growth {:.3} um ({:.1} % of the radial clearance); \
+         {} quasi-static solves ({:.3} s), {} failed; {:.3} s wall in all\n",
+        l.inner_race_growth_m * 1e6,
+        100.0 * l.growth_share_of_clearance,
+        l.stress_table_nodes,
+        l.solve_seconds,
+        l.failed_solves,
+        l.wall_seconds
+    ));
+    if let Some(w) = &l.warning {
+        s.push_str(&format!("warning: {w}\n"));
+    }
     let e = &r.energy;
     s.push_str(&format!(
         "energy: rotor drop {:.3} J, accounted {:.3} J, residual {:.3e} J ({:.2e} %)\n",
