@@ -3,6 +3,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use catcher::bearing::ball_stress::cb_stress;
 use catcher::bearing::table::{
     bearing_table, format_table, DEFAULT_PRELOADS_N, DEFAULT_SPEEDS_RPM,
 };
@@ -28,10 +29,75 @@ pub struct BearingArgs {
     /// Override machine keys, e.g. --set catcher_bearing.free_contact_angle_deg=20.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// One load case on the whole CB instead of the stiffness table: radial load and
+    /// external axial load (on top of the preload), N; prints every ball's loads, contact
+    /// angles and Hertz stresses row by row.
+    #[arg(long, value_name = "RADIAL_N,AXIAL_N", value_delimiter = ',')]
+    load: Option<Vec<f64>>,
+    /// Inner race speed of the --load case, rpm (default 0).
+    #[arg(long, value_name = "RPM")]
+    speed: Option<f64>,
+}
+
+fn load_case(m: &Machine, load: &[f64], speed_rpm: f64, json: bool) -> Result<ExitCode, String> {
+    let [radial, axial] = load else {
+        return Err(format!("--load {load:?}: give RADIAL_N,AXIAL_N"));
+    };
+    for (what, v) in [("RADIAL_N", *radial), ("AXIAL_N", *axial)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(format!("--load: {what} = {v} must be a finite number >= 0 N"));
+        }
+    }
+    if !speed_rpm.is_finite() {
+        return Err(format!("--speed {speed_rpm}: must be a finite number of rpm"));
+    }
+    let c = cb_stress(&m.ball_bearing(), *radial, *axial, speed_rpm * catcher::machine::RPM)
+        .map_err(|e| e.to_string())?;
+    if json {
+        super::print_json(&c)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "catcher bearing of {}: radial {radial} N, external axial {axial} N (preload {} N), {} rpm",
+        m.name, m.catcher_bearing.preload_n, speed_rpm
+    );
+    for (i, r) in c.rows.iter().enumerate() {
+        println!("row {}: radial {:.3} N, axial {:.3} N", i + 1, r.radial_load_n, r.axial_load_n);
+        println!(
+            "  {:>8} {:>10} {:>10} {:>9} {:>9} {:>11} {:>11}",
+            "az deg", "Q_i N", "Q_o N", "a_i deg", "a_o deg", "p_i MPa", "p_o MPa"
+        );
+        for b in &r.balls {
+            println!(
+                "  {:>8.2} {:>10.3} {:>10.3} {:>9.3} {:>9.3} {:>11.1} {:>11.1}",
+                b.azimuth_deg,
+                b.inner_load_n,
+                b.outer_load_n,
+                b.inner_contact_angle_deg,
+                b.outer_contact_angle_deg,
+                b.inner_max_stress_pa * 1e-6,
+                b.outer_max_stress_pa * 1e-6
+            );
+        }
+    }
+    println!(
+        "max ball load {:.3} N, max contact stress inner {:.1} MPa, outer {:.1} MPa (limit {:.0} MPa)",
+        c.max_ball_load_n,
+        c.max_contact_stress_inner_pa * 1e-6,
+        c.max_contact_stress_outer_pa * 1e-6,
+        m.catcher_bearing.stress_limit_pa * 1e-6
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 pub fn run(a: BearingArgs) -> Result<ExitCode, String> {
     let m = Machine::load(&a.machine, &Overrides::parse(&a.set)?).map_err(|e| e.to_string())?;
+    if let Some(load) = &a.load {
+        return load_case(&m, load, a.speed.unwrap_or(0.0), a.json);
+    }
+    if a.speed.is_some() {
+        return Err("--speed goes with --load (the table takes --speeds)".into());
+    }
     let speeds = a.speeds.unwrap_or_else(|| DEFAULT_SPEEDS_RPM.to_vec());
     let preloads = a.preloads.unwrap_or_else(|| DEFAULT_PRELOADS_N.to_vec());
     for (what, v) in [("--speeds", &speeds), ("--preloads", &preloads)] {

@@ -40,7 +40,9 @@ enum Command {
     ///
     /// From the quasi-static ball bearing model (Eqs. 19-25). Prints an aligned table and
     /// writes stiffness.csv and stiffness.svg under --out (default reports/bearing/); with
-    /// --json prints one JSON array, one object per (speed, preload).
+    /// --json prints one JSON array, one object per (speed, preload). With --load
+    /// RADIAL_N,AXIAL_N [--speed RPM]: one load case on the whole CB, every ball's loads,
+    /// contact angles and Hertz stresses row by row (--json: {rows, max_ball_load_n, ...}).
     Bearing(bearing::BearingArgs),
     /// Evaluate one design of an objective file (for scripting).
     ///
