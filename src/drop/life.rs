@@ -119,6 +119,8 @@ pub struct LifeSummary {
     pub drops_to_failure: f64,
     /// Largest inner race temperature rise, either CB, K.
     pub max_inner_race_temperature_rise_k: f64,
+    /// The stress limit used, Pa (`catcher_bearing.stress_limit_pa`).
+    pub stress_limit_pa: f64,
     /// Inner race radial growth at that rise, m.
     pub inner_race_growth_m: f64,
     /// That growth as a share of the radial clearance.
@@ -288,6 +290,7 @@ impl LifeTracker {
             }
         }
         s.stress_damage_per_drop = damage;
+        s.stress_limit_pa = self.limit_pa;
         s.drops_to_failure =
             if damage > 0.0 { (1.0 / damage).min(NO_DAMAGE_DROPS) } else { NO_DAMAGE_DROPS };
         s.inner_race_growth_m = self.growth_per_k * s.max_inner_race_temperature_rise_k;
@@ -307,5 +310,88 @@ impl LifeTracker {
         s.solve_seconds = self.table.solve_seconds();
         s.wall_seconds += clock.elapsed().as_secs_f64();
         (s, self.history.unwrap_or_default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::machine::Overrides;
+
+    fn machine() -> Machine {
+        let p = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/reference-machine.toml");
+        Machine::load(p, &Overrides::default()).unwrap()
+    }
+
+    fn input(radial: f64, face: f64, heat: f64) -> LifeInput {
+        LifeInput {
+            radial_load_n: [radial, radial],
+            axial_external_n: [0.0, face],
+            race_speed_rad_s: [1000.0, 1000.0],
+            drag_heat_j: [heat; 2],
+            contact_heat_j: [heat; 2],
+        }
+    }
+
+    #[test]
+    fn tracker_agrees_with_the_direct_solve_and_counts_time_above_the_limit() {
+        let m = machine();
+        let mut t = LifeTracker::new(&m, true).unwrap();
+        // 0 .. 4 ms: radial load ramps 0 -> 6000 N -> 0 on both CBs, no heat.
+        let n = 400;
+        for j in 0..=n {
+            let x = j as f64 / n as f64;
+            let load = 6000.0 * (1.0 - (2.0 * x - 1.0).abs());
+            t.feed(4e-3 * x, &input(load, 0.0, 0.0));
+        }
+        let (s, h) = t.finish();
+        assert_eq!(h.len(), n + 1);
+        let direct =
+            crate::bearing::ball_stress::cb_stress(&m.ball_bearing(), 6000.0, 0.0, 1000.0).unwrap();
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(rel(s.max_contact_stress_inner_pa, direct.max_contact_stress_inner_pa) < 0.005);
+        assert!(rel(s.max_ball_load_n, direct.max_ball_load_n) < 0.01);
+        // The stress rises monotonically with the load: above the limit for one window in
+        // the middle, of the width where the interpolated stress exceeds it.
+        assert!(s.max_contact_stress_inner_pa > m.catcher_bearing.stress_limit_pa);
+        let above = h
+            .windows(2)
+            .filter(|w| {
+                w[0].max_contact_stress_top_pa > 4.2e9 && w[1].max_contact_stress_top_pa > 4.2e9
+            })
+            .count() as f64
+            * 1e-5;
+        assert!((s.time_above_stress_limit_s - above).abs() < 2.5e-5, "{s:?}");
+        // One big cycle per row: damage > 0, drops finite; no heat: ambient throughout.
+        assert!(s.stress_damage_per_drop > 0.0 && s.drops_to_failure < NO_DAMAGE_DROPS);
+        assert!((s.drops_to_failure * s.stress_damage_per_drop - 1.0).abs() < 1e-12);
+        assert_eq!(s.max_inner_race_temperature_rise_k, 0.0);
+        assert!(s.warning.is_none() && s.failed_solves == 0);
+    }
+
+    #[test]
+    fn heat_raises_the_inner_race_and_the_face_force_loads_one_row() {
+        let m = machine();
+        let mut t = LifeTracker::new(&m, false).unwrap();
+        for j in 0..=100 {
+            // 100 J of contact heat per CB over 0.1 s (no drag heat), with a face force at
+            // the bottom.
+            let x = LifeInput { drag_heat_j: [0.0; 2], ..input(100.0, 500.0, j as f64) };
+            t.feed(1e-3 * j as f64, &x);
+        }
+        let (s, h) = t.finish();
+        assert!(h.is_empty());
+        // Almost adiabatic over 0.1 s: the inner race takes its share of the contact heat.
+        let c_i = m.catcher_bearing.inner_race_mass_kg * 475.0;
+        let adiabatic = 0.5 * 100.0 / c_i;
+        let rise = s.max_inner_race_temperature_rise_k;
+        assert!(rise < adiabatic && rise > 0.9 * adiabatic, "{rise} vs {adiabatic}");
+        // The bottom CB's loaded row carries the face force: more than the preload alone.
+        let top =
+            crate::bearing::ball_stress::cb_stress(&m.ball_bearing(), 100.0, 0.0, 1000.0).unwrap();
+        assert!(s.max_ball_load_n > 1.2 * top.max_ball_load_n);
+        // A flat history does no fatigue damage.
+        assert_eq!(s.stress_damage_per_drop, 0.0);
+        assert_eq!(s.drops_to_failure, NO_DAMAGE_DROPS);
     }
 }

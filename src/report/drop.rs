@@ -5,6 +5,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use super::plot::{decimate, write_figure, Panel, Series, Style};
+use crate::drop::life::LifeSample;
 use crate::drop::{DropResult, Sample, OUTPUT_NAMES, PI_NAMES};
 
 /// The PI table as aligned text, with the energy account and solver figures.
@@ -243,5 +244,31 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
         ],
         2,
     )?;
+    // Will the bearing survive: ball contact stress against the limit, race temperatures.
+    let lh = &r.life_history;
+    if !lh.is_empty() {
+        let ls = |name: &str, f: fn(&LifeSample) -> f64, k: f64| {
+            let pts: Vec<(f64, f64)> = lh.iter().map(|s| (s.t_s, f(s) * k)).collect();
+            Series::line(name, decimate(&pts, 3000))
+        };
+        let (t0, t1) = (lh[0].t_s, lh[lh.len() - 1].t_s);
+        let lim = r.life.stress_limit_pa * 1e-9;
+        fig(
+            "bearing-life.svg",
+            "Catcher bearing: highest ball contact stress and race temperature rise",
+            vec![
+                Panel::new("max contact stress per CB", "t (s)", "p_max (GPa)")
+                    .with(ls("top CB", |s| s.max_contact_stress_top_pa, 1e-9))
+                    .with(ls("bottom CB", |s| s.max_contact_stress_bottom_pa, 1e-9))
+                    .with(Series::line("stress limit", vec![(t0, lim), (t1, lim)])),
+                Panel::new("temperature rise over ambient", "t (s)", "K")
+                    .with(ls("inner race, top", |s| s.inner_race_rise_top_k, 1.0))
+                    .with(ls("inner race, bottom", |s| s.inner_race_rise_bottom_k, 1.0))
+                    .with(ls("balls, bottom", |s| s.balls_rise_bottom_k, 1.0))
+                    .with(ls("outer race, bottom", |s| s.outer_race_rise_bottom_k, 1.0)),
+            ],
+            2,
+        )?;
+    }
     Ok(files)
 }
