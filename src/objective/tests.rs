@@ -213,11 +213,12 @@ fn external_program_mean_aggregate_failures_and_timeout() {
 
 #[test]
 fn shipped_objective_files_load() {
-    for f in ["peak-force.toml", "drop-design.toml"] {
+    // drop-design also keeps the inner contact stress below the ISO 76 limit (issue 16).
+    for (f, constraints) in [("peak-force.toml", 1), ("drop-design.toml", 2)] {
         let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("objectives").join(f);
         let o = DesignProblem::load(&p).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert_eq!(o.n_scenarios(), 4);
-        assert!(o.n_constraints() == 1);
+        assert_eq!(o.n_constraints(), constraints, "{f}");
     }
 }
 
