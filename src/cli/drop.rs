@@ -25,9 +25,14 @@ pub struct DropArgs {
     /// Override any machine key by its dotted TOML path, e.g. --set contact.dynamic_friction=0.2.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Run on this machine: it replaces the root of every case's base chain (e.g. a
+    /// calibrated machine, `reports/paper-calibration/calibrated-machine.toml`).
+    #[arg(long, value_name = "FILE")]
+    machine: Option<PathBuf>,
 }
 
 pub fn run(a: DropArgs) -> Result<ExitCode, String> {
+    catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let overrides = Overrides::parse(&a.set)?;
     let m = Machine::load(&a.case, &overrides).map_err(|e| e.to_string())?;
     if let Some(t) = a.t_end {

@@ -18,9 +18,14 @@ pub struct OptimiseArgs {
     /// Print {"best": {"x", "objectives", "constraints"}, "evaluations", "history_csv"}.
     #[arg(long)]
     json: bool,
+    /// Run on this machine: it replaces the root of every case's base chain (e.g. a
+    /// calibrated machine, `reports/paper-calibration/calibrated-machine.toml`).
+    #[arg(long, value_name = "FILE")]
+    machine: Option<PathBuf>,
 }
 
 pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
+    catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let study = OptimiseStudy::load(&a.study)?;
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
     let budget = study.spec.budget as u64;

@@ -32,9 +32,14 @@ pub struct StudyArgs {
     /// --bench 1,2) in temporary folders and print the wall times and the speed-up.
     #[arg(long, value_delimiter = ',')]
     bench: Vec<usize>,
+    /// Run on this machine: it replaces the root of every case's base chain (e.g. a
+    /// calibrated machine, `reports/paper-calibration/calibrated-machine.toml`).
+    #[arg(long, value_name = "FILE")]
+    machine: Option<PathBuf>,
 }
 
 pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
+    catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let spec = StudySpec::load(&a.study).map_err(|e| e.to_string())?;
     if a.jobs == Some(0) {
         return Err("--jobs 0: need at least one thread".into());

@@ -4,9 +4,13 @@ use serde::{Deserialize, Serialize};
 
 /// The 15 PIs by their machine-readable names, and the extra measures.
 ///
-/// * `final_whirl_top_rpm` / `final_whirl_bottom_rpm`: the mean whirl rate d(alpha_j)/dt of
-///   the rotor in that CB over the **last 50 ms** of the run (the whole run if shorter),
-///   from the unwrapped contact angle; negative is backward whirl (against the spin).
+/// * `final_whirl_top_rpm` / `final_whirl_bottom_rpm` (PIs 13/14): the whirl rate
+///   d(alpha_j)/dt of the rotor in that CB **at t_end**, as the paper reports them ("these
+///   results are for the end of the 1-s transient simulation"): one sample of a signal that
+///   oscillates by hundreds to thousands of rpm; negative is backward whirl (against the spin).
+/// * `mean_whirl_top_rpm` / `mean_whirl_bottom_rpm`: the smooth measure for design, the mean
+///   whirl rate over the **last 50 ms** of the run (the whole run if shorter), from the
+///   unwrapped contact angle.
 /// * `backward_whirl_rpm`: a backward-whirl measure an optimiser can minimise smoothly:
 ///   the time average over the run and over both CBs of `max(0, -d(alpha)/dt) (r/c)^2`,
 ///   where `r` is the rotor's eccentricity in the CB and `c` the clearance. Weighting by
@@ -40,9 +44,9 @@ pub struct Indices {
     pub contact_heat_j: f64,
     /// PI 12: total heat, J.
     pub total_heat_j: f64,
-    /// PI 13: final whirl rate at the top CB (mean over the last 50 ms), rpm.
+    /// PI 13: whirl rate at the top CB at t_end, rpm.
     pub final_whirl_top_rpm: f64,
-    /// PI 14: final whirl rate at the bottom CB, rpm.
+    /// PI 14: whirl rate at the bottom CB at t_end, rpm.
     pub final_whirl_bottom_rpm: f64,
     /// PI 15: minimum MB air gap, mm (negative: the rotor hit the MB stator).
     pub min_air_gap_mm: f64,
@@ -56,6 +60,10 @@ pub struct Indices {
     pub peak_radial_force_bottom_n: f64,
     /// When PI 1 occurred (the end of the integrator step that holds it), s.
     pub peak_radial_force_time_s: f64,
+    /// Mean whirl rate at the top CB over the last 50 ms, rpm.
+    pub mean_whirl_top_rpm: f64,
+    /// Mean whirl rate at the bottom CB over the last 50 ms, rpm.
+    pub mean_whirl_bottom_rpm: f64,
 }
 
 /// The 15 PI names in the paper's order.
@@ -79,10 +87,10 @@ pub const PI_NAMES: [&str; 15] = [
 
 /// Every output name an objective may use: the 15 PIs, the extra measures and the energy
 /// residual.
-pub const OUTPUT_NAMES: [&str; 22] = concat_names(PI_NAMES, EXTRA_NAMES);
+pub const OUTPUT_NAMES: [&str; 24] = concat_names(PI_NAMES, EXTRA_NAMES);
 
 /// The outputs beyond the 15 PIs, in the order of [`OUTPUT_NAMES`].
-const EXTRA_NAMES: [&str; 7] = [
+const EXTRA_NAMES: [&str; 9] = [
     "backward_whirl_rpm",
     "contact_time_fraction",
     "peak_radial_force_top_n",
@@ -90,6 +98,8 @@ const EXTRA_NAMES: [&str; 7] = [
     "peak_radial_force_time_s",
     "energy_residual_percent",
     "wall_seconds",
+    "mean_whirl_top_rpm",
+    "mean_whirl_bottom_rpm",
 ];
 
 /// `a` then `b` (a compile error unless `C = A + B`).
@@ -136,6 +146,8 @@ impl Indices {
             "peak_radial_force_top_n" => self.peak_radial_force_top_n,
             "peak_radial_force_bottom_n" => self.peak_radial_force_bottom_n,
             "peak_radial_force_time_s" => self.peak_radial_force_time_s,
+            "mean_whirl_top_rpm" => self.mean_whirl_top_rpm,
+            "mean_whirl_bottom_rpm" => self.mean_whirl_bottom_rpm,
             _ => return None,
         })
     }
@@ -159,8 +171,9 @@ mod tests {
         assert_eq!(names.len(), OUTPUT_NAMES.len(), "a name twice");
         // Every output but the two the run adds itself is an index.
         let ix = Indices { peak_radial_force_bottom_n: 7.0, ..Default::default() };
-        for n in &OUTPUT_NAMES[..OUTPUT_NAMES.len() - 2] {
-            assert!(ix.get(n).is_some(), "{n} is not an index");
+        for n in OUTPUT_NAMES {
+            let run_adds = ["energy_residual_percent", "wall_seconds"].contains(&n);
+            assert_eq!(ix.get(n).is_some(), !run_adds, "{n}");
         }
         assert_eq!(ix.get("peak_radial_force_bottom_n"), Some(7.0));
         assert_eq!(ix.get("energy_residual_percent"), None);

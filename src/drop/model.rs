@@ -106,6 +106,8 @@ pub struct Model {
     /// Contact and friction parameters.
     pub contact: CbContact,
     kc: f64,
+    /// Hunt-Crossley factor of the face contact, s/m.
+    face_hc: f64,
     delta_drop: f64,
     face_r: f64,
     drag: PalmgrenDrag,
@@ -258,6 +260,7 @@ impl Model {
                 slide_band: ct.sliding_band_m_per_s,
             },
             kc: m.face_stiffness(),
+            face_hc: ct.face_damping_s_per_m,
             delta_drop: m.initial.axial_gap_m,
             face_r: m.face_friction_radius(),
             drag: PalmgrenDrag::new(&m.ball_bearing()),
@@ -278,6 +281,20 @@ impl Model {
     #[inline]
     pub fn rotor_at(&self, y: &[f64; N], z: f64) -> (f64, f64, f64, f64) {
         (y[XR] + z * y[TYR], y[YR] - z * y[TXR], y[v(XR)] + z * y[v(TYR)], y[v(YR)] - z * y[v(TXR)])
+    }
+
+    /// Axial face contact force F_cz, N: `K_c delta (1 + a d delta/dt)` while the face is
+    /// closed (`delta > 0`), never pulling; `a` is the Hunt-Crossley factor
+    /// `contact.face_damping_s_per_m` (0: the paper's linear spring).
+    #[inline]
+    pub fn face_force(&self, y: &[f64; N]) -> f64 {
+        let delta = (y[ZR] - y[ZI2]) - self.delta_drop;
+        if delta > 0.0 {
+            let rate = y[v(ZR)] - y[v(ZI2)];
+            (self.kc * delta * (1.0 + self.face_hc * rate)).max(0.0)
+        } else {
+            0.0
+        }
     }
 
     /// Axial positions of the CBs (top, bottom), m.
@@ -314,7 +331,7 @@ impl Model {
 
         // --- Axial face contact and Eq. 13.
         let delta = (y[ZR] - y[ZI2]) - self.delta_drop;
-        let fcz = if delta > 0.0 { self.kc * delta } else { 0.0 };
+        let fcz = self.face_force(y);
         let w1 = y[v(SI1)];
         let w2 = y[v(SI2)];
         let dwz = w - w2;
@@ -441,7 +458,10 @@ impl Model {
         dy[Q_IMP2] = g2.fn_;
         dy[Q_IMPZ] = fcz;
         dy[Q_DHUB] = hf.diss + hm.diss;
-        dy[Q_DCB] = d_cb;
+        // The face's Hunt-Crossley damping dissipates (F_cz - K_c delta) d delta/dt.
+        let face_diss =
+            if delta > 0.0 { (fcz - self.kc * delta) * (y[v(ZR)] - y[v(ZI2)]) } else { 0.0 };
+        dy[Q_DCB] = d_cb + face_diss;
         dy[Q_DSUP] = d_sup;
         dy[Q_WUNB] = ufx * y[v(XF)] + ufy * y[v(YF)] + umx * y[v(XM)] + umy * y[v(YM)];
         dy[Q_WCROSS] = hf.cross + hm.cross;

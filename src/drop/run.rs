@@ -222,7 +222,9 @@ impl System<N> for Sys<'_> {
 }
 
 /// The initial state: the MBs let go at t = 0; every rotor body moves laterally at the
-/// initial velocity, nothing moves axially, hubs undeflected, races at rest.
+/// initial velocity, nothing moves axially, races at rest. With `initial.state = "at_rest"`
+/// (default) the hubs are undeflected; with `"steady_unbalance"` the flywheel and motor start
+/// on the steady synchronous orbit of the spinning rotor (see [`steady_unbalance`]).
 pub fn initial_state(m: &Machine) -> [f64; N] {
     let mut y = [0.0; N];
     let (vx, vy) = (m.initial.lateral_velocity_x_m_per_s, m.initial.lateral_velocity_y_m_per_s);
@@ -231,7 +233,62 @@ pub fn initial_state(m: &Machine) -> [f64; N] {
         y[v(yy)] = vy;
     }
     y[SPIN] = m.initial.spin_angle_deg.to_radians();
+    if m.initial.state == "steady_unbalance" {
+        let w = m.initial_spin();
+        for (k, (x, yy)) in steady_unbalance(m).into_iter().zip([(XR, YR), (XF, YF), (XM, YM)]) {
+            // Position Z = (re, im) on the orbit, velocity i w Z.
+            y[x] += k.0;
+            y[yy] += k.1;
+            y[v(x)] += -w * k.1;
+            y[v(yy)] += w * k.0;
+        }
+    }
     y
+}
+
+/// The steady synchronous unbalance response of the free spinning rotor in translation, at
+/// the initial spin `w` and spin angle `theta`: complex amplitudes (x, y) of the shaft, the
+/// flywheel and the motor at t = 0.
+///
+/// Each body's unbalance force is `M e w^2 e^{i (theta + phase)}` (the model's Appendix A
+/// convention), the hubs are `K + i w C` between body and shaft; the shaft carries no
+/// external force (the MBs' force on the spinning rotor is neglected against the hubs').
+/// Solving `-w^2 M_b Z_b = -(K_b + i w C_b)(Z_b - Z_s) + F_b` for each body and
+/// `-w^2 M_s Z_s = sum_b (K_b + i w C_b)(Z_b - Z_s)` for the shaft gives the orbit; tilts
+/// and the cross-coupled stiffnesses are left out (the hubs are near the shaft's mass centre),
+/// so the start is close to, not exactly on, the model's steady orbit.
+pub fn steady_unbalance(m: &Machine) -> [(f64, f64); 3] {
+    type C = (f64, f64);
+    let mul = |a: C, b: C| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let div = |a: C, b: C| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    let r = &m.rotor;
+    let w = m.initial_spin();
+    let theta = m.initial.spin_angle_deg.to_radians();
+    let mut den = (-w * w * r.shaft.mass_kg, 0.0); // shaft: -w^2 M_s + sum K~ (1 - K~/D)
+    let mut num = (0.0, 0.0);
+    let mut parts = Vec::new();
+    for b in [&r.flywheel, &r.motor] {
+        let k = (b.hub.radial_stiffness_n_per_m, w * b.hub.radial_damping_n_s_per_m);
+        let ph = theta + b.unbalance_phase_deg.to_radians();
+        let f0 = b.mass_kg * b.unbalance_eccentricity_m * w * w;
+        let f = (f0 * ph.cos(), f0 * ph.sin());
+        let d = (k.0 - w * w * b.mass_kg, k.1); // K~ - w^2 M_b
+                                                // Z_b = (F_b + K~ Z_s) / d; shaft: (-w^2 M_s + K~ - K~^2/d) Z_s = K~ F_b / d (summed).
+        let kk = div(mul(k, k), d);
+        den = (den.0 + k.0 - kk.0, den.1 + k.1 - kk.1);
+        let kf = div(mul(k, f), d);
+        num = (num.0 + kf.0, num.1 + kf.1);
+        parts.push((k, f, d));
+    }
+    let zs = div(num, den);
+    let body = |(k, f, d): (C, C, C)| {
+        let kz = mul(k, zs);
+        div((f.0 + kz.0, f.1 + kz.1), d)
+    };
+    [zs, body(parts[0]), body(parts[1])]
 }
 
 /// Absolute tolerances per state component from the machine's characteristic sizes.
@@ -261,6 +318,44 @@ fn tolerances(m: &Machine) -> [f64; N] {
 fn wrap(a: f64) -> f64 {
     let tau = std::f64::consts::TAU;
     a - tau * ((a + std::f64::consts::PI) / tau).floor()
+}
+
+/// The peak PIs read at the output samples (`simulation.peak_sampling = "output"`).
+#[derive(Default)]
+struct SampledPeaks {
+    radial: [f64; 2],
+    radial_time: f64,
+    axial: f64,
+    drag: f64,
+    contact: f64,
+    total: f64,
+}
+
+impl SampledPeaks {
+    fn add(&mut self, t: f64, f: &Forces) {
+        if f.fn_[0].max(f.fn_[1]) > self.radial[0].max(self.radial[1]) {
+            self.radial_time = t;
+        }
+        for j in 0..2 {
+            self.radial[j] = self.radial[j].max(f.fn_[j]);
+        }
+        self.axial = self.axial.max(f.fcz);
+        let (p1, p2) = (f.pl1[0] + f.pl1[1], f.pl2[0] + f.pl2[1]);
+        self.drag = self.drag.max(p1);
+        self.contact = self.contact.max(p2);
+        self.total = self.total.max(p1 + p2);
+    }
+
+    fn apply(&self, ix: &mut Indices) {
+        ix.peak_radial_force_n = self.radial[0].max(self.radial[1]);
+        ix.peak_radial_force_top_n = self.radial[0];
+        ix.peak_radial_force_bottom_n = self.radial[1];
+        ix.peak_radial_force_time_s = self.radial_time;
+        ix.peak_axial_force_n = self.axial;
+        ix.max_drag_power_w = self.drag;
+        ix.max_contact_power_w = self.contact;
+        ix.max_total_power_w = self.total;
+    }
 }
 
 /// Run a drop with a given CB stiffness model.
@@ -370,19 +465,27 @@ pub fn simulate_with(
     };
     // The peak curves at a state: squared rotor-to-race distance at the two CBs and the
     // face compression.
+    let kc = m.face_stiffness();
     let curves = |q: &[f64; N]| -> [f64; 3] {
         let (a, b, _, _) = model.rotor_at(q, z1);
         let (p, r, _, _) = model.rotor_at(q, z2);
         let (u1, v1) = (a - q[XI1], b - q[YI1]);
         let (u2, v2) = (p - q[XI2], r - q[YI2]);
-        [u1 * u1 + v1 * v1, u2 * u2 + v2 * v2, q[ZR] - q[ZI2] - m.initial.axial_gap_m]
+        // The face curve is the compression (negative: open), or with Hunt-Crossley damping
+        // the force over K_c while closed.
+        let delta = q[ZR] - q[ZI2] - m.initial.axial_gap_m;
+        let face = if delta > 0.0 { model.face_force(q) / kc } else { delta };
+        [u1 * u1 + v1 * v1, u2 * u2 + v2 * v2, face]
     };
     let mut last_end = curves(&y0);
     let mut scratch = [0.0; N];
     let mut dscratch = [0.0; N];
     let mut events = Events::default();
     let gap = m.initial.axial_gap_m;
-    let kc = m.face_stiffness();
+    // simulation.peak_sampling = "output": the peaks read at the output samples only.
+    let sampled_peaks = m.simulation.peak_sampling == "output";
+    let mut next_peak = 0.0;
+    let mut sp = SampledPeaks::default();
 
     while st.t < t_end {
         if let Err(e) = st.step(&mut sys, t_end) {
@@ -436,7 +539,7 @@ pub fn simulate_with(
         if s_step > 0.0 || peak_z > 0.0 || st.dy[Q_IMP1] + st.dy[Q_IMP2] > 0.0 {
             // The dense output at t, then the peak curves there.
             let probe = |t: f64, q: &mut [f64; N]| -> [f64; 3] {
-                for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2] {
+                for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2, v(ZR), v(ZI2)] {
                     q[i] = st.dense(i, t);
                 }
                 curves(q)
@@ -534,6 +637,14 @@ pub fn simulate_with(
             }
             alpha_prev = a;
         }
+        if sampled_peaks {
+            while next_peak <= tb + 1e-12 && next_peak <= t_end + 1e-12 {
+                st.dense_all(next_peak.min(tb), &mut scratch);
+                let fo = model.eval(next_peak, &scratch, &mut dscratch);
+                sp.add(next_peak, &fo);
+                next_peak += out_dt;
+            }
+        }
         if opts.record_history {
             while next_out <= tb + 1e-12 && next_out <= t_end + 1e-12 {
                 st.dense_all(next_out.min(tb), &mut scratch);
@@ -560,14 +671,21 @@ pub fn simulate_with(
     ix.contact_heat_j = y[Q_CONT1] + y[Q_CONT2];
     ix.total_heat_j = ix.drag_heat_j + ix.contact_heat_j;
     let win = (t_done - t_whirl).max(1e-12).min(whirl_window);
-    ix.final_whirl_top_rpm = alpha_acc[0] / win / RPM;
-    ix.final_whirl_bottom_rpm = alpha_acc[1] / win / RPM;
+    ix.mean_whirl_top_rpm = alpha_acc[0] / win / RPM;
+    ix.mean_whirl_bottom_rpm = alpha_acc[1] / win / RPM;
+    // PIs 13/14: the whirl rate at t_end (the forces at the last step's end, where the step
+    // lands on t_end exactly).
+    ix.final_whirl_top_rpm = sys.last.whirl[0] / RPM;
+    ix.final_whirl_bottom_rpm = sys.last.whirl[1] / RPM;
     ix.min_air_gap_mm = (mbc - max_exc2.sqrt()) * 1e3;
     let cb_force = |s: f64| if s > 0.0 { hertz(model.contact.k, model.contact.n, s) } else { 0.0 };
     ix.peak_radial_force_top_n = cb_force(s_peak_cb[0]);
     ix.peak_radial_force_bottom_n = cb_force(s_peak_cb[1]);
     ix.backward_whirl_rpm = 0.5 * (y[Q_BW1] + y[Q_BW2]) / t_done.max(1e-12) / RPM;
     ix.contact_time_fraction = y[Q_TCONT] / t_done.max(1e-12);
+    if sampled_peaks {
+        sp.apply(&mut ix);
+    }
 
     let e = model.energy(&y);
     let drop = e0.rotor_mechanical - e.rotor_mechanical + e.input_work - e0.input_work;

@@ -98,7 +98,8 @@ pub const Q_IMP2: usize = Q0 + 5;
 pub const Q_IMPZ: usize = Q0 + 6;
 /// Energy dissipated in the hub dampers, J.
 pub const Q_DHUB: usize = Q0 + 7;
-/// Energy dissipated in the bearing dampers C_b, C_ba, J.
+/// Energy dissipated in the bearing dampers C_b, C_ba and the face contact's Hunt-Crossley
+/// damping (`contact.face_damping_s_per_m`), J.
 pub const Q_DCB: usize = Q0 + 8;
 /// Energy dissipated in the support dampers C_s, C_sa, J.
 pub const Q_DSUP: usize = Q0 + 9;

@@ -52,14 +52,52 @@ pub(crate) fn merge(base: &mut toml::Table, over: toml::Table) {
     }
 }
 
-/// Read a file and its `base` chain, merged (the file's own keys win). The `base` key is
-/// removed.
-pub fn load_table(path: &Path) -> Result<toml::Table, MachineError> {
-    let mut chain: Vec<PathBuf> = Vec::new();
-    load_chain(path, &mut chain)
+/// The machine every file's base chain ends on instead of its own root (`--machine FILE` of
+/// `catcher study`, `drop`, `optimise`, `calibrate`); `None`: each chain's own root.
+static MACHINE_ROOT: std::sync::RwLock<Option<PathBuf>> = std::sync::RwLock::new(None);
+
+/// Set (or clear) the process-wide machine root used by [`load_table`]: the file of a base
+/// chain that has no `base` itself is replaced by `root` (with `root`'s own chain). For the
+/// command line's `--machine FILE`; library code passes the root explicitly to
+/// [`load_table_with_root`].
+pub fn set_machine_root(root: Option<PathBuf>) -> Result<(), MachineError> {
+    if let Some(r) = &root {
+        if !r.exists() {
+            return Err(MachineError::Io {
+                file: r.clone(),
+                message: "--machine: no such file".into(),
+            });
+        }
+    }
+    *MACHINE_ROOT.write().expect("machine root lock") = root;
+    Ok(())
 }
 
-fn load_chain(path: &Path, chain: &mut Vec<PathBuf>) -> Result<toml::Table, MachineError> {
+/// The process-wide machine root (see [`set_machine_root`]).
+pub fn machine_root() -> Option<PathBuf> {
+    MACHINE_ROOT.read().expect("machine root lock").clone()
+}
+
+/// Read a file and its `base` chain, merged (the file's own keys win). The `base` key is
+/// removed. With a machine root set ([`set_machine_root`]) the chain's root is replaced by it.
+pub fn load_table(path: &Path) -> Result<toml::Table, MachineError> {
+    load_table_with_root(path, machine_root().as_deref())
+}
+
+/// [`load_table`] with an explicit machine root: the file of `path`'s base chain that has no
+/// `base` (the root, e.g. `reference-machine.toml`) is replaced by the merged chain of
+/// `root`. `None`: the chain as written. A chain without a `base` at all (a machine file
+/// itself) is replaced as a whole, so `--machine M.toml` on a bare machine file runs M.
+pub fn load_table_with_root(path: &Path, root: Option<&Path>) -> Result<toml::Table, MachineError> {
+    let mut chain: Vec<PathBuf> = Vec::new();
+    load_chain(path, &mut chain, root)
+}
+
+fn load_chain(
+    path: &Path,
+    chain: &mut Vec<PathBuf>,
+    root: Option<&Path>,
+) -> Result<toml::Table, MachineError> {
     let canon = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
     if chain.contains(&canon) {
         return Err(MachineError::field(path, "base", path.display(), "cycle in the base chain"));
@@ -67,7 +105,14 @@ fn load_chain(path: &Path, chain: &mut Vec<PathBuf>) -> Result<toml::Table, Mach
     chain.push(canon);
     let mut t = read_toml(path)?;
     match t.remove("base") {
-        None => Ok(t),
+        None => match root {
+            // The chain's root: the given machine (its own chain as written) in its place.
+            Some(r) => {
+                let mut c2 = Vec::new();
+                load_chain(r, &mut c2, None)
+            }
+            None => Ok(t),
+        },
         Some(toml::Value::String(b)) => {
             let dir = path.parent().unwrap_or(Path::new("."));
             let bpath = dir.join(&b);
@@ -79,7 +124,7 @@ fn load_chain(path: &Path, chain: &mut Vec<PathBuf>) -> Result<toml::Table, Mach
                     format!("base file {} does not exist", bpath.display()),
                 ));
             }
-            let mut base = load_chain(&bpath, chain)?;
+            let mut base = load_chain(&bpath, chain, root)?;
             merge(&mut base, t);
             Ok(base)
         }

@@ -15,7 +15,10 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
-pub use load::{apply_override, load_table, lookup, Overrides};
+pub use load::{
+    apply_override, load_table, load_table_with_root, lookup, machine_root, set_machine_root,
+    Overrides,
+};
 pub use spec::MachineSpec;
 
 use crate::bearing::{BallBearing, Material};
@@ -147,14 +150,21 @@ impl Machine {
 
     /// Axial face contact stiffness K_c, N/m: the given value, or Timoshenko's
     /// `E sqrt(pi (r2^2 - r1^2)) / (0.96 (1 - nu^2))` (paper section 2, after Eq. 12;
-    /// the square root covers the area only, as reference-machine.md reads the formula).
+    /// the square root covers the area only, as reference-machine.md reads the formula), halved
+    /// for `contact.face_model = "two_body"` (shoulder and face both compliant, in series).
     pub fn face_stiffness(&self) -> f64 {
         let c = &self.spec.contact;
         c.axial_stiffness_n_per_m.unwrap_or_else(|| {
             let m = &self.spec.catcher_bearing.race_material;
             let area = std::f64::consts::PI
                 * (c.face_outer_radius_m.powi(2) - c.face_inner_radius_m.powi(2));
-            m.youngs_modulus_pa * area.sqrt() / (0.96 * (1.0 - m.poisson_ratio.powi(2)))
+            let one = m.youngs_modulus_pa * area.sqrt() / (0.96 * (1.0 - m.poisson_ratio.powi(2)));
+            // Two equal half-spaces in series (contact.face_model = "two_body").
+            if c.face_model == "two_body" {
+                0.5 * one
+            } else {
+                one
+            }
         })
     }
 

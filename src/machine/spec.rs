@@ -255,6 +255,23 @@ pub struct ContactSpec {
     /// Include Palmgren drag torques (set false for idealised checks).
     #[serde(default = "yes")]
     pub drag: bool,
+    /// Compliance of the axial face contact when `axial_stiffness_n_per_m` is not given:
+    /// `"half_space"` (default, the paper's formula: one elastic half-space, the rotor's
+    /// shoulder rigid) or `"two_body"` (both the shoulder and the race face compliant, each an
+    /// elastic half-space of the race material in series: half the stiffness; Johnson,
+    /// *Contact Mechanics*, 1985, the composite modulus `1/E* = sum (1 - nu_i^2)/E_i`).
+    #[serde(default = "d_face_model")]
+    pub face_model: String,
+    /// Hunt-Crossley damping factor of the axial face contact, s/m: `F_cz = K_c delta (1 +
+    /// this * d delta/dt)`, never pulling (Hunt and Crossley, J. Appl. Mech. 42, 1975; for a
+    /// coefficient of restitution e at impact speed v_in, Lankarani and Nikravesh (1990) give
+    /// `3 (1 - e^2) / (4 v_in)`). Default 0: the paper's purely elastic face.
+    #[serde(default)]
+    pub face_damping_s_per_m: f64,
+}
+
+fn d_face_model() -> String {
+    "half_space".into()
 }
 
 fn default_band() -> f64 {
@@ -285,6 +302,17 @@ pub struct InitialSpec {
     /// Initial spin angle of the rotor, degrees (turns the unbalance).
     #[serde(default)]
     pub spin_angle_deg: f64,
+    /// The state at t = 0: `"at_rest"` (default: every body at the lateral velocity above, hubs
+    /// undeflected, so the unbalance forces switch on at once) or `"steady_unbalance"` (the
+    /// levitated rotor's steady unbalance response at the initial spin added to it: flywheel
+    /// and motor on their deflected hubs, moving on their synchronous orbits; see
+    /// `drop::run::initial_state`).
+    #[serde(default = "d_initial_state")]
+    pub state: String,
+}
+
+fn d_initial_state() -> String {
+    "at_rest".into()
 }
 
 /// Simulated time and solver settings.
@@ -324,6 +352,17 @@ pub struct SimulationSpec {
     /// A penetration deeper than this many clearances is a divergence.
     #[serde(default = "d_pen")]
     pub max_penetration_clearances: f64,
+    /// Where the peak PIs (1, 2, 7-9 and the per-CB peaks) are read: `"continuous"` (default:
+    /// the integrator's steps and its dense output between them, the true peaks of the model)
+    /// or `"output"` (only at the written samples, every `output_interval_s`, as a paper that
+    /// post-processes its 4e-5 s output reads them; spikes shorter than the interval are
+    /// missed).
+    #[serde(default = "d_peak_sampling")]
+    pub peak_sampling: String,
+}
+
+fn d_peak_sampling() -> String {
+    "continuous".into()
 }
 
 fn d_end() -> f64 {
@@ -372,6 +411,7 @@ impl Default for SimulationSpec {
             stiffness_table_speed_factor: d_table(),
             integrator: d_method(),
             max_penetration_clearances: d_pen(),
+            peak_sampling: d_peak_sampling(),
         }
     }
 }

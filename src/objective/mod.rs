@@ -34,7 +34,7 @@ use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
 use crate::machine::{apply_override, load_table, Machine, MachineError};
 
 /// Version tag mixed into cache keys: a change of the simulator's numbers must change it.
-pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r3");
+pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r4");
 
 /// A problem with an objective file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -296,7 +296,12 @@ impl DesignProblem {
                     &g.output,
                     format!(
                         "unknown output; known: {}",
-                        OUTPUT_NAMES[..OUTPUT_NAMES.len() - 1].join(", ")
+                        OUTPUT_NAMES
+                            .iter()
+                            .filter(|n| **n != "wall_seconds")
+                            .copied()
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ),
                 ));
             }
