@@ -17,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod bearing;
+pub mod calibrate;
 pub mod design;
 pub mod drop;
 pub mod machine;

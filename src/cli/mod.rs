@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod bearing;
 mod bench;
 mod benchmark;
+mod calibrate;
 mod drop;
 mod evaluate;
 mod optimise;
@@ -74,6 +75,10 @@ enum Command {
     Study(study::StudyArgs),
     /// Write a report from results on disk (e.g. `report paper`).
     Report(report::ReportArgs),
+    /// Calibrate machine keys to measured drop outputs (a calibration file: parameters,
+    /// cases, a measurements CSV); writes README.md, fit.csv, parity.svg, loss.svg and
+    /// calibrated-machine.toml under --out (default reports/<name>/), resumable.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Run a parsed command line.
@@ -88,6 +93,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Bench(a) => bench::run(a),
         Command::Study(a) => study::run(a),
         Command::Report(a) => report::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
     }
 }
 

@@ -1,0 +1,923 @@
+//! Calibration: fit machine keys shared by several drop cases to measured outputs.
+//!
+//! A calibration file names the parameters (machine keys with bounds and a scale), the cases
+//! (case files with their own base chains; the parameters go on top) and a CSV of
+//! measurements (`case, output, value[, weight]`). The loss is the weighted sum of squared
+//! log ratios over the **fit** cells (cases with `holdout = false`):
+//!
+//! `L(p) = sum_i w_i ln(y_i(p) / m_i)^2`
+//!
+//! (the ratio floored at [`RATIO_FLOOR`]: a closed air gap is simulated as negative),
+//! minimised by any of catcher's single-objective optimisers through the optimisation
+//! driver (budget, history, resume by replay) on the unit box of the parameters. Every drop
+//! goes through the evaluation cache, keyed like an objective's (simulator version, t_end,
+//! the resolved machine), so a rerun is answered from it. Holdout cases are simulated only at
+//! the start and at the optimum: they can never enter the loss.
+//!
+//! At the optimum, [`gauss_newton`] gives the standard errors, the correlation matrix and the
+//! singular values of the Jacobian of the weighted log residuals (central finite
+//! differences on the unit box) and the identifiability verdict; [`report`] writes the
+//! folder. Weight-0 rows (e.g. the paper's PIs 13/14, whose sign flips) are reported, never
+//! fitted, and may have any sign.
+
+pub mod gauss_newton;
+pub mod report;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
+use crate::machine::{apply_override, load_table_with_root, lookup, Machine};
+use crate::objective::cache::Cache;
+use crate::objective::spec::Scale;
+use crate::objective::{Evaluation, Objective, Variable, SIMULATOR_VERSION};
+
+/// One fitted machine key.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterSpec {
+    /// Dotted machine key, e.g. `rotor.flywheel.hub.radial_stiffness_n_per_m`.
+    pub key: String,
+    /// Lower bound (the key's unit).
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// `"log"` or `"linear"` (default).
+    #[serde(default)]
+    pub scale: Scale,
+    /// Starting value (default: the first case's value of the key, else the bounds' centre).
+    #[serde(default)]
+    pub initial: Option<f64>,
+}
+
+/// One case of the calibration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Name used in the measurements file.
+    pub name: String,
+    /// Case file (relative to the calibration file).
+    pub case: String,
+    /// Simulated and reported, never fitted.
+    #[serde(default)]
+    pub holdout: bool,
+}
+
+/// Where the measurements are.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeasurementsSpec {
+    /// CSV file (relative to the calibration file): `case, output, value[, weight]`.
+    pub file: String,
+}
+
+/// A calibration file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationSpec {
+    /// Name (default output folder `reports/<name>/`).
+    pub name: String,
+    /// One line of description.
+    #[serde(default)]
+    pub description: String,
+    /// A single-objective optimiser of `optim::registry` (default `cma-es`).
+    #[serde(default = "d_optimizer")]
+    pub optimizer: String,
+    /// Evaluations (each runs every fit case).
+    #[serde(default = "d_budget")]
+    pub budget: usize,
+    /// Seed of the optimiser.
+    #[serde(default = "d_seed")]
+    pub seed: u64,
+    /// Points per batch for batch-capable optimisers.
+    #[serde(default = "d_batch")]
+    pub batch_size: usize,
+    /// The loss: only `"log"` (sum of weight * ln(simulated / measured)^2).
+    #[serde(default = "d_loss")]
+    pub loss: String,
+    /// Simulated time of every drop, s (default each case's `simulation.end_time_s`).
+    #[serde(default)]
+    pub t_end: Option<f64>,
+    /// Relative finite-difference step of the Gauss-Newton Jacobian on the unit box.
+    #[serde(default = "d_fd")]
+    pub jacobian_step: f64,
+    /// The fitted keys.
+    pub parameters: Vec<ParameterSpec>,
+    /// The cases.
+    pub cases: Vec<CaseSpec>,
+    /// The measurements file.
+    pub measurements: MeasurementsSpec,
+    /// Keys screened one at a time by `catcher calibrate --screen` (same fields as a
+    /// parameter: the loss and each output at the lower and upper value).
+    #[serde(default)]
+    pub screen: Vec<ParameterSpec>,
+}
+
+fn d_optimizer() -> String {
+    "cma-es".into()
+}
+fn d_budget() -> usize {
+    300
+}
+fn d_seed() -> u64 {
+    1
+}
+fn d_batch() -> usize {
+    1
+}
+fn d_loss() -> String {
+    "log".into()
+}
+fn d_fd() -> f64 {
+    0.02
+}
+
+/// One measured value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    /// Case name.
+    pub case: String,
+    /// Output name (one of `drop::OUTPUT_NAMES`).
+    pub output: String,
+    /// Measured value.
+    pub value: f64,
+    /// Weight in the loss (0: reported only).
+    pub weight: f64,
+    /// Whether its case is a holdout case.
+    pub holdout: bool,
+}
+
+/// A resolved case: its merged machine table.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Name.
+    pub name: String,
+    /// Case file.
+    pub file: PathBuf,
+    /// Holdout.
+    pub holdout: bool,
+    table: toml::Table,
+}
+
+/// A loaded, validated calibration.
+pub struct Calibration {
+    /// The file as written.
+    pub spec: CalibrationSpec,
+    /// Where it is.
+    pub path: PathBuf,
+    /// The fitted parameters (unit-box coordinates).
+    pub variables: Vec<Variable>,
+    /// Starting values (physical).
+    pub initial: Vec<f64>,
+    /// The cases.
+    pub cases: Vec<Case>,
+    /// Every measurement row.
+    pub measurements: Vec<Measurement>,
+    /// The root machine file of the first case's base chain (for `calibrated-machine.toml`).
+    pub root_machine: PathBuf,
+    cache: Cache,
+    simulations: AtomicUsize,
+    cache_hits: AtomicUsize,
+}
+
+fn ferr(
+    file: &Path,
+    key: &str,
+    value: impl std::fmt::Display,
+    msg: impl std::fmt::Display,
+) -> String {
+    format!("{}: {key} = {value}: {msg}", file.display())
+}
+
+/// The output names a measurement may use (every drop output but the wall time).
+pub fn known_outputs() -> Vec<&'static str> {
+    OUTPUT_NAMES.iter().copied().filter(|n| *n != "wall_seconds").collect()
+}
+
+/// The root of a file's base chain (the file that has no `base`).
+fn chain_root(path: &Path) -> Result<PathBuf, String> {
+    let mut p = path.to_path_buf();
+    for _ in 0..64 {
+        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let t: toml::Table = text.parse().map_err(|e| format!("{}: {e}", p.display()))?;
+        match t.get("base").and_then(|b| b.as_str()) {
+            Some(b) => p = p.parent().unwrap_or(Path::new(".")).join(b),
+            None => return Ok(p),
+        }
+    }
+    Err(format!("{}: base chain too long", path.display()))
+}
+
+fn set_key(t: &mut toml::Table, file: &Path, key: &str, v: f64) -> Result<(), String> {
+    apply_override(t, file, key, &format!("{v:e}")).map_err(|e| e.to_string())
+}
+
+/// The smallest ratio simulated / measured the log loss sees: a simulated value below 1/20 of
+/// the measured one, or not positive at all (a minimum air gap that closed: the rotor hit the
+/// MB stator), counts as 1/20 (residual `ln(0.05) = -3.0`), so the loss stays finite and
+/// continuous.
+pub const RATIO_FLOOR: f64 = 0.05;
+
+impl Calibration {
+    /// Load and validate a calibration file (every error names the file, the key and the
+    /// value). `machine`: a machine that replaces the root of every case's base chain.
+    pub fn load(path: impl AsRef<Path>, machine: Option<&Path>) -> Result<Self, String> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let spec: CalibrationSpec = toml::from_str(&text).map_err(|e| {
+            format!("{}: {}", path.display(), e.to_string().trim_end().replace('\n', " "))
+        })?;
+        Self::from_spec(spec, path, machine)
+    }
+
+    /// Validate a spec read from `path`.
+    pub fn from_spec(
+        spec: CalibrationSpec,
+        path: &Path,
+        machine: Option<&Path>,
+    ) -> Result<Self, String> {
+        let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        if spec.loss != "log" {
+            return Err(ferr(path, "loss", format!("\"{}\"", spec.loss), "only \"log\" is known"));
+        }
+        crate::optim::registry::single_objective(&spec.optimizer)
+            .map_err(|e| ferr(path, "optimizer", format!("\"{}\"", spec.optimizer), e))?;
+        if spec.budget == 0 {
+            return Err(ferr(path, "budget", 0, "needs at least 1 evaluation"));
+        }
+        if !(spec.jacobian_step > 0.0 && spec.jacobian_step <= 0.25) {
+            return Err(ferr(path, "jacobian_step", spec.jacobian_step, "must be in (0, 0.25]"));
+        }
+        if let Some(t) = spec.t_end {
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(ferr(path, "t_end", t, "must be a positive number of seconds"));
+            }
+        }
+        if spec.parameters.is_empty() {
+            return Err(ferr(path, "parameters", "[]", "at least one parameter is needed"));
+        }
+        if spec.cases.is_empty() {
+            return Err(ferr(path, "cases", "[]", "at least one case is needed"));
+        }
+        // Cases.
+        let mut cases = Vec::new();
+        let mut names = BTreeSet::new();
+        for (i, c) in spec.cases.iter().enumerate() {
+            if !names.insert(c.name.clone()) {
+                return Err(ferr(
+                    path,
+                    &format!("cases[{i}].name"),
+                    &c.name,
+                    "a second case of this name",
+                ));
+            }
+            let file = dir.join(&c.case);
+            if !file.exists() {
+                return Err(ferr(
+                    path,
+                    &format!("cases[{i}].case"),
+                    &c.case,
+                    format!("no such file {}", file.display()),
+                ));
+            }
+            let table = load_table_with_root(&file, machine).map_err(|e| e.to_string())?;
+            Machine::from_table(table.clone(), &file).map_err(|e| e.to_string())?;
+            cases.push(Case { name: c.name.clone(), file, holdout: c.holdout, table });
+        }
+        // Parameters: bounds, scale, and that the key is a machine key.
+        let variables = resolve_variables(&spec.parameters, path, "parameters", &cases[0])?;
+        let mut keys = BTreeSet::new();
+        for (i, p) in spec.parameters.iter().enumerate() {
+            if !keys.insert(p.key.clone()) {
+                return Err(ferr(path, &format!("parameters[{i}].key"), &p.key, "fitted twice"));
+            }
+        }
+        resolve_variables(&spec.screen, path, "screen", &cases[0])?;
+        let initial = spec
+            .parameters
+            .iter()
+            .zip(&variables)
+            .map(|(p, v)| {
+                p.initial
+                    .or_else(|| {
+                        lookup(&cases[0].table, &p.key)
+                            .and_then(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
+                    })
+                    .map(|x| x.clamp(v.lower, v.upper))
+                    .unwrap_or_else(|| v.value(0.5))
+            })
+            .collect();
+        for (i, (p, v)) in spec.parameters.iter().zip(&variables).enumerate() {
+            if let Some(x) = p.initial {
+                if x < v.lower || x > v.upper {
+                    return Err(ferr(
+                        path,
+                        &format!("parameters[{i}].initial"),
+                        x,
+                        format!("outside [{}, {}]", v.lower, v.upper),
+                    ));
+                }
+            }
+        }
+        let mfile = dir.join(&spec.measurements.file);
+        let measurements = read_measurements(&mfile, &cases)?;
+        let fit = measurements.iter().filter(|m| !m.holdout && m.weight > 0.0).count();
+        if fit == 0 {
+            return Err(ferr(
+                &mfile,
+                "rows",
+                measurements.len(),
+                "no measurement of a fit case (holdout = false) with a positive weight: nothing to fit",
+            ));
+        }
+        let root_machine = match machine {
+            Some(m) => m.to_path_buf(),
+            None => chain_root(&cases[0].file)?,
+        };
+        Ok(Calibration {
+            spec,
+            path: path.to_path_buf(),
+            variables,
+            initial,
+            cases,
+            measurements,
+            root_machine,
+            cache: Cache::memory(),
+            simulations: AtomicUsize::new(0),
+            cache_hits: AtomicUsize::new(0),
+        })
+    }
+
+    /// Use a cache file (created or appended) instead of the in-memory cache.
+    pub fn with_cache_file(mut self, path: &Path) -> std::io::Result<Self> {
+        self.cache = Cache::open(path)?;
+        Ok(self)
+    }
+
+    /// Drops simulated (not answered from the cache).
+    pub fn simulations(&self) -> usize {
+        self.simulations.load(Ordering::SeqCst)
+    }
+
+    /// Drops answered from the cache.
+    pub fn cache_hits(&self) -> usize {
+        self.cache_hits.load(Ordering::SeqCst)
+    }
+
+    /// The fit cells (positive weight, fit cases), in file order.
+    pub fn fit_cells(&self) -> Vec<&Measurement> {
+        self.measurements.iter().filter(|m| !m.holdout && m.weight > 0.0).collect()
+    }
+
+    /// Physical parameter values of a unit-box point.
+    pub fn physical(&self, u: &[f64]) -> Vec<f64> {
+        self.variables.iter().zip(u).map(|(v, x)| v.value(*x)).collect()
+    }
+
+    /// Unit-box point of physical values.
+    pub fn unit(&self, x: &[f64]) -> Vec<f64> {
+        self.variables.iter().zip(x).map(|(v, x)| v.unit(*x)).collect()
+    }
+
+    /// The machine of case `i` with the parameters `x` (physical) and extra keys on top.
+    pub fn machine(&self, i: usize, keys: &[(String, f64)]) -> Result<Machine, String> {
+        let c = &self.cases[i];
+        let mut t = c.table.clone();
+        for (k, v) in keys {
+            set_key(&mut t, &c.file, k, *v)?;
+        }
+        Machine::from_table(t, &c.file).map_err(|e| e.to_string())
+    }
+
+    fn keys(&self, x: &[f64]) -> Vec<(String, f64)> {
+        self.variables.iter().zip(x).map(|(v, x)| (v.key.clone(), *x)).collect()
+    }
+
+    /// Simulate (or read from the cache) case `i` with the given keys set.
+    pub fn run_case(
+        &self,
+        i: usize,
+        keys: &[(String, f64)],
+    ) -> Result<BTreeMap<String, f64>, String> {
+        let m = self.machine(i, keys)?;
+        let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
+        let key = format!(
+            "{:016x}",
+            crate::util::fnv1a64(
+                format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
+            )
+        );
+        if let Some(v) = self.cache.get(&key) {
+            self.cache_hits.fetch_add(1, Ordering::SeqCst);
+            return v;
+        }
+        self.simulations.fetch_add(1, Ordering::SeqCst);
+        let r = simulate(&m, &RunOptions { t_end: Some(t_end), ..Default::default() });
+        let out = match r.status {
+            RunStatus::Completed => {
+                let mut o = BTreeMap::new();
+                for n in OUTPUT_NAMES {
+                    if let Some(v) = r.indices.get(n) {
+                        o.insert(n.to_string(), v);
+                    }
+                }
+                o.insert("energy_residual_percent".into(), r.energy.residual_percent);
+                Ok(o)
+            }
+            RunStatus::Failed { reason, .. } => {
+                Err(format!("{}: simulation failed: {reason}", self.cases[i].name))
+            }
+        };
+        if let Err(e) = self.cache.put(&key, &out) {
+            eprintln!("warning: cache not written: {e}");
+        }
+        out
+    }
+
+    /// Outputs of the chosen cases (in parallel) at physical parameters `x` plus extra keys.
+    pub fn simulate_cases(
+        &self,
+        x: &[f64],
+        extra: &[(String, f64)],
+        holdout: Option<bool>,
+    ) -> Result<BTreeMap<String, BTreeMap<String, f64>>, String> {
+        let mut keys = self.keys(x);
+        keys.extend(extra.iter().cloned());
+        let idx: Vec<usize> = (0..self.cases.len())
+            .filter(|&i| holdout.is_none_or(|h| self.cases[i].holdout == h))
+            .collect();
+        let res: Vec<Result<BTreeMap<String, f64>, String>> =
+            idx.par_iter().map(|&i| self.run_case(i, &keys)).collect();
+        let mut out = BTreeMap::new();
+        for (i, r) in idx.into_iter().zip(res) {
+            out.insert(self.cases[i].name.clone(), r?);
+        }
+        Ok(out)
+    }
+
+    /// The weighted log residuals `sqrt(w) ln(max(sim / measured, RATIO_FLOOR))` of the fit
+    /// cells.
+    pub fn residuals(
+        &self,
+        sims: &BTreeMap<String, BTreeMap<String, f64>>,
+    ) -> Result<Vec<f64>, String> {
+        self.fit_cells()
+            .iter()
+            .map(|m| {
+                let s = sims
+                    .get(&m.case)
+                    .and_then(|o| o.get(&m.output))
+                    .copied()
+                    .ok_or_else(|| format!("{}: no output {}", m.case, m.output))?;
+                if s.is_finite() {
+                    Ok(m.weight.sqrt() * (s / m.value).max(RATIO_FLOOR).ln())
+                } else {
+                    Err(format!("{} {}: simulated {s} is not finite", m.case, m.output))
+                }
+            })
+            .collect()
+    }
+
+    /// Loss and residuals at physical parameters `x` (fit cases only).
+    pub fn loss(&self, x: &[f64]) -> Result<(f64, Vec<f64>), String> {
+        let sims = self.simulate_cases(x, &[], Some(false))?;
+        let r = self.residuals(&sims)?;
+        Ok((r.iter().map(|v| v * v).sum(), r))
+    }
+}
+
+fn resolve_variables(
+    ps: &[ParameterSpec],
+    path: &Path,
+    what: &str,
+    case: &Case,
+) -> Result<Vec<Variable>, String> {
+    let mut out = Vec::new();
+    for (i, p) in ps.iter().enumerate() {
+        let at = |f: &str| format!("{what}[{i}].{f}");
+        if !(p.lower.is_finite() && p.upper.is_finite()) || p.lower >= p.upper {
+            return Err(ferr(
+                path,
+                &at("upper"),
+                p.upper,
+                format!("must exceed lower = {}", p.lower),
+            ));
+        }
+        if p.scale == Scale::Log && p.lower <= 0.0 {
+            return Err(ferr(path, &at("lower"), p.lower, "a log-scale bound must be positive"));
+        }
+        // The key must be a machine key: set it and build the machine.
+        let mut t = case.table.clone();
+        set_key(&mut t, &case.file, &p.key, p.lower)
+            .and_then(|_| Machine::from_table(t, &case.file).map_err(|e| e.to_string()))
+            .map_err(|e| {
+                ferr(
+                    path,
+                    &at("key"),
+                    &p.key,
+                    format!("not a settable machine key at its lower bound: {e}"),
+                )
+            })?;
+        out.push(Variable {
+            key: p.key.clone(),
+            name: p.key.rsplit('.').next().unwrap_or(&p.key).to_string(),
+            lower: p.lower,
+            upper: p.upper,
+            scale: p.scale,
+            display_factor: 1.0,
+            display_unit: String::new(),
+        });
+    }
+    Ok(out)
+}
+
+/// Read and check the measurements CSV against the cases.
+pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>, String> {
+    let mut rd = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(file)
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    let head: Vec<String> = rd
+        .headers()
+        .map_err(|e| format!("{}: {e}", file.display()))?
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let col = |n: &str| head.iter().position(|h| h == n);
+    let (Some(ic), Some(io), Some(iv)) = (col("case"), col("output"), col("value")) else {
+        let missing: Vec<&str> =
+            ["case", "output", "value"].into_iter().filter(|n| col(n).is_none()).collect();
+        return Err(ferr(
+            file,
+            "header",
+            head.join(","),
+            format!(
+                "missing column(s) {}; needed: case, output, value[, weight]",
+                missing.join(", ")
+            ),
+        ));
+    };
+    let iw = col("weight");
+    let known = known_outputs();
+    let mut seen = BTreeSet::new();
+    let mut out = Vec::new();
+    for (n, rec) in rd.records().enumerate() {
+        let line = n + 2;
+        let rec = rec.map_err(|e| format!("{}: line {line}: {e}", file.display()))?;
+        let get = |i: usize| rec.get(i).unwrap_or("").to_string();
+        let case = get(ic);
+        let output = get(io);
+        let at = |f: &str| format!("line {line}: {f}");
+        let Some(c) = cases.iter().find(|c| c.name == case) else {
+            return Err(ferr(
+                file,
+                &at("case"),
+                &case,
+                format!(
+                    "not a case of the calibration file (cases: {})",
+                    cases.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
+            ));
+        };
+        if !known.contains(&output.as_str()) {
+            return Err(ferr(
+                file,
+                &at("output"),
+                &output,
+                format!("unknown output; known: {}", known.join(", ")),
+            ));
+        }
+        let value: f64 =
+            get(iv).parse().map_err(|_| ferr(file, &at("value"), get(iv), "not a number"))?;
+        let weight: f64 = match iw {
+            Some(i) if !get(i).is_empty() => {
+                get(i).parse().map_err(|_| ferr(file, &at("weight"), get(i), "not a number"))?
+            }
+            _ => 1.0,
+        };
+        if !(weight >= 0.0 && weight.is_finite()) {
+            return Err(ferr(file, &at("weight"), weight, "must be a non-negative number"));
+        }
+        if weight > 0.0 && !(value > 0.0 && value.is_finite()) {
+            return Err(ferr(
+                file,
+                &at("value"),
+                value,
+                "must be positive under the log loss (give weight 0 to report it only)",
+            ));
+        }
+        if !seen.insert((case.clone(), output.clone())) {
+            return Err(ferr(
+                file,
+                &at("case, output"),
+                format!("{case}, {output}"),
+                "a second row for this case and output",
+            ));
+        }
+        out.push(Measurement { case, output, value, weight, holdout: c.holdout });
+    }
+    Ok(out)
+}
+
+/// The optimisation problem on the unit box: one objective, the loss.
+impl Objective for Calibration {
+    fn name(&self) -> String {
+        self.spec.name.clone()
+    }
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        vec![(0.0, 1.0); self.variables.len()]
+    }
+    fn variable_names(&self) -> Vec<String> {
+        self.variables.iter().map(|v| v.key.clone()).collect()
+    }
+    fn objective_names(&self) -> Vec<String> {
+        vec!["loss".into()]
+    }
+    fn evaluate(&self, u: &[f64]) -> Result<Evaluation, String> {
+        let (l, _) = self.loss(&self.physical(u))?;
+        let mut outputs = BTreeMap::new();
+        outputs.insert("loss".to_string(), l);
+        Ok(Evaluation { objectives: vec![l], constraints: vec![], outputs })
+    }
+}
+
+/// Statistics of a set of cells: how many, how many within 30 %, the median |ln ratio|.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct FitStats {
+    /// Cells compared.
+    pub cells: usize,
+    /// Cells with the simulated value within 30 % of the measured one.
+    pub within_30_percent: usize,
+    /// Median of |ln(simulated / measured)|.
+    pub median_abs_log_ratio: f64,
+}
+
+impl FitStats {
+    /// From (simulated, measured) pairs (a non-positive ratio counts as outside, |ln| = inf).
+    pub fn of(pairs: &[(f64, f64)]) -> FitStats {
+        let mut l: Vec<f64> = pairs
+            .iter()
+            .map(|(s, m)| if s / m > 0.0 { (s / m).ln().abs() } else { f64::INFINITY })
+            .collect();
+        let within = pairs.iter().filter(|(s, m)| ((s - m) / m).abs() <= 0.3).count();
+        l.sort_by(|a, b| a.total_cmp(b));
+        let med = if l.is_empty() {
+            f64::NAN
+        } else if l.len() % 2 == 1 {
+            l[l.len() / 2]
+        } else {
+            0.5 * (l[l.len() / 2 - 1] + l[l.len() / 2])
+        };
+        FitStats { cells: pairs.len(), within_30_percent: within, median_abs_log_ratio: med }
+    }
+}
+
+/// One parameter's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct ParameterResult {
+    /// Fitted value.
+    pub value: f64,
+    /// Starting value.
+    pub initial: f64,
+    /// Gauss-Newton standard error, in the key's unit (for log-scale keys from the error of
+    /// ln(value): `value * se_ln`, a first-order figure).
+    pub std_error: f64,
+}
+
+/// What a calibration run returns.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Fitted physical values.
+    pub fitted: Vec<f64>,
+    /// Loss at the start and at the optimum.
+    pub loss_initial: f64,
+    /// Loss at the optimum.
+    pub loss_final: f64,
+    /// Outputs per case at the start (every case).
+    pub initial_outputs: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Outputs per case at the optimum (every case).
+    pub fitted_outputs: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Loss of each evaluation, in order (failures: NaN).
+    pub loss_history: Vec<f64>,
+    /// Evaluations of the optimiser (incl. replayed ones).
+    pub evaluations: usize,
+    /// Evaluations answered by replay of an earlier history.
+    pub replayed: usize,
+    /// The Gauss-Newton analysis at the optimum.
+    pub gn: gauss_newton::Analysis,
+    /// Wall time, s.
+    pub wall_seconds: f64,
+    /// Wall time of the optimisation alone, s.
+    pub optimise_seconds: f64,
+    /// The optimiser's status.
+    pub status: String,
+}
+
+impl Calibration {
+    /// What must match to resume a history: the simulator, the file, the fit cells.
+    pub fn resume_key(&self) -> String {
+        let spec = toml::to_string(&self.spec).unwrap_or_default();
+        let cells: Vec<String> = self
+            .fit_cells()
+            .iter()
+            .map(|m| format!("{},{},{:e},{:e}", m.case, m.output, m.value, m.weight))
+            .collect();
+        let tables: Vec<String> =
+            self.cases.iter().filter(|c| !c.holdout).map(|c| c.table.to_string()).collect();
+        format!(
+            "{:016x}",
+            crate::util::fnv1a64(
+                format!("{SIMULATOR_VERSION}\n{spec}\n{}\n{}", cells.join("\n"), tables.join("\n"))
+                    .as_bytes()
+            )
+        )
+    }
+
+    /// Run the calibration; with `out`, its history is checkpointed there (`history.json`,
+    /// resumed on a rerun) and the cache is `out/cache.jsonl` (attach it with
+    /// [`Calibration::with_cache_file`] first).
+    pub fn run(
+        &self,
+        out: Option<&Path>,
+        progress: Option<Box<dyn Fn(usize) + Send>>,
+    ) -> Result<Outcome, String> {
+        use crate::design::history::{load_json, Checkpoint};
+        use crate::optim::{optimize_with, Driver, History, RunSettings};
+        let t0 = std::time::Instant::now();
+        let key = self.resume_key();
+        let settings = RunSettings {
+            budget: self.spec.budget,
+            seed: self.spec.seed,
+            batch_size: self.spec.batch_size,
+            initial_points: vec![self.unit(&self.initial)],
+            target: None,
+        };
+        let optimizer = crate::optim::registry::single_objective(&self.spec.optimizer)?;
+        let mut driver = Driver::new(self, settings);
+        let mut replayed = 0;
+        if let Some(dir) = out {
+            let json = dir.join("history.json");
+            if let Some(h) = load_json(&json, &key, 1e-4) {
+                replayed = h.records.len();
+                driver = driver.with_replay(h);
+            }
+            driver = driver.with_observer(Box::new(Checkpoint {
+                path: json,
+                key: key.clone(),
+                history: History::default(),
+                progress,
+            }));
+        }
+        let res = optimize_with(driver, optimizer.as_ref());
+        let optimise_seconds = t0.elapsed().as_secs_f64();
+        let best = res
+            .best_record()
+            .ok_or("calibration: no successful evaluation (every simulation failed)")?;
+        let fitted = self.physical(&best.x);
+        let loss_history: Vec<f64> = res
+            .history
+            .records
+            .iter()
+            .map(|r| r.result.as_ref().map(|e| e.objectives[0]).unwrap_or(f64::NAN))
+            .collect();
+        let initial_outputs = self.simulate_cases(&self.initial, &[], None)?;
+        let fitted_outputs = self.simulate_cases(&fitted, &[], None)?;
+        let loss_initial = self.residuals(&initial_outputs)?.iter().map(|r| r * r).sum();
+        let loss_final = self.residuals(&fitted_outputs)?.iter().map(|r| r * r).sum();
+        let gn = gauss_newton::analyse(self, &best.x)?;
+        Ok(Outcome {
+            fitted,
+            loss_initial,
+            loss_final,
+            initial_outputs,
+            fitted_outputs,
+            evaluations: res.history.records.len(),
+            replayed: replayed.min(res.history.records.len()),
+            loss_history,
+            gn,
+            wall_seconds: t0.elapsed().as_secs_f64(),
+            optimise_seconds,
+            status: format!("{:?}", res.status),
+        })
+    }
+
+    /// Fit and holdout statistics of a set of outputs (weight > 0 cells; the holdout's own
+    /// weights say which of its cells count).
+    pub fn stats(&self, outs: &BTreeMap<String, BTreeMap<String, f64>>, holdout: bool) -> FitStats {
+        let pairs: Vec<(f64, f64)> = self
+            .measurements
+            .iter()
+            .filter(|m| m.holdout == holdout && m.weight > 0.0)
+            .filter_map(|m| outs.get(&m.case).and_then(|o| o.get(&m.output)).map(|s| (*s, m.value)))
+            .collect();
+        FitStats::of(&pairs)
+    }
+
+    /// The parameter results (value, initial, standard error) by key.
+    pub fn parameter_results(&self, o: &Outcome) -> BTreeMap<String, ParameterResult> {
+        self.variables
+            .iter()
+            .enumerate()
+            .map(|(j, v)| {
+                let se_u = o.gn.std_error_unit.get(j).copied().unwrap_or(f64::NAN);
+                let se = match v.scale {
+                    Scale::Log => o.fitted[j] * se_u * (v.upper / v.lower).ln(),
+                    Scale::Linear => se_u * (v.upper - v.lower),
+                };
+                (
+                    v.key.clone(),
+                    ParameterResult { value: o.fitted[j], initial: self.initial[j], std_error: se },
+                )
+            })
+            .collect()
+    }
+
+    /// The `--json` summary.
+    pub fn summary_json(&self, o: &Outcome, calibrated_machine: &Path) -> serde_json::Value {
+        serde_json::json!({
+            "parameters": self.parameter_results(o),
+            "loss": {"initial": o.loss_initial, "final": o.loss_final},
+            "fit": self.stats(&o.fitted_outputs, false),
+            "holdout": self.stats(&o.fitted_outputs, true),
+            "evaluations": o.evaluations,
+            "simulations": self.simulations(),
+            "calibrated_machine": calibrated_machine.display().to_string(),
+        })
+    }
+
+    /// One-at-a-time screening of the `[[screen]]` keys around the starting point: per key
+    /// the fit loss at its lower and upper value and the largest |d ln(output) / d ln(key)|
+    /// (log keys) or |d ln(output)| across the range (linear keys) over the fit cells.
+    pub fn screen(&self) -> Result<Vec<ScreenRow>, String> {
+        let base = self.simulate_cases(&self.initial, &[], Some(false))?;
+        let l0: f64 = self.residuals(&base)?.iter().map(|r| r * r).sum();
+        let vars = resolve_variables(&self.spec.screen, &self.path, "screen", &self.cases[0])?;
+        let mut rows = Vec::new();
+        for v in &vars {
+            let mut at = vec![(0.0, f64::NAN, BTreeMap::new()), (0.0, f64::NAN, BTreeMap::new())];
+            for (k, x) in [v.lower, v.upper].into_iter().enumerate() {
+                let sims = self.simulate_cases(&self.initial, &[(v.key.clone(), x)], Some(false));
+                let (l, s) = match sims {
+                    Ok(s) => (
+                        self.residuals(&s)
+                            .map(|r| r.iter().map(|v| v * v).sum())
+                            .unwrap_or(f64::NAN),
+                        s,
+                    ),
+                    Err(_) => (f64::NAN, BTreeMap::new()),
+                };
+                at[k] = (x, l, s);
+            }
+            let mut per_output: BTreeMap<String, f64> = BTreeMap::new();
+            for m in self.fit_cells() {
+                let g = |s: &BTreeMap<String, BTreeMap<String, f64>>| {
+                    s.get(&m.case).and_then(|o| o.get(&m.output)).copied()
+                };
+                if let (Some(a), Some(b)) = (g(&at[0].2), g(&at[1].2)) {
+                    if a > 0.0 && b > 0.0 {
+                        let d = (b / a).ln().abs();
+                        let e = per_output.entry(m.output.clone()).or_insert(0.0);
+                        *e = e.max(d);
+                    }
+                }
+            }
+            rows.push(ScreenRow {
+                key: v.key.clone(),
+                lower: v.lower,
+                upper: v.upper,
+                loss_base: l0,
+                loss_lower: at[0].1,
+                loss_upper: at[1].1,
+                max_abs_log_change: per_output,
+            });
+        }
+        Ok(rows)
+    }
+}
+
+/// One row of the one-at-a-time screening.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScreenRow {
+    /// The key.
+    pub key: String,
+    /// Lower value tried.
+    pub lower: f64,
+    /// Upper value tried.
+    pub upper: f64,
+    /// Fit loss at the starting point.
+    pub loss_base: f64,
+    /// Fit loss with the key at its lower value (NaN: a drop failed).
+    pub loss_lower: f64,
+    /// Fit loss at the upper value.
+    pub loss_upper: f64,
+    /// Per output: the largest |ln(y(upper) / y(lower))| over the fit cases.
+    pub max_abs_log_change: BTreeMap<String, f64>,
+}
+
+#[cfg(test)]
+mod tests;

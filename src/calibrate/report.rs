@@ -1,0 +1,348 @@
+//! The calibration's output folder: `README.md`, `fit.csv`, `parity.svg`, `loss.svg`,
+//! `calibrated-machine.toml`, `calibration.json`; and the screening's `screening.md` /
+//! `screening.csv`.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Component, Path, PathBuf};
+
+use super::{Calibration, Outcome, ScreenRow};
+use crate::report::plot::{write_figure, Panel, Series, Style};
+
+/// `target` relative to the folder `from` (both made absolute).
+pub fn relative_path(target: &Path, from: &Path) -> PathBuf {
+    let abs = |p: &Path| {
+        p.canonicalize().unwrap_or_else(|_| std::env::current_dir().unwrap_or_default().join(p))
+    };
+    let (t, f) = (abs(target), abs(from));
+    let tc: Vec<Component> = t.components().collect();
+    let fc: Vec<Component> = f.components().collect();
+    let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
+    let mut out = PathBuf::new();
+    for _ in common..fc.len() {
+        out.push("..");
+    }
+    for c in &tc[common..] {
+        out.push(c.as_os_str());
+    }
+    out
+}
+
+/// The text of a machine file: `base = <root machine, relative to dir>` plus the fitted keys.
+pub fn calibrated_machine_toml(cal: &Calibration, o: &Outcome, dir: &Path) -> String {
+    let base = relative_path(&cal.root_machine, dir);
+    let mut s = String::new();
+    let _ = writeln!(s, "# The machine calibrated by `catcher calibrate {}`:", cal.path.display());
+    let _ = writeln!(
+        s,
+        "# the root machine with the fitted keys (loss {:.4} -> {:.4}).",
+        o.loss_initial, o.loss_final
+    );
+    let _ = writeln!(s, "base = \"{}\"", base.display().to_string().replace('\\', "/"));
+    let _ = writeln!(s, "name = \"{}-calibrated\"", cal.spec.name);
+    for (v, x) in cal.variables.iter().zip(&o.fitted) {
+        let _ = writeln!(s, "{} = {:e}", v.key, x);
+    }
+    s
+}
+
+fn fmt(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e6).contains(&a) {
+        format!("{v:.3e}")
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        format!("{v:.3}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+fn get(o: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, out: &str) -> f64 {
+    o.get(case).and_then(|m| m.get(out)).copied().unwrap_or(f64::NAN)
+}
+
+/// Write the folder; returns the path of `calibrated-machine.toml`.
+pub fn write(cal: &Calibration, o: &Outcome, dir: &Path, command: &str) -> Result<PathBuf, String> {
+    let io = |e: std::io::Error| format!("{}: {e}", dir.display());
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let machine = dir.join("calibrated-machine.toml");
+    std::fs::write(&machine, calibrated_machine_toml(cal, o, dir)).map_err(io)?;
+    // fit.csv
+    let mut csv = String::from("case,output,measured,weight,holdout,initial,fitted\n");
+    for m in &cal.measurements {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{}",
+            m.case,
+            m.output,
+            m.value,
+            m.weight,
+            m.holdout,
+            get(&o.initial_outputs, &m.case, &m.output),
+            get(&o.fitted_outputs, &m.case, &m.output)
+        );
+    }
+    std::fs::write(dir.join("fit.csv"), csv).map_err(io)?;
+    // Parity plot (log10 axes) and loss history.
+    let pts = |outs: &BTreeMap<String, BTreeMap<String, f64>>, holdout: bool| -> Vec<(f64, f64)> {
+        cal.measurements
+            .iter()
+            .filter(|m| m.holdout == holdout && m.weight > 0.0)
+            .filter_map(|m| {
+                let s = get(outs, &m.case, &m.output);
+                (s > 0.0).then(|| (m.value.log10(), s.log10()))
+            })
+            .collect()
+    };
+    let all: Vec<f64> =
+        cal.measurements.iter().filter(|m| m.weight > 0.0).map(|m| m.value.log10()).collect();
+    let (lo, hi) =
+        all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let band = |f: f64| {
+        Series::line(format!("x{f}"), vec![(lo, lo + f.log10()), (hi, hi + f.log10())])
+            .styled(Style::Dashed)
+    };
+    let parity = Panel::new("simulated vs measured (log10)", "log10 measured", "log10 simulated")
+        .with(Series::line("parity", vec![(lo, lo), (hi, hi)]))
+        .with(band(1.3))
+        .with(band(0.7))
+        .with(Series::points("fit, before", pts(&o.initial_outputs, false)))
+        .with(Series::points("fit, after", pts(&o.fitted_outputs, false)))
+        .with(Series::points("holdout, before", pts(&o.initial_outputs, true)))
+        .with(Series::points("holdout, after", pts(&o.fitted_outputs, true)));
+    write_figure(&dir.join("parity.svg"), &cal.spec.name, &[parity], 1).map_err(io)?;
+    let mut best = f64::INFINITY;
+    let mut hist = Vec::new();
+    let mut best_h = Vec::new();
+    for (i, l) in o.loss_history.iter().enumerate() {
+        if l.is_finite() && *l > 0.0 {
+            hist.push(((i + 1) as f64, l.log10()));
+            best = best.min(*l);
+        }
+        if best.is_finite() {
+            best_h.push(((i + 1) as f64, best.log10()));
+        }
+    }
+    let loss = Panel::new("loss history", "evaluation", "log10 loss")
+        .with(Series::points("evaluation", hist))
+        .with(Series::line("best so far", best_h));
+    write_figure(&dir.join("loss.svg"), &cal.spec.name, &[loss], 1).map_err(io)?;
+    let json = cal.summary_json(o, &machine);
+    std::fs::write(
+        dir.join("calibration.json"),
+        serde_json::to_string_pretty(&json).unwrap_or_default(),
+    )
+    .map_err(io)?;
+    std::fs::write(dir.join("README.md"), readme(cal, o, command)).map_err(io)?;
+    Ok(machine)
+}
+
+fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Calibration: {}\n\n{}\n", cal.spec.name, cal.spec.description);
+    let _ = writeln!(s, "## Regenerate\n\n```sh\n{command}\n```\n");
+    let _ = writeln!(
+        s,
+        "Optimiser `{}`, budget {}, seed {}, loss `{}` (sum of weight x ln(simulated / measured)^2 over the fit cells). \
+         {} evaluations ({} replayed from an earlier history), {} drops simulated in this run, {} answered from the cache; \
+         status {}. Wall time {:.1} s ({:.1} s optimising, the rest the start/optimum of every case and the Jacobian), \
+         on a shared 2-core machine.\n",
+        cal.spec.optimizer,
+        cal.spec.budget,
+        cal.spec.seed,
+        cal.spec.loss,
+        o.evaluations,
+        o.replayed,
+        cal.simulations(),
+        cal.cache_hits(),
+        o.status,
+        o.wall_seconds,
+        o.optimise_seconds
+    );
+    let pr = cal.parameter_results(o);
+    let _ = writeln!(s, "## Fitted parameters\n\n| key | bounds | scale | initial | fitted | std error | verdict |\n|---|---|---|---:|---:|---:|---|");
+    for (j, v) in cal.variables.iter().enumerate() {
+        let r = &pr[&v.key];
+        let _ = writeln!(
+            s,
+            "| `{}` | {} .. {} | {:?} | {} | **{}** | {} | {} |",
+            v.key,
+            fmt(v.lower),
+            fmt(v.upper),
+            v.scale,
+            fmt(r.initial),
+            fmt(r.value),
+            fmt(r.std_error),
+            o.gn.verdicts.get(j).map(String::as_str).unwrap_or("")
+        );
+    }
+    let (fi, ff) = (cal.stats(&o.initial_outputs, false), cal.stats(&o.fitted_outputs, false));
+    let (hi, hf) = (cal.stats(&o.initial_outputs, true), cal.stats(&o.fitted_outputs, true));
+    let _ = writeln!(s, "\n## How well\n\n| cells | count | within 30 %, before | after | median abs ln ratio, before | after |\n|---|---:|---:|---:|---:|---:|");
+    for (name, a, b) in [("fit", fi, ff), ("holdout", hi, hf)] {
+        let pct = |x: usize| if a.cells > 0 { 100.0 * x as f64 / a.cells as f64 } else { f64::NAN };
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {} ({:.0} %) | {} ({:.0} %) | {:.3} | {:.3} |",
+            a.cells,
+            a.within_30_percent,
+            pct(a.within_30_percent),
+            b.within_30_percent,
+            pct(b.within_30_percent),
+            a.median_abs_log_ratio,
+            b.median_abs_log_ratio
+        );
+    }
+    let _ = writeln!(s, "\nLoss {:.4} at the start, {:.4} at the optimum. Holdout cases never enter the loss: they are simulated only at the start and at the optimum.\n", o.loss_initial, o.loss_final);
+    let _ = writeln!(s, "![parity](parity.svg)\n\n![loss](loss.svg)\n");
+    let g = &o.gn;
+    let _ = writeln!(s, "## Identifiability (Gauss-Newton at the optimum)\n");
+    let _ = writeln!(
+        s,
+        "Central-difference Jacobian of the {} weighted log residuals on the parameters' unit box (step {}; {} evaluations), residual standard deviation {:.3} (a typical cell is off by a factor exp({:.3})).\n",
+        g.cells, cal.spec.jacobian_step, g.evaluations, g.residual_sigma, g.residual_sigma
+    );
+    for n in &g.notes {
+        let _ = writeln!(s, "- {n}");
+    }
+    let names: Vec<String> = cal.variables.iter().map(|v| v.name.clone()).collect();
+    let _ = writeln!(s, "\nSingular values of the scaled Jacobian (largest first) and their right singular vectors:\n");
+    let _ = writeln!(
+        s,
+        "| singular value | {} |\n|---:|{}",
+        names.join(" | "),
+        "---:|".repeat(names.len())
+    );
+    for (k, sv) in g.singular_values.iter().enumerate() {
+        let v: Vec<String> = g.singular_vectors[k].iter().map(|c| format!("{c:+.2}")).collect();
+        let _ = writeln!(s, "| {:.3e} | {} |", sv, v.join(" | "));
+    }
+    let _ = writeln!(
+        s,
+        "\nCorrelation matrix:\n\n| | {} |\n|---|{}",
+        names.join(" | "),
+        "---:|".repeat(names.len())
+    );
+    for (a, row) in g.correlation.iter().enumerate() {
+        let v: Vec<String> = row
+            .iter()
+            .map(|c| if c.is_finite() { format!("{c:+.2}") } else { "-".into() })
+            .collect();
+        let _ = writeln!(s, "| {} | {} |", names[a], v.join(" | "));
+    }
+    let _ = writeln!(s, "\n## Every measurement\n\nRatios are simulated / measured; `*` outside 30 %. Weight-0 rows are reported only (the paper's PIs 13/14, the whirl rate at t_end, flip sign between neighbouring cases, so a log loss cannot use them; they are listed with their signs compared).\n");
+    let _ = writeln!(s, "| case | set | output | weight | measured | initial | ratio | fitted | ratio |\n|---|---|---|---:|---:|---:|---:|---:|---:|");
+    for m in &cal.measurements {
+        let (a, b) = (
+            get(&o.initial_outputs, &m.case, &m.output),
+            get(&o.fitted_outputs, &m.case, &m.output),
+        );
+        let r = |x: f64| {
+            let q = x / m.value;
+            format!("{q:.2}{}", if (q - 1.0).abs() > 0.3 { " *" } else { "" })
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            m.case,
+            if m.holdout { "holdout" } else { "fit" },
+            m.output,
+            m.weight,
+            fmt(m.value),
+            fmt(a),
+            r(a),
+            fmt(b),
+            r(b)
+        );
+    }
+    let signs: Vec<&super::Measurement> = cal
+        .measurements
+        .iter()
+        .filter(|m| m.weight == 0.0 && m.output.starts_with("final_whirl"))
+        .collect();
+    if !signs.is_empty() {
+        let same = signs
+            .iter()
+            .filter(|m| get(&o.fitted_outputs, &m.case, &m.output).signum() == m.value.signum())
+            .count();
+        let _ = writeln!(s, "\nPIs 13/14 (whirl rate at t_end, not fitted): the fitted machine has the paper's sign in {same} of {} cells.", signs.len());
+    }
+    s
+}
+
+/// Write `screening.md` and `screening.csv`.
+pub fn write_screen(
+    cal: &Calibration,
+    rows: &[ScreenRow],
+    dir: &Path,
+    command: &str,
+    seconds: f64,
+) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("{}: {e}", dir.display());
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let outputs: Vec<String> = {
+        let mut v: Vec<String> = cal.fit_cells().iter().map(|m| m.output.clone()).collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    let mut csv =
+        format!("key,lower,upper,loss_base,loss_lower,loss_upper,{}\n", outputs.join(","));
+    let mut md = format!(
+        "# Screening: {}\n\nOne at a time around the starting point: each key at its lower and its upper value, every other key as in the cases; the fit loss and, per output, the largest |ln(y(upper) / y(lower))| over the fit cases. {} keys, {:.0} s on a shared 2-core machine.\n\n```sh\n{command}\n```\n\n",
+        cal.spec.name,
+        rows.len(),
+        seconds
+    );
+    let mut sorted: Vec<&ScreenRow> = rows.iter().collect();
+    sorted.sort_by(|a, b| {
+        let d = |r: &ScreenRow| {
+            (r.loss_lower - r.loss_base).abs().max((r.loss_upper - r.loss_base).abs())
+        };
+        d(b).total_cmp(&d(a))
+    });
+    let _ = writeln!(md, "| key | lower | upper | loss at lower | base | at upper | most moved outputs |\n|---|---:|---:|---:|---:|---:|---|");
+    for r in sorted {
+        let mut top: Vec<(&String, &f64)> = r.max_abs_log_change.iter().collect();
+        top.sort_by(|a, b| b.1.total_cmp(a.1));
+        let t: Vec<String> = top.iter().take(4).map(|(k, v)| format!("{k} {v:.2}")).collect();
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {:.3} | {:.3} | {:.3} | {} |",
+            r.key,
+            fmt(r.lower),
+            fmt(r.upper),
+            r.loss_lower,
+            r.loss_base,
+            r.loss_upper,
+            t.join(", ")
+        );
+    }
+    for r in rows {
+        let v: Vec<String> = outputs
+            .iter()
+            .map(|o| r.max_abs_log_change.get(o).map(|x| format!("{x:.4}")).unwrap_or_default())
+            .collect();
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{}",
+            r.key,
+            r.lower,
+            r.upper,
+            r.loss_base,
+            r.loss_lower,
+            r.loss_upper,
+            v.join(",")
+        );
+    }
+    std::fs::write(dir.join("screening.md"), md).map_err(io)?;
+    std::fs::write(dir.join("screening.csv"), csv).map_err(io)?;
+    Ok(())
+}

@@ -1,0 +1,167 @@
+use std::path::{Path, PathBuf};
+
+use super::*;
+
+fn case(name: &str) -> String {
+    format!("{}/studies/paper/case-{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("catcher-cal-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A calibration file in `dir` fitting `params` (TOML text of [[parameters]]) to case I-2
+/// (fit) and III-3 (holdout) with `csv` as the measurements.
+fn write_cal(dir: &Path, params: &str, csv: &str, extra: &str) -> PathBuf {
+    let f = dir.join("cal.toml");
+    let text = format!(
+        "name = \"twin\"\noptimizer = \"nelder-mead\"\nbudget = 30\nseed = 3\nt_end = 0.04\n{extra}\n{params}\n\
+         [[cases]]\nname = \"A\"\ncase = \"{}\"\n\n[[cases]]\nname = \"H\"\ncase = \"{}\"\nholdout = true\n\n\
+         [measurements]\nfile = \"m.csv\"\n",
+        case("I-2"),
+        case("III-3")
+    );
+    std::fs::write(&f, text).unwrap();
+    std::fs::write(dir.join("m.csv"), csv).unwrap();
+    f
+}
+
+const HUB: &str = "[[parameters]]\nkey = \"rotor.flywheel.hub.radial_stiffness_n_per_m\"\nlower = 5.0e6\nupper = 5.0e8\nscale = \"log\"\ninitial = 1.0e7\n";
+const OK_CSV: &str = "case,output,value\nA,peak_radial_force_n,2000\nH,peak_radial_force_n,900\n";
+
+fn load_err(params: &str, csv: &str) -> String {
+    let d = tmp("err");
+    let f = write_cal(&d, params, csv, "");
+    let e = Calibration::load(&f, None).err().expect("an error");
+    let _ = std::fs::remove_dir_all(&d);
+    e
+}
+
+#[test]
+fn bad_calibration_files_name_file_field_and_value() {
+    let e = load_err(HUB, "case,output,value\nB,peak_radial_force_n,2000\n");
+    assert!(
+        e.contains("m.csv") && e.contains("line 2: case = B") && e.contains("not a case"),
+        "{e}"
+    );
+    let e = load_err(HUB, "case,output,value\nA,peak_force,2000\n");
+    assert!(e.contains("line 2: output = peak_force") && e.contains("unknown output"), "{e}");
+    let rev = HUB.replace("lower = 5.0e6", "lower = 6.0e8");
+    let e = load_err(&rev, OK_CSV);
+    assert!(
+        e.contains("cal.toml")
+            && e.contains("parameters[0].upper = 500000000")
+            && e.contains("must exceed lower"),
+        "{e}"
+    );
+    let e = load_err(HUB, "case,value\nA,2000\n");
+    assert!(e.contains("header = case,value") && e.contains("missing column(s) output"), "{e}");
+    let e = load_err(
+        HUB,
+        "case,output,value\nA,peak_radial_force_n,2000\nA,peak_radial_force_n,2100\n",
+    );
+    assert!(
+        e.contains("line 3: case, output = A, peak_radial_force_n") && e.contains("second row"),
+        "{e}"
+    );
+    let e = load_err(HUB, "case,output,value\nA,final_whirl_top_rpm,-300\n");
+    assert!(e.contains("line 2: value = -300") && e.contains("positive under the log loss"), "{e}");
+    // Weight 0 may be negative; a file of holdout and weight-0 rows has nothing to fit.
+    let e = load_err(
+        HUB,
+        "case,output,value,weight\nA,final_whirl_top_rpm,-300,0\nH,peak_radial_force_n,900,1\n",
+    );
+    assert!(e.contains("nothing to fit"), "{e}");
+    let bad_key = HUB.replace(
+        "rotor.flywheel.hub.radial_stiffness_n_per_m",
+        "rotor.flywheel.hub.radial_stifness",
+    );
+    let e = load_err(&bad_key, OK_CSV);
+    assert!(e.contains("parameters[0].key = rotor.flywheel.hub.radial_stifness"), "{e}");
+    assert!(
+        load_err(&HUB.replace("scale = \"log\"", "scale = \"cubic\""), OK_CSV).contains("cal.toml")
+    );
+}
+
+/// Twin experiment: measurements made by catcher at a known hub stiffness are recovered
+/// from a wrong start; a key that changes no output (the output interval, with continuous
+/// peaks) is reported as not identifiable; the holdout never enters the loss.
+#[test]
+fn twin_experiment_recovers_the_truth_and_flags_the_idle_key() {
+    let d = tmp("twin");
+    let outputs = [
+        "peak_radial_force_n",
+        "radial_impulse_ns",
+        "max_contact_power_w",
+        "contact_heat_j",
+        "min_air_gap_mm",
+    ];
+    // The truth: hub 6e7 N/m.
+    let truth = 6.0e7;
+    let f = write_cal(&d, HUB, OK_CSV, "");
+    let cal = Calibration::load(&f, None).unwrap();
+    let sims = cal.simulate_cases(&[truth], &[], None).unwrap();
+    let mut csv = String::from("case,output,value,weight\n");
+    for o in outputs {
+        csv += &format!("A,{o},{},1\n", sims["A"][o]);
+        csv += &format!("H,{o},{},1\n", sims["H"][o]);
+    }
+    let idle = "[[parameters]]\nkey = \"simulation.output_interval_s\"\nlower = 1.0e-5\nupper = 1.0e-4\nscale = \"log\"\n";
+    let f = write_cal(&d, &format!("{HUB}\n{idle}"), &csv, "");
+    let cal = Calibration::load(&f, None).unwrap().with_cache_file(&d.join("cache.jsonl")).unwrap();
+    let o = cal.run(None, None).unwrap();
+    let rel = (o.fitted[0] / truth - 1.0).abs();
+    assert!(rel < 0.03, "hub stiffness {:e} vs truth {truth:e}", o.fitted[0]);
+    assert!(
+        o.loss_final < 1e-3 && o.loss_final < o.loss_initial,
+        "{} {}",
+        o.loss_initial,
+        o.loss_final
+    );
+    assert_eq!(o.gn.verdicts[1], "changes no output", "{:?}", o.gn);
+    assert!(o
+        .gn
+        .notes
+        .iter()
+        .any(|n| n.contains("`simulation.output_interval_s` changes no fitted output")));
+    assert_eq!(o.gn.verdicts[0], "determined");
+    // The holdout is on the truth as well.
+    assert_eq!(cal.stats(&o.fitted_outputs, true).within_30_percent, outputs.len());
+
+    // Change a holdout measurement: the fit is bit-identical (the rerun reads the cache).
+    let csv2 = csv.replacen(
+        &format!("H,peak_radial_force_n,{}", sims["H"]["peak_radial_force_n"]),
+        "H,peak_radial_force_n,123.0",
+        1,
+    );
+    assert_ne!(csv, csv2);
+    let f = write_cal(&d, &format!("{HUB}\n{idle}"), &csv2, "");
+    let cal2 =
+        Calibration::load(&f, None).unwrap().with_cache_file(&d.join("cache.jsonl")).unwrap();
+    let o2 = cal2.run(None, None).unwrap();
+    assert_eq!(o2.fitted, o.fitted);
+    assert_eq!(o2.loss_history.len(), o.loss_history.len());
+    assert!(o2.loss_history.iter().zip(&o.loss_history).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert_eq!(cal2.simulations(), 0, "the rerun must come from the cache");
+    assert!(cal2.stats(&o2.fitted_outputs, true).within_30_percent < outputs.len());
+
+    // The report folder: every file, the machine builds, and its base is the case's root.
+    let out = d.join("out");
+    let m = report::write(&cal, &o, &out, "test").unwrap();
+    for f in ["README.md", "fit.csv", "parity.svg", "loss.svg", "calibration.json"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let mach = Machine::load(&m, &crate::machine::Overrides::none()).unwrap();
+    assert!((mach.rotor.flywheel.hub.radial_stiffness_n_per_m / o.fitted[0] - 1.0).abs() < 1e-12);
+    let j = cal.summary_json(&o, &m);
+    for k in
+        ["parameters", "loss", "fit", "holdout", "evaluations", "simulations", "calibrated_machine"]
+    {
+        assert!(j.get(k).is_some(), "{k}");
+    }
+    assert!(j["parameters"]["rotor.flywheel.hub.radial_stiffness_n_per_m"]["std_error"].is_number());
+    let _ = std::fs::remove_dir_all(&d);
+}

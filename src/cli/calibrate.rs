@@ -1,0 +1,100 @@
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use catcher::calibrate::{report, Calibration};
+
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// Calibration file (TOML), e.g. studies/paper-calibration.toml.
+    calibration: PathBuf,
+    /// Output folder (default reports/<name>/); rerunning into the same folder resumes from
+    /// its history and cache.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print {"parameters", "loss", "fit", "holdout", "evaluations", "simulations",
+    /// "calibrated_machine"} as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Instead of fitting: screen the file's [[screen]] keys one at a time (screening.md).
+    #[arg(long)]
+    screen: bool,
+    /// A machine that replaces the root of every case's base chain.
+    #[arg(long, value_name = "FILE")]
+    machine: Option<PathBuf>,
+}
+
+pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
+    let t0 = std::time::Instant::now();
+    let cal = Calibration::load(&a.calibration, a.machine.as_deref())?;
+    let out = a.out.clone().unwrap_or_else(|| super::default_out(&cal.spec.name));
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let cal = cal
+        .with_cache_file(&out.join("cache.jsonl"))
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut command = format!("cargo run --release -- calibrate {}", a.calibration.display());
+    if let Some(m) = &a.machine {
+        command.push_str(&format!(" --machine {}", m.display()));
+    }
+    if a.out.is_some() {
+        command.push_str(&format!(" --out {}", out.display()));
+    }
+    if a.screen {
+        let rows = cal.screen()?;
+        report::write_screen(
+            &cal,
+            &rows,
+            &out,
+            &format!("{command} --screen"),
+            t0.elapsed().as_secs_f64(),
+        )?;
+        if a.json {
+            super::print_json(&rows)?;
+        } else {
+            println!("{} keys screened: {}", rows.len(), out.join("screening.md").display());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::new(cal.spec.budget as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} evaluations, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap(),
+        );
+        b
+    });
+    let b2 = bar.clone();
+    let progress: Option<Box<dyn Fn(usize) + Send>> =
+        b2.map(|b| Box::new(move |n: usize| b.set_position(n as u64)) as Box<dyn Fn(usize) + Send>);
+    let o = cal.run(Some(&out), progress)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let machine = report::write(&cal, &o, &out, &command)?;
+    if a.json {
+        super::print_json(&cal.summary_json(&o, &machine))?;
+    } else {
+        let (f, h) = (cal.stats(&o.fitted_outputs, false), cal.stats(&o.fitted_outputs, true));
+        println!(
+            "loss {:.4} -> {:.4}; fit {}/{} within 30 %, median |ln| {:.3}; holdout {}/{} within 30 %, median |ln| {:.3}",
+            o.loss_initial,
+            o.loss_final,
+            f.within_30_percent,
+            f.cells,
+            f.median_abs_log_ratio,
+            h.within_30_percent,
+            h.cells,
+            h.median_abs_log_ratio
+        );
+        for (k, r) in cal.parameter_results(&o) {
+            println!("  {k} = {:e} (from {:e}, std error {:.2e})", r.value, r.initial, r.std_error);
+        }
+        println!("report: {}; machine: {}", out.join("README.md").display(), machine.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
