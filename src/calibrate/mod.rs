@@ -49,7 +49,8 @@ pub struct ParameterSpec {
     /// `"log"` or `"linear"` (default).
     #[serde(default)]
     pub scale: Scale,
-    /// Starting value (default: the first case's value of the key, else the bounds' centre).
+    /// Starting value (default: the first case's value of the key, defaults included, else
+    /// the bounds' centre).
     #[serde(default)]
     pub initial: Option<f64>,
 }
@@ -297,6 +298,12 @@ impl Calibration {
             }
         }
         resolve_variables(&spec.screen, path, "screen", &cases[0])?;
+        // Starting values: the first case's resolved machine (defaults included).
+        let resolved: toml::Table = Machine::from_table(cases[0].table.clone(), &cases[0].file)
+            .map_err(|e| e.to_string())?
+            .to_toml()
+            .parse()
+            .map_err(|e: toml::de::Error| e.to_string())?;
         let initial = spec
             .parameters
             .iter()
@@ -304,7 +311,7 @@ impl Calibration {
             .map(|(p, v)| {
                 p.initial
                     .or_else(|| {
-                        lookup(&cases[0].table, &p.key)
+                        lookup(&resolved, &p.key)
                             .and_then(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
                     })
                     .map(|x| x.clamp(v.lower, v.upper))
@@ -524,7 +531,17 @@ fn resolve_variables(
             })?;
         out.push(Variable {
             key: p.key.clone(),
-            name: p.key.rsplit('.').next().unwrap_or(&p.key).to_string(),
+            // The last two parts of the key (`hub.radial_stiffness_n_per_m` is ambiguous
+            // alone between bodies, so the body goes with it where there is one).
+            name: {
+                let parts: Vec<&str> = p.key.split('.').collect();
+                let k = parts.len();
+                if k >= 3 && parts[k - 2] == "hub" {
+                    format!("{}.{}", parts[k - 3], parts[k - 1])
+                } else {
+                    parts[k - 1].to_string()
+                }
+            },
             lower: p.lower,
             upper: p.upper,
             scale: p.scale,
