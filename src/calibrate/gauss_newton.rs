@@ -150,7 +150,7 @@ pub fn stats(
                 names[j]
             ));
             "changes no output"
-        } else if !(se[j] <= 0.25) {
+        } else if se[j].is_nan() || se[j] > 0.25 {
             notes.push(format!(
                 "`{}` is not pinned down: its standard error is {:.2} of its unit range",
                 names[j], se[j]

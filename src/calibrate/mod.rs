@@ -876,7 +876,7 @@ impl Calibration {
         let vars = resolve_variables(&self.spec.screen, &self.path, "screen", &self.cases[0])?;
         let mut rows = Vec::new();
         for v in &vars {
-            let mut at = vec![(0.0, f64::NAN, BTreeMap::new()), (0.0, f64::NAN, BTreeMap::new())];
+            let mut at = [(0.0, f64::NAN, BTreeMap::new()), (0.0, f64::NAN, BTreeMap::new())];
             for (k, x) in [v.lower, v.upper].into_iter().enumerate() {
                 let sims = self.simulate_cases(&self.initial, &[(v.key.clone(), x)], Some(false));
                 let (l, s) = match sims {

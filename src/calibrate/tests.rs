@@ -111,10 +111,8 @@ fn twin_experiment_recovers_the_truth_and_flags_the_idle_key() {
     let f = write_cal(&d, &params, &csv, "");
     let cal = Calibration::load(&f, None).unwrap().with_cache_file(&d.join("cache.jsonl")).unwrap();
     let o = cal.run(None, None).unwrap();
-    for j in 0..1 {
-        let rel = (o.fitted[j] / truth[j] - 1.0).abs();
-        assert!(rel < 0.05, "parameter {j}: {:e} vs truth {:e}", o.fitted[j], truth[j]);
-    }
+    let rel = (o.fitted[0] / truth[0] - 1.0).abs();
+    assert!(rel < 0.05, "f0 {:e} vs truth {:e}", o.fitted[0], truth[0]);
     assert!(
         o.loss_final < 1e-3 && o.loss_final < o.loss_initial,
         "{} {}",
