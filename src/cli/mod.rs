@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod bearing;
 mod bench;
 mod benchmark;
+mod calibrate;
 mod drop;
 mod evaluate;
 mod optimise;
@@ -83,6 +84,10 @@ enum Command {
     /// $SLURM_ARRAY_TASK_ID) that have no result yet and writes DIR/results/<key>.json
     /// atomically. Not for interactive use.
     Worker(worker::WorkerArgs),
+    /// Calibrate machine keys to measured drop outputs (a calibration file: parameters,
+    /// cases, a measurements CSV); writes README.md, fit.csv, parity.svg, loss.svg and
+    /// calibrated-machine.toml under --out (default reports/<name>/), resumable.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Run a parsed command line.
@@ -98,6 +103,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Study(a) => study::run(a),
         Command::Report(a) => report::run(a),
         Command::Worker(a) => worker::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
     }
 }
 

@@ -23,9 +23,14 @@ pub struct OptimiseArgs {
     /// defaults). Default: the study file's, else local.
     #[arg(long, value_enum)]
     executor: Option<super::study::ExecutorArg>,
+    /// Run on this machine: it replaces the root of every case's base chain (e.g. a
+    /// calibrated machine, `reports/paper-calibration/calibrated-machine.toml`).
+    #[arg(long, value_name = "FILE")]
+    machine: Option<PathBuf>,
 }
 
 pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
+    catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let mut study = OptimiseStudy::load(&a.study)?;
     study.spec.executor =
         study.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));

@@ -42,6 +42,10 @@ pub struct StudyArgs {
     /// shared DIR). A run without --shard merges the shard files it finds in DIR first.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
+    /// Run on this machine: it replaces the root of every case's base chain (e.g. a
+    /// calibrated machine, `reports/paper-calibration/calibrated-machine.toml`).
+    #[arg(long, value_name = "FILE")]
+    machine: Option<PathBuf>,
 }
 
 /// `--executor` values.
@@ -64,6 +68,7 @@ impl ExecutorArg {
 }
 
 pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
+    catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let spec = StudySpec::load(&a.study).map_err(|e| e.to_string())?;
     if a.jobs == Some(0) {
         return Err("--jobs 0: need at least one thread".into());
