@@ -25,18 +25,46 @@
 //! method's own 7th-order dense output (3 more evaluations, only in candidate peak steps)
 //! before it can be the default. So DP5 stays the default.
 //!
+//! * [`Method::Ark4`] (`simulation.integrator = "ark4"`): the IMEX additive pair
+//!   ARK4(3)6L[2]SA of Kennedy & Carpenter (2003, coefficients in `ark.rs`), the system's
+//!   stiff part (for the drop: the race blocks of `drop::stiff`) linearly implicit, one
+//!   factorisation a step, the error estimate filtered by `(I - h gamma J)^-1`.
+//!
+//! **IMEX route, measured (reports/integrator/README.md).** With the races implicit the
+//! explicit part's spectrum ends near 4.9e4 rad/s (the rotor's tilt modes) instead of
+//! 1.6e5, but at the default tolerances ARK4 takes as many steps as DP5 (I-2, 0.2 s:
+//! 19.6k against 21.1k): the race velocities' absolute tolerances make the excited face and
+//! race modes accuracy-bound, and the split's coupling error grows with the stiff forcing
+//! the rotor puts on the races. In the whirl case it is worse (I-5, 0.3 s: 130k steps, 23k
+//! rejected, against 111k). So DP5 stays the default.
+//!
 //! The error norm is the RMS over the controlled components of
 //! `err_i / (atol_i + rtol * max(|y_i|, |y_new_i|))`; components with `atol_i = inf` are
 //! integrated but not controlled (quadratures: heat, impulses, work). The controlled
 //! components are listed once, at the start.
 
+#[path = "ark.rs"]
+mod ark;
 #[path = "dop853.rs"]
 mod dop853;
 
 /// A first-order system `y' = f(t, y)` of fixed size `N`.
+///
+/// The IMEX method [`Method::Ark4`] also asks for a linearisation of the stiff part: an
+/// approximate Jacobian `J` at the step's start, used through `I - g J` only. The splitting
+/// `f(y) = [f(y) - J (y - y_n)] + J (y - y_n)` is exact whatever `J` is, so `J` only decides
+/// stability: it should hold the stiff terms. The defaults (no stiff part, `J = 0`) make
+/// the method the explicit half of the pair.
 pub trait System<const N: usize> {
     /// Evaluate the right-hand side.
     fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+    /// Linearise the stiff part at `(t, y)` (once per step, before any stage; the last
+    /// [`System::rhs`] call was at the same point).
+    fn linearize(&mut self, _t: f64, _y: &[f64; N]) {}
+    /// Factorise `I - g J` of the last linearisation.
+    fn factor(&mut self, _g: f64) {}
+    /// Solve `(I - g J) x = r` in place with the last factorisation.
+    fn solve(&self, _r: &mut [f64; N]) {}
 }
 
 /// Integrator settings.
@@ -65,14 +93,19 @@ pub enum Method {
     Dp5,
     /// Dormand-Prince 8(5,3) (DOP853), 12 evaluations a step, cubic Hermite dense output.
     Dop853,
+    /// Kennedy-Carpenter ARK4(3)6L[2]SA, IMEX: the system's stiff part (see [`System`])
+    /// implicit (L-stable ESDIRK, linearly implicit: one factorisation a step), the rest
+    /// explicit. 6 evaluations a step, cubic Hermite dense output.
+    Ark4,
 }
 
 impl Method {
-    /// Parse `"dp5"` or `"dop853"`.
+    /// Parse `"dp5"`, `"dop853"` or `"ark4"`.
     pub fn parse(s: &str) -> Option<Method> {
         match s {
             "dp5" | "dopri5" => Some(Method::Dp5),
             "dop853" => Some(Method::Dop853),
+            "ark4" => Some(Method::Ark4),
             _ => None,
         }
     }
@@ -168,6 +201,8 @@ pub struct Stepper<const N: usize> {
     h_last: f64,
     y_prev: [f64; N],
     k: [[f64; N]; 13],
+    /// Whether the stiff part is linearised at the current point.
+    linearized: bool,
 }
 
 impl<const N: usize> Stepper<N> {
@@ -199,6 +234,7 @@ impl<const N: usize> Stepper<N> {
             h_last: 0.0,
             y_prev: y0,
             k: [[0.0; N]; 13],
+            linearized: false,
         }
     }
 
@@ -212,6 +248,7 @@ impl<const N: usize> Stepper<N> {
     pub fn reset<S: System<N>>(&mut self, sys: &mut S) {
         sys.rhs(self.t, &self.y, &mut self.dy);
         self.counters.rhs_evaluations += 1;
+        self.linearized = false;
     }
 
     /// Take one accepted step, not beyond `t_stop`. Rejected attempts are retried inside.
@@ -232,6 +269,7 @@ impl<const N: usize> Stepper<N> {
             let (finite, err) = match method {
                 Method::Dp5 => self.attempt_dp5(sys, h, &mut ynew),
                 Method::Dop853 => self.attempt_dop853(sys, h, &mut ynew),
+                Method::Ark4 => self.attempt_ark(sys, h, &mut ynew),
             };
             let s = &self.settings;
             if !finite || !err.is_finite() {
@@ -248,6 +286,7 @@ impl<const N: usize> Stepper<N> {
             let (beta, expo, fac_min, fac_max, safety) = match method {
                 Method::Dp5 => (0.08, 0.2 - 0.08 * 0.75, 0.2, 10.0, 0.9),
                 Method::Dop853 => (0.04, 0.125 - 0.04 * 0.2, 1.0 / 3.0, 6.0, 0.9),
+                Method::Ark4 => (0.08, 0.25 - 0.08 * 0.75, 0.2, 5.0, 0.9),
             };
             if err <= 1.0 {
                 let mut fac = err.max(1e-10).powf(-expo) * self.err_old.powf(beta) * safety;
@@ -256,6 +295,12 @@ impl<const N: usize> Stepper<N> {
                 self.t_prev = t;
                 self.h_last = h;
                 self.t = if last { t_stop } else { t + h };
+                if method == Method::Ark4 {
+                    // Not FSAL: the derivative at the new point, the next step's first stage.
+                    sys.rhs(self.t, &ynew, &mut self.k[12]);
+                    self.counters.rhs_evaluations += 1;
+                    self.linearized = false;
+                }
                 // The step's start and stages stay for the dense output; FSAL.
                 std::mem::swap(&mut self.y_prev, &mut self.y);
                 self.y = ynew;
@@ -279,8 +324,83 @@ impl<const N: usize> Stepper<N> {
     fn fsal_slot(method: Method) -> usize {
         match method {
             Method::Dp5 => 6,
-            Method::Dop853 => 12,
+            Method::Dop853 | Method::Ark4 => 12,
         }
+    }
+
+    /// One ARK4(3)6L[2]SA attempt of size `h`: `y_new` and the error norm. With the stiff
+    /// part linearised at `y_n`, the implicit stage equation `z_i = y_n + h sum_j<i (aE_ij
+    /// fE_j + aI_ij fI_j) + h gamma J (z_i - y_n)` is the linear solve
+    /// `(I - h gamma J) d_i = rho_i`, `d_i = z_i - y_n`, and `fI_i = J d_i = (d_i - rho_i) /
+    /// (h gamma)`; `fE_i = f(z_i) - fI_i`. The full derivatives `f(z_i)` are in `k[i]`, the
+    /// implicit parts in `k[6 + i]`. Both tableaux share the weights, so `y_new = y_n + h
+    /// sum b_i f(z_i)` and the error is `h sum (b_i - bhat_i) f(z_i)`.
+    fn attempt_ark<S: System<N>>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        ynew: &mut [f64; N],
+    ) -> (bool, f64) {
+        use ark as a;
+        if !self.linearized {
+            sys.linearize(self.t, &self.y);
+            self.linearized = true;
+        }
+        let hg = h * a::GAMMA;
+        sys.factor(hg);
+        let t = self.t;
+        self.k[0] = self.dy;
+        self.k[6] = [0.0; N];
+        let mut rho = [0.0; N];
+        let mut z = [0.0; N];
+        let inv = 1.0 / hg;
+        for i in 1..6 {
+            let (ae, ai) = (&a::AE[i], &a::AI[i]);
+            for q in 0..N {
+                let mut acc = 0.0;
+                for j in 0..i {
+                    let gj = self.k[6 + j][q];
+                    acc += ae[j] * (self.k[j][q] - gj) + ai[j] * gj;
+                }
+                rho[q] = h * acc;
+            }
+            let mut d = rho;
+            sys.solve(&mut d);
+            for q in 0..N {
+                self.k[6 + i][q] = (d[q] - rho[q]) * inv;
+                z[q] = self.y[q] + d[q];
+            }
+            sys.rhs(t + a::C[i] * h, &z, &mut self.k[i]);
+        }
+        self.counters.rhs_evaluations += 5;
+        let (s, y, k) = (&self.settings, &self.y, &self.k);
+        let mut finite = true;
+        for q in 0..N {
+            let mut acc = 0.0;
+            for i in 0..6 {
+                acc += a::B[i] * k[i][q];
+            }
+            ynew[q] = y[q] + h * acc;
+            finite &= ynew[q].is_finite();
+        }
+        // The embedded difference, filtered by (I - h gamma J)^-1 (Shampine's filter, as in
+        // Hairer & Wanner's RADAU5, sect. IV.8): an unfiltered estimate carries J times the
+        // stiff components' stage errors and would force explicit-size steps on them.
+        let mut e = [0.0; N];
+        for q in 0..N {
+            let mut acc = 0.0;
+            for i in 0..6 {
+                acc += (a::B[i] - a::BHAT[i]) * k[i][q];
+            }
+            e[q] = h * acc;
+        }
+        sys.solve(&mut e);
+        let mut sum = 0.0;
+        for &q in &self.ctl[..self.n_ctl] {
+            let sc = s.atol[q] + s.rtol * y[q].abs().max(ynew[q].abs());
+            sum += (e[q] / sc) * (e[q] / sc);
+        }
+        (finite, (sum / self.n_ctl.max(1) as f64).sqrt())
     }
 
     /// One Dormand-Prince 5(4) attempt of size `h`: `y_new` and the error norm.
@@ -425,7 +545,7 @@ impl<const N: usize> Stepper<N> {
 
     /// Dense output of component `i` at time `t` inside the last accepted step, formed from
     /// the stored stages on demand: DP5 with Hairer's 4th-order continuous extension of
-    /// DOPRI5; DOP853 with the cubic Hermite interpolant on (y, y') at the step ends
+    /// DOPRI5; DOP853 and ARK4 with the cubic Hermite interpolant on (y, y') at the step ends
     /// (the first four terms of the same form).
     #[inline]
     pub fn dense(&self, i: usize, t: f64) -> f64 {
@@ -449,7 +569,7 @@ impl<const N: usize> Stepper<N> {
                     + D6 * k[5][i]
                     + D7 * k[6][i])
             }
-            Method::Dop853 => 0.0,
+            Method::Dop853 | Method::Ark4 => 0.0,
         };
         y0 + th * (ydiff + th1 * (bspl + th * (r3 + th1 * r4)))
     }
@@ -641,5 +761,235 @@ mod tests {
         assert_eq!(c.rhs_evaluations, 1 + 12 * (c.steps + c.rejected_steps));
         // Cubic Hermite at the midpoint: h^4 / 384 max|y''''|.
         assert!(worst < 1.1 * h.powi(4) / 384.0 + 1e-9, "{worst} at h = {h}");
+    }
+
+    #[test]
+    fn ark_tableaux_satisfy_the_order_and_coupling_conditions() {
+        use super::ark as a;
+        let full = |m: &[[f64; 5]; 6], diag: f64| {
+            let mut f = [[0.0; 6]; 6];
+            for i in 0..6 {
+                f[i][..5].copy_from_slice(&m[i]);
+                if i > 0 {
+                    f[i][i] = diag;
+                }
+            }
+            f
+        };
+        let (e, im) = (full(&a::AE, 0.0), full(&a::AI, a::GAMMA));
+        let c = a::C;
+        for (name, m) in [("explicit", &e), ("implicit", &im)] {
+            for i in 0..6 {
+                let sum: f64 = m[i].iter().sum();
+                assert!((sum - c[i]).abs() < 1e-12, "{name} row {i}: {sum} vs {}", c[i]);
+            }
+        }
+        let dot = |x: &[f64; 6], y: &[f64; 6]| -> f64 { x.iter().zip(y).map(|(p, q)| p * q).sum() };
+        let mul = |m: &[[f64; 6]; 6], x: &[f64; 6]| -> [f64; 6] {
+            let mut o = [0.0; 6];
+            for i in 0..6 {
+                o[i] = dot(&m[i], x);
+            }
+            o
+        };
+        let pow = |k: i32| c.map(|x| x.powi(k));
+        for (w, order) in [(&a::B, 4), (&a::BHAT, 3)] {
+            for k in 1..=order {
+                let v = dot(w, &pow(k - 1));
+                assert!((v - 1.0 / k as f64).abs() < 1e-12, "b c^{}: {v}", k - 1);
+            }
+        }
+        // Order 3 and 4 trees over every combination of the two tableaux (the weights are
+        // shared, so these are all the additive conditions).
+        for x in [&e, &im] {
+            assert!((dot(&a::B, &mul(x, &c)) - 1.0 / 6.0).abs() < 1e-12);
+            assert!((dot(&a::BHAT, &mul(x, &c)) - 1.0 / 6.0).abs() < 1e-12);
+            assert!((dot(&a::B, &mul(x, &pow(2))) - 1.0 / 12.0).abs() < 1e-12);
+            let cac: [f64; 6] = std::array::from_fn(|i| c[i] * mul(x, &c)[i]);
+            assert!((dot(&a::B, &cac) - 1.0 / 8.0).abs() < 1e-12);
+            for y in [&e, &im] {
+                let v = dot(&a::B, &mul(x, &mul(y, &c)));
+                assert!((v - 1.0 / 24.0).abs() < 1e-12, "b A A c = {v}");
+            }
+        }
+    }
+
+    /// A stiff linear system with a known solution: `p' = v, v' = -K p - C v` with
+    /// `C = 1 + K`, `K = 1e6`: eigenvalues -1 and -1e6; started on the slow mode, the
+    /// solution is `p = e^-t`, `v = -e^-t`. Its Jacobian is the system's stiff part, exact
+    /// (a [`super::super::stiff::LinearBlock`]).
+    struct StiffLinear {
+        blk: super::super::stiff::LinearBlock<1, 1>,
+    }
+    const K_STIFF: f64 = 1e6;
+    impl StiffLinear {
+        fn new() -> Self {
+            let mut blk = super::super::stiff::LinearBlock::new([0], [1]);
+            blk.a = [[-K_STIFF]];
+            blk.b = [[-(1.0 + K_STIFF)]];
+            StiffLinear { blk }
+        }
+    }
+    impl System<2> for StiffLinear {
+        fn rhs(&mut self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            dy[0] = y[1];
+            dy[1] = -K_STIFF * y[0] - (1.0 + K_STIFF) * y[1];
+        }
+        fn factor(&mut self, g: f64) {
+            self.blk.factor(g);
+        }
+        fn solve(&self, r: &mut [f64; 2]) {
+            self.blk.solve(r);
+        }
+    }
+
+    #[test]
+    fn ark_takes_accuracy_sized_steps_on_a_stiff_linear_system() {
+        let s = Settings {
+            rtol: 1e-6,
+            atol: [1e-8; 2],
+            h_max: 1.0,
+            h_min: 1e-12,
+            h0: 1e-4,
+            method: Method::Ark4,
+        };
+        let mut sys = StiffLinear::new();
+        let mut st = Stepper::new(&mut sys, 0.0, [1.0, -1.0], s.clone());
+        let t_end = 5.0;
+        let mut worst: f64 = 0.0;
+        while st.t < t_end {
+            st.step(&mut sys, t_end).unwrap();
+            worst = worst.max((st.y[0] - (-st.t).exp()).abs());
+        }
+        // An explicit method needs h < 3.3e-6 here: 1.5e6 steps. The implicit part is
+        // L-stable: the steps follow e^-t.
+        let c = st.counters;
+        assert!(c.steps < 500, "{c:?}");
+        assert!(worst < 1e-6, "{worst}");
+        assert_eq!(c.rhs_evaluations, 1 + 5 * (c.steps + c.rejected_steps) + c.steps);
+        // The same with DP5 is bound by stability.
+        let mut st =
+            Stepper::new(&mut sys, 0.0, [1.0, -1.0], Settings { method: Method::Dp5, ..s });
+        while st.t < 0.05 {
+            st.step(&mut sys, 0.05).unwrap();
+        }
+        assert!(st.counters.steps > 5000, "{:?}", st.counters);
+    }
+
+    /// Fixed-step error of ARK4 on `Smooth` plus a linear component with its exact Jacobian
+    /// `-5` treated implicitly, `y2' = -5 (y2 - cos t) - sin t`, y2 = cos t (non-stiff at these
+    /// steps: a stiff one shows the ESDIRK's stage order 2 instead).
+    fn ark_fixed_step_error(h: f64) -> f64 {
+        struct Mixed;
+        impl System<3> for Mixed {
+            fn rhs(&mut self, t: f64, y: &[f64; 3], dy: &mut [f64; 3]) {
+                dy[0] = y[0] * t.cos();
+                dy[1] = -y[1] * y[1];
+                dy[2] = -5.0 * (y[2] - t.cos()) - t.sin();
+            }
+            fn solve(&self, r: &mut [f64; 3]) {
+                r[2] /= 1.0 + 5.0 * G.with(|g| g.get());
+            }
+            fn factor(&mut self, g: f64) {
+                G.with(|c| c.set(g));
+            }
+        }
+        thread_local!(static G: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) });
+        let s = Settings {
+            rtol: 1e-6,
+            atol: [f64::INFINITY; 3],
+            h_max: h,
+            h_min: 1e-12,
+            h0: h,
+            method: Method::Ark4,
+        };
+        let mut st = Stepper::new(&mut Mixed, 0.0, [1.0, 1.0, 1.0], s);
+        while st.t < 2.0 {
+            st.step(&mut Mixed, 2.0).unwrap();
+        }
+        (st.y[0] - 2f64.sin().exp())
+            .abs()
+            .max((st.y[1] - 1.0 / 3.0).abs())
+            .max((st.y[2] - 2f64.cos()).abs())
+    }
+
+    #[test]
+    fn ark_converges_at_fourth_order() {
+        let r = ark_fixed_step_error(0.0625) / ark_fixed_step_error(0.03125);
+        assert!(r > 2f64.powf(3.5) && r < 2f64.powf(4.6), "ARK4 ratio {r}");
+    }
+
+    /// A ball dropped from 1 m (g = 9.81) bouncing with restitution 0.8, hanging on a stiff
+    /// spring-damper pair it drags along (`q'' = -w^2 (q - x) - 2 z w (q' - x')`, the stiff
+    /// part): the bounces are events located on the dense output, the state is reset there,
+    /// and the bounce times follow the closed form `t_k = t_1 (1 + 2 e + ... + 2 e^(k-1))`.
+    #[test]
+    fn ark_bouncing_ball_with_events() {
+        const G0: f64 = 9.81;
+        struct Ball {
+            blk: super::super::stiff::LinearBlock<1, 1>,
+        }
+        impl System<4> for Ball {
+            fn rhs(&mut self, _t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
+                // y = [x, x', q, q'] (q: the stiff follower relative to nothing)
+                dy[0] = y[1];
+                dy[1] = -G0;
+                dy[2] = y[3];
+                dy[3] = -W * W * (y[2] - y[0]) - 2.0 * ZETA * W * (y[3] - y[1]);
+            }
+            fn factor(&mut self, g: f64) {
+                self.blk.factor(g);
+            }
+            fn solve(&self, r: &mut [f64; 4]) {
+                self.blk.solve(r);
+            }
+        }
+        let mut blk = super::super::stiff::LinearBlock::new([2], [3]);
+        blk.a = [[-W * W]];
+        blk.b = [[-2.0 * ZETA * W]];
+        let mut sys = Ball { blk };
+        const W: f64 = 1e5;
+        const ZETA: f64 = 0.01;
+        let s = Settings {
+            rtol: 1e-8,
+            atol: [1e-9, 1e-9, f64::INFINITY, f64::INFINITY],
+            h_max: 0.05,
+            h_min: 1e-12,
+            h0: 1e-3,
+            method: Method::Ark4,
+        };
+        let e = 0.8;
+        let mut st = Stepper::new(&mut sys, 0.0, [1.0, 0.0, 1.0 - G0 / (W * W), 0.0], s);
+        let t1 = (2.0 / G0).sqrt();
+        let mut bounces = Vec::new();
+        while bounces.len() < 4 {
+            st.step(&mut sys, 10.0).unwrap();
+            if st.y[0] < 0.0 {
+                // Locate x = 0 on the dense output by bisection, restart there.
+                let (mut a, mut b) = (st.t_prev(), st.t);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if st.dense(0, m) > 0.0 {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                let tb = 0.5 * (a + b);
+                let mut y = [0.0; 4];
+                st.dense_all(tb, &mut y);
+                bounces.push(tb);
+                st.t = tb;
+                st.y = [0.0, -e * y[1], y[2], y[3]];
+                st.reset(&mut sys);
+            }
+        }
+        let mut expect = t1;
+        for (k, &tb) in bounces.iter().enumerate() {
+            assert!((tb - expect).abs() < 1e-6, "bounce {k}: {tb} vs {expect}");
+            expect += 2.0 * e.powi(k as i32 + 1) * t1;
+        }
+        // The stiff follower did not set the step: far fewer steps than 3.3 / w allows.
+        assert!(st.counters.steps < 2000, "{:?}", st.counters);
     }
 }

@@ -3,7 +3,9 @@
 //! * [`state`]: the state layout (the one place that knows it).
 //! * [`model`]: the equations of motion of Appendix A, drag, the energy account's terms.
 //! * [`contact`]: Eqs. 1-3 and the slip/roll logic of Eqs. 7-12.
-//! * [`integrator`]: Dormand-Prince 5(4), PI control, dense output.
+//! * [`integrator`]: Dormand-Prince 5(4) (reference), DOP853, the IMEX ARK4(3)6L, PI
+//!   control, dense output.
+//! * [`stiff`]: the stiff race blocks of the Jacobian the IMEX method treats implicitly.
 //! * [`indices`]: the 15 performance indices.
 //! * [`run`]: a whole drop: loop, divergence checks, history, energy account.
 
@@ -13,6 +15,7 @@ pub mod integrator;
 pub mod model;
 pub mod run;
 pub mod state;
+pub mod stiff;
 
 pub use indices::{Indices, OUTPUT_NAMES, PI_NAMES};
 pub use model::{CbStiffness, ConstantStiffness};

@@ -20,6 +20,7 @@
 
 use super::contact::{self, CbContact, Friction};
 use super::state::*;
+use super::stiff::RaceJacobian;
 use crate::bearing::drag::PalmgrenDrag;
 use crate::bearing::stiffness_table::StiffnessTable;
 use crate::machine::Machine;
@@ -466,6 +467,84 @@ impl Model {
             w,
             kb: [kb1, kb2, kba],
         };
+    }
+
+    /// The stiff part of the Jacobian at `y` for the IMEX integrator (see `drop::stiff`):
+    /// the race accelerations with respect to the race states, the rotor frozen, from the
+    /// forces `f` evaluated at `y`. Terms: the bearing springs and dampers K_b, C_b, K_ba,
+    /// C_ba, the supports K_s, C_s, K_sa, C_sa, the face contact K_c (Eq. 13's normal force),
+    /// the Hertz contact (Eq. 1: normal stiffness `n F_n / s`, tangential `F_n / r`), and the
+    /// sliding friction (Eq. 3 regularised: `mu_d F_n / v_s` on the slip velocity while
+    /// inside the band, and the direction of the saturated force). Drag is left explicit.
+    pub fn race_jacobian(&self, y: &[f64; N], f: &Forces, jac: &mut RaceJacobian) {
+        let c = &self.contact;
+        let (mi, mo, ipb) = (self.mi, self.mo, self.ipb);
+        for (j, blk) in [&mut jac.top, &mut jac.bottom].into_iter().enumerate() {
+            blk.clear();
+            let kb = f.kb[j];
+            // Bearing springs and dampers, supports (Appendix A, Fig. 2).
+            for d in 0..2 {
+                let (xi, xo) = (d, d + 2);
+                blk.a[xi][xi] -= kb / mi;
+                blk.a[xi][xo] += kb / mi;
+                blk.b[xi][xi] -= self.cb / mi;
+                blk.b[xi][xo] += self.cb / mi;
+                blk.a[xo][xi] += kb / mo;
+                blk.a[xo][xo] -= (kb + self.ks) / mo;
+                blk.b[xo][xi] += self.cb / mo;
+                blk.b[xo][xo] -= (self.cb + self.cs) / mo;
+            }
+            let fnj = f.fn_[j];
+            if fnj > 0.0 {
+                let s = f.s[j];
+                let (ca, sa) = f.dir[j];
+                let n = [ca, sa];
+                let tv = [-sa, ca];
+                let kn = c.n * fnj / s;
+                let kt = fnj / (s + c.c);
+                // Contact force on the race F_n n: d/d(race position) = -(kn n n^T + kt t t^T).
+                for a in 0..2 {
+                    for b in 0..2 {
+                        blk.a[a][b] -= (kn * n[a] * n[b] + kt * tv[a] * tv[b]) / mi;
+                    }
+                }
+                if !f.rolling[j] {
+                    let sigma = f.ft[j] / (c.mu_d * fnj);
+                    // The saturated force's magnitude follows F_n: d/dp = -mu sigma kn t n^T.
+                    for a in 0..2 {
+                        for b in 0..2 {
+                            blk.a[a][b] -= c.mu_d * sigma * kn * tv[a] * n[b] / mi;
+                        }
+                        blk.a[4][a] -= c.mu_d * sigma * kn * c.rb * n[a] / ipb;
+                    }
+                    if sigma.abs() < 1.0 {
+                        // Inside the band: F_t = mu_d F_n v_rel / v_s, d v_rel = -t.dv - R_b dw_i.
+                        let cf = c.mu_d * fnj / c.slide_band;
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                blk.b[a][b] -= cf * tv[a] * tv[b] / mi;
+                            }
+                            blk.b[a][4] -= cf * c.rb * tv[a] / mi;
+                            blk.b[4][a] -= cf * c.rb * tv[a] / ipb;
+                        }
+                        blk.b[4][4] -= cf * c.rb * c.rb / ipb;
+                    }
+                }
+            }
+        }
+        // The face torque T_za = mu_d R_f F_cz tanh((w - w_2) / w_r) on the bottom race.
+        if f.fcz > 0.0 {
+            let x = (f.w - y[v(SI2)]) / self.drag_rev;
+            let sech2 = 1.0 - x.tanh().powi(2);
+            jac.bottom.b[4][4] -= c.mu_d * self.face_r * f.fcz * sech2 / self.drag_rev / ipb;
+        }
+        // Axial model of Fig. 3 with the face contact.
+        let ax = &mut jac.axial;
+        ax.clear();
+        let kc = if f.fcz > 0.0 { self.kc } else { 0.0 };
+        let kba = f.kb[2];
+        ax.a = [[-(kba + kc) / mi, kba / mi], [kba / mo, -(kba + self.ksa) / mo]];
+        ax.b = [[-self.cba / mi, self.cba / mi], [self.cba / mo, -(self.cba + self.csa) / mo]];
     }
 
     /// The energy account at a state (paper Fig. 18).

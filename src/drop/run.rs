@@ -10,6 +10,7 @@ use super::indices::Indices;
 use super::integrator::{Counters, Method, Settings, StepFailure, Stepper, System};
 use super::model::{CbStiffness, EnergyTerms, Forces, Model};
 use super::state::*;
+use super::stiff::RaceJacobian;
 use crate::bearing::stiffness_table::StiffnessTable;
 use crate::machine::{Machine, RPM};
 
@@ -212,12 +213,24 @@ impl DropResult {
 struct Sys<'a> {
     model: &'a Model,
     last: Forces,
+    /// The stiff race blocks (IMEX method only).
+    jac: RaceJacobian,
 }
 
 impl System<N> for Sys<'_> {
     #[inline]
     fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
         self.model.eval_into(t, y, dy, &mut self.last);
+    }
+    fn linearize(&mut self, _t: f64, y: &[f64; N]) {
+        // `last` holds the forces at this point (the stepper's last evaluation).
+        self.model.race_jacobian(y, &self.last, &mut self.jac);
+    }
+    fn factor(&mut self, g: f64) {
+        self.jac.factor(g);
+    }
+    fn solve(&self, r: &mut [f64; N]) {
+        self.jac.solve(r);
     }
 }
 
@@ -280,7 +293,7 @@ pub fn simulate_with(
         h0: 1e-6,
         method: opts.method.or_else(|| Method::parse(&sim.integrator)).unwrap_or_default(),
     };
-    let mut sys = Sys { model: &model, last: Forces::default() };
+    let mut sys = Sys { model: &model, last: Forces::default(), jac: RaceJacobian::default() };
     let y0 = initial_state(m);
     let wall = Instant::now();
     let mut st = Stepper::new(&mut sys, 0.0, y0, settings);
