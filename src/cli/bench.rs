@@ -2,17 +2,33 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use catcher::drop::integrator::Method;
 use catcher::drop::{simulate, RunOptions};
 use catcher::machine::{Machine, Overrides};
+use catcher::study::{bench_parallel, StudySpec};
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Repeats of the 1-second drop (the median is printed).
+    /// Repeats of each 1-second drop (the median is printed).
     #[arg(long, default_value_t = 5)]
     repeats: usize,
-    /// Case file of the drop benchmark.
-    #[arg(long, default_value = "studies/paper/case-I-2.toml")]
-    case: std::path::PathBuf,
+    /// Case files of the drop benchmarks (each simulated for its own end time, 1 s in the
+    /// paper's cases): Case I-2 (no whirl, target 0.08 s wall per simulated second) and I-5
+    /// (violent backward whirl, target 0.2 s).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "studies/paper/case-I-2.toml,studies/paper/case-I-5.toml"
+    )]
+    case: Vec<std::path::PathBuf>,
+    /// Integration method of the drops (`simulation.integrator`: dp5, dop853, ark4; default:
+    /// each case's own).
+    #[arg(long)]
+    integrator: Option<String>,
+    /// The study run as a whole on 2 threads (target for the paper study's 19 one-second
+    /// drops: 1.5 s). `none` skips it.
+    #[arg(long, default_value = "studies/paper.toml")]
+    study: String,
 }
 
 /// CPU time of this process (user + system), s, from /proc/self/stat (Linux; clock ticks
@@ -45,18 +61,45 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         "kriging: one cold fit (5 likelihood starts) at 200 points in 6 dimensions {:.2} s",
         t
     );
-    let m = Machine::load(&a.case, &Overrides::none()).map_err(|e| e.to_string())?;
+    let method = match &a.integrator {
+        Some(name) => Some(
+            Method::parse(name)
+                .ok_or_else(|| format!("--integrator {name:?}: expected dp5, dop853 or ark4"))?,
+        ),
+        None => None,
+    };
+    for case in &a.case {
+        let m = Machine::load(case, &Overrides::none()).map_err(|e| e.to_string())?;
+        bench_drop(&m, a.repeats, method)?;
+    }
+    if a.study != "none" {
+        let spec = StudySpec::load(std::path::Path::new(&a.study)).map_err(|e| e.to_string())?;
+        let t = bench_parallel(&spec, &[2]).map_err(|e| e.to_string())?;
+        println!(
+            "study {} ({} cases, each case's own integrator), 2 threads: {:.2} s wall (target for the paper study: 1.5 s)",
+            spec.name,
+            spec.cases.len(),
+            t[0].1
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The 1-second drop of `m`, `repeats` times: medians of wall and CPU time per simulated
+/// second, the solver's work.
+fn bench_drop(m: &Machine, repeats: usize, method: Option<Method>) -> Result<(), String> {
     let mut walls = Vec::new();
     let mut cpus = Vec::new();
     let mut last = None;
-    for _ in 0..a.repeats.max(1) {
+    let opts = RunOptions { method, ..Default::default() };
+    for _ in 0..repeats.max(1) {
         let c0 = cpu_seconds();
-        let r = simulate(&m, &RunOptions::default());
+        let r = simulate(m, &opts);
         if let (Some(a), Some(b)) = (c0, cpu_seconds()) {
             cpus.push(b - a);
         }
         if !r.completed() {
-            return Err(format!("benchmark drop failed: {:?}", r.status));
+            return Err(format!("benchmark drop {} failed: {:?}", m.name, r.status));
         }
         walls.push(r.solver.wall_seconds);
         last = Some(r);
@@ -64,10 +107,17 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
     let r = last.expect("at least one run");
     let w = median(walls.clone());
     let sim = r.solver.simulated_seconds;
+    let target = match m.name.as_str() {
+        "case-I-2" => " (target 0.08)",
+        "case-I-5" => " (target 0.2)",
+        _ => "",
+    };
+    let name = method.map(|x| format!("{x:?}")).unwrap_or_else(|| m.simulation.integrator.clone());
     println!(
-        "drop {} ({} s simulated, {} runs): median {:.3} s wall per simulated second (must < 0.3, aim 0.1); min {:.3}, max {:.3}",
+        "drop {} ({} s simulated, {}, {} runs): median {:.3} s wall per simulated second{target}; min {:.3}, max {:.3}",
         m.name,
         sim,
+        name.to_lowercase(),
         walls.len(),
         w / sim,
         walls.iter().cloned().fold(f64::INFINITY, f64::min) / sim,
@@ -87,5 +137,5 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         w / r.solver.rhs_evaluations as f64 * 1e9,
         r.energy.residual_percent
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
