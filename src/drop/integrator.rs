@@ -335,6 +335,8 @@ impl<const N: usize> Stepper<N> {
     /// (h gamma)`; `fE_i = f(z_i) - fI_i`. The full derivatives `f(z_i)` are in `k[i]`, the
     /// implicit parts in `k[6 + i]`. Both tableaux share the weights, so `y_new = y_n + h
     /// sum b_i f(z_i)` and the error is `h sum (b_i - bhat_i) f(z_i)`.
+    // Indexed loops over stages and components read as the tableau's formulas.
+    #[allow(clippy::needless_range_loop)]
     fn attempt_ark<S: System<N>>(
         &mut self,
         sys: &mut S,

@@ -476,6 +476,7 @@ impl Model {
     /// the Hertz contact (Eq. 1: normal stiffness `n F_n / s`, tangential `F_n / r`), and the
     /// sliding friction (Eq. 3 regularised: `mu_d F_n / v_s` on the slip velocity while
     /// inside the band, and the direction of the saturated force). Drag is left explicit.
+    #[allow(clippy::needless_range_loop)] // the entries as the matrix formulas index them
     pub fn race_jacobian(&self, y: &[f64; N], f: &Forces, jac: &mut RaceJacobian) {
         let c = &self.contact;
         let (mi, mo, ipb) = (self.mi, self.mo, self.ipb);

@@ -32,6 +32,8 @@ pub struct LinearBlock<const P: usize, const V: usize> {
     piv: [usize; V],
 }
 
+// The LU and the solves index rows and columns as the textbook algorithm does.
+#[allow(clippy::needless_range_loop)]
 impl<const P: usize, const V: usize> LinearBlock<P, V> {
     /// A block on the given states with zero entries.
     pub fn new(pos: [usize; P], vel: [usize; V]) -> Self {
