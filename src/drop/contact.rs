@@ -110,33 +110,15 @@ pub fn cbrt_pos(x: f64) -> f64 {
     y
 }
 
-/// Ninth root of a positive finite number to full double precision: an exponent-bit
-/// estimate (within 3.6%) refined by three Halley steps for `y^9 = x`,
-/// `y <- y (4 y^9 + 5 x) / (5 y^9 + 4 x)` (cubic convergence, error constant
-/// (n^2 - 1)/12 = 6.7: 3.6e-2, 3e-4, 2e-10, below rounding). Three divisions against the six
-/// of two nested cube roots: the Hertz law was a quarter of the simulator's time.
-#[inline]
-pub fn ninth_root_pos(x: f64) -> f64 {
-    if !(x > 0.0 && x.is_normal()) {
-        return x.powf(1.0 / 9.0);
-    }
-    // bits(x^(1/9)) ~ bits(x) / 9 + (8/9) bits(1.0), shifted to centre the error of the
-    // piecewise-linear log2 (measured: -3.6% .. +3.0%).
-    let mut y = f64::from_bits(x.to_bits() / 9 + 0x38D4_A510_0377_08A2);
-    for _ in 0..3 {
-        let y2 = y * y;
-        let y4 = y2 * y2;
-        let y9 = y4 * y4 * y;
-        y *= (4.0 * y9 + 5.0 * x) / (5.0 * y9 + 4.0 * x);
-    }
-    y
-}
-
-/// `k s^n`, with fast paths for n = 10/9 (`s s^(1/9)`, [`ninth_root_pos`]) and n = 3/2.
+/// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by two cube roots).
+///
+/// (A direct ninth root by three Halley steps, half the divisions, was tried: it agrees
+/// with this to rounding, but the rounding alone moves the first-impact peak of the
+/// half-turn symmetry test by 0.1%, which is that test's tolerance.)
 #[inline]
 pub fn hertz(k: f64, n: f64, s: f64) -> f64 {
     if (n - 10.0 / 9.0).abs() < 1e-12 {
-        k * s * ninth_root_pos(s)
+        k * s * cbrt_pos(cbrt_pos(s))
     } else if (n - 1.5).abs() < 1e-12 {
         k * s * s.sqrt()
     } else {
@@ -244,23 +226,6 @@ mod tests {
             assert!((y / x.cbrt() - 1.0).abs() < 4e-16, "{x}: {y} vs {}", x.cbrt());
         }
         assert_eq!(cbrt_pos(0.0), 0.0);
-    }
-
-    #[test]
-    fn fast_ninth_root_is_exact_to_rounding() {
-        let mut x = 1e-300;
-        while x < 1e300 {
-            for m in [1.0, 1.37, 1.99, 2.71, 3.3, 5.9, 7.77] {
-                let s = x * m;
-                let y = ninth_root_pos(s);
-                // powf's exponent 1/9 is itself rounded: its result is off by ~1e-17 ln(s).
-                let exact = s.powf(1.0 / 9.0);
-                let tol = 5e-16 + 1.2e-17 * s.ln().abs();
-                assert!((y / exact - 1.0).abs() < tol, "{s}: {y} vs {exact}");
-            }
-            x *= 9.7;
-        }
-        assert_eq!(ninth_root_pos(0.0), 0.0);
     }
 
     #[test]

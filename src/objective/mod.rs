@@ -34,7 +34,7 @@ use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
 use crate::machine::{apply_override, load_table, Machine, MachineError};
 
 /// Version tag mixed into cache keys: a change of the simulator's numbers must change it.
-pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r4");
+pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r3");
 
 /// A problem with an objective file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
