@@ -4,7 +4,9 @@
 //!
 //! What is checked: a shortened copy of the paper study through Slurm gives the local
 //! `indices.csv` (apart from the timing column); an EGO run with batches of 3 gives the local
-//! history; a cancelled array task is resubmitted and the study completes; a case that fails
+//! history, and so does a sampled objective (`[uncertainty]`: each batch of designs x samples
+//! one array job), and so does a calibration (each evaluation's cases one array job); a
+//! cancelled array task is resubmitted and the study completes; a case that fails
 //! in the simulator is one failed row, and a task that always fails ends, after its retries,
 //! as one failed row naming the Slurm state, exit code and stderr; an interrupted
 //! `catcher study` leaves no job in the queue and a rerun completes from the results on disk.
@@ -207,6 +209,121 @@ sense = "minimize"
         let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
         assert_eq!(f.requests.len(), 6, "{b}");
     }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_sampled_objective_through_slurm_gives_the_local_history() {
+    if skip("a_sampled_objective_through_slurm_gives_the_local_history") {
+        return;
+    }
+    let d = tmp("sampled");
+    std::fs::write(
+        d.join("obj.toml"),
+        format!(
+            r#"name = "sampled-slurm-test"
+machine = "{}"
+t_end = 0.01
+[[variables]]
+key = "support.radial_damping_n_s_per_m"
+lower = 500.0
+upper = 100000.0
+scale = "log"
+[uncertainty]
+samples = 4
+sampling = "lhs"
+seed = 5
+"contact.dynamic_friction" = "uniform(0.05, 0.3)"
+"initial.spin_angle_deg" = "angle"
+[[objectives]]
+output = "peak_radial_force_n"
+statistic = "quantile(0.9)"
+[[constraints]]
+output = "min_air_gap_mm"
+statistic = "probability(min_air_gap_mm < 0.1)"
+op = "<="
+value = 0.5
+"#,
+            repo("studies/reference-machine.toml").display()
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("study.toml"),
+        "name = \"sampled-slurm-test\"\nobjective = \"obj.toml\"\noptimizer = \"random\"\n\
+         budget = 4\nseed = 2\nbatch_size = 2\n",
+    )
+    .unwrap();
+    let study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
+    let (_, local) = study.run(&d.join("local"), None).unwrap();
+    let mut study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
+    study.spec.executor = slurm(vec![CATCHER.into()], 4, 1);
+    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
+    let (a, b) = (&local.run.history.records, &remote.run.history.records);
+    assert_eq!(a.len(), 4);
+    assert_eq!(a.len(), b.len());
+    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
+        assert_eq!(ra.x, rb.x, "design {i}");
+        assert_eq!(ra.result, rb.result, "design {i}");
+        assert!(ra.result.is_ok(), "design {i}: {:?}", ra.result);
+    }
+    // Each batch of 2 designs x 4 samples went out as one array job of 8 drops.
+    let batches: Vec<_> = std::fs::read_dir(d.join("slurm/slurm/batches"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .collect();
+    assert!(!batches.is_empty());
+    for b in batches {
+        let t = std::fs::read_to_string(b.path()).unwrap();
+        let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
+        assert_eq!(f.requests.len(), 8, "{}", b.path().display());
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_calibration_through_slurm_gives_the_local_fit() {
+    if skip("a_calibration_through_slurm_gives_the_local_fit") {
+        return;
+    }
+    let d = tmp("calibrate");
+    let case = |n: &str| repo(&format!("studies/paper/case-{n}.toml")).display().to_string();
+    std::fs::write(
+        d.join("cal.toml"),
+        format!(
+            "name = \"cal-slurm-test\"\noptimizer = \"nelder-mead\"\nbudget = 6\nseed = 3\n\
+             t_end = 0.02\n[[parameters]]\nkey = \"catcher_bearing.lubricant.drag_viscous_factor\"\n\
+             lower = 0.7\nupper = 4.0\ninitial = 2.0\n[[cases]]\nname = \"A\"\ncase = \"{}\"\n\
+             [[cases]]\nname = \"B\"\ncase = \"{}\"\n[[cases]]\nname = \"H\"\ncase = \"{}\"\n\
+             holdout = true\n[measurements]\nfile = \"m.csv\"\n",
+            case("I-2"),
+            case("III-3"),
+            case("II-1")
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("m.csv"),
+        "case,output,value\nA,drag_heat_j,0.5\nB,drag_heat_j,0.3\nA,total_heat_j,60\nH,drag_heat_j,0.4\n",
+    )
+    .unwrap();
+    let load = || catcher::calibrate::Calibration::load(&d.join("cal.toml"), None).unwrap();
+    let local = load().run(None, None).unwrap();
+    let out = d.join("slurm");
+    let e =
+        catcher::executor::build(&slurm(vec![CATCHER.into()], 2, 1), &out, None, "cal").unwrap();
+    let remote = load().with_executor(std::sync::Arc::from(e)).run(None, None).unwrap();
+    assert_eq!(local.fitted, remote.fitted);
+    assert_eq!(local.loss_history, remote.loss_history);
+    assert_eq!(local.fitted_outputs, remote.fitted_outputs);
+    // The evaluations went out as array jobs: the fit cases of one evaluation in one batch.
+    let batches = std::fs::read_dir(out.join("slurm/batches"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .count();
+    assert!(batches >= 6, "{batches} array jobs for 6 evaluations");
     let _ = std::fs::remove_dir_all(&d);
 }
 

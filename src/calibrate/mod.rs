@@ -116,6 +116,11 @@ pub struct CalibrationSpec {
     /// parameter: the loss and each output at the lower and upper value).
     #[serde(default)]
     pub screen: Vec<ParameterSpec>,
+    /// Where the drops run (`[executor]`: local by default, or Slurm array jobs: each
+    /// evaluation's cases, and each screening or Jacobian batch, as one array job). Not part
+    /// of the resume key: a Slurm run resumes a local one and gives the same fit.
+    #[serde(default, skip_serializing)]
+    pub executor: crate::executor::ExecutorSpec,
 }
 
 fn d_optimizer() -> String {
@@ -183,6 +188,7 @@ pub struct Calibration {
     cache: Cache,
     simulations: AtomicUsize,
     cache_hits: AtomicUsize,
+    executor: Option<std::sync::Arc<dyn crate::executor::Executor>>,
 }
 
 fn ferr(
@@ -242,6 +248,7 @@ impl Calibration {
         machine: Option<&Path>,
     ) -> Result<Self, String> {
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
         if spec.loss != "log" {
             return Err(ferr(path, "loss", format!("\"{}\"", spec.loss), "only \"log\" is known"));
         }
@@ -356,7 +363,18 @@ impl Calibration {
             cache: Cache::memory(),
             simulations: AtomicUsize::new(0),
             cache_hits: AtomicUsize::new(0),
+            executor: None,
         })
+    }
+
+    /// Run the drops through `executor` (e.g. Slurm) instead of on this machine's cores;
+    /// the cache is read before and filled after, so the numbers are the local ones.
+    pub fn with_executor(
+        mut self,
+        executor: std::sync::Arc<dyn crate::executor::Executor>,
+    ) -> Self {
+        self.executor = Some(executor);
+        self
     }
 
     /// Use a cache file (created or appended) instead of the in-memory cache.
@@ -445,6 +463,66 @@ impl Calibration {
         out
     }
 
+    /// Cases `idx` with `keys` set through an executor: cache hits here, the rest as one
+    /// batch of requests; the answers are cached as [`Calibration::run_case`] caches them
+    /// (a lost task is not cached). An executor failure (e.g. sbatch refused) is an error of
+    /// the run, not a failed case.
+    fn run_cases_on(
+        &self,
+        executor: &dyn crate::executor::Executor,
+        idx: &[usize],
+        keys: &[(String, f64)],
+    ) -> Result<Vec<Result<BTreeMap<String, f64>, String>>, String> {
+        use crate::executor::{run_collect, Request, Status};
+        let mut res: Vec<Option<Result<BTreeMap<String, f64>, String>>> = vec![None; idx.len()];
+        let mut requests = Vec::new();
+        let mut slots = Vec::new();
+        for (j, &i) in idx.iter().enumerate() {
+            let m = match self.machine(i, keys) {
+                Ok(m) => m,
+                Err(e) => {
+                    res[j] = Some(Err(e));
+                    continue;
+                }
+            };
+            let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
+            let key = format!(
+                "{:016x}",
+                crate::util::fnv1a64(
+                    format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
+                )
+            );
+            if let Some(v) = self.cache.get(&key) {
+                self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                res[j] = Some(v);
+                continue;
+            }
+            requests.push(Request::drop(&m, t_end, None));
+            slots.push((j, i, key));
+        }
+        if !requests.is_empty() {
+            self.simulations.fetch_add(requests.len(), Ordering::SeqCst);
+            let responses = run_collect(executor, &requests).map_err(|e| e.to_string())?;
+            for ((j, i, key), r) in slots.into_iter().zip(responses) {
+                let name = &self.cases[i].name;
+                let (out, cacheable) = match r.status {
+                    Status::Completed => (Ok(r.values), true),
+                    Status::SimulationFailed { reason, .. } => {
+                        (Err(format!("{name}: simulation failed: {reason}")), true)
+                    }
+                    Status::Error { message } => (Err(format!("{name}: {message}")), false),
+                };
+                if cacheable {
+                    if let Err(e) = self.cache.put(&key, &out) {
+                        eprintln!("warning: cache not written: {e}");
+                    }
+                }
+                res[j] = Some(out);
+            }
+        }
+        Ok(res.into_iter().map(|r| r.expect("every case answered")).collect())
+    }
+
     /// Outputs of the chosen cases (in parallel) at physical parameters `x` plus extra keys.
     pub fn simulate_cases(
         &self,
@@ -457,8 +535,10 @@ impl Calibration {
         let idx: Vec<usize> = (0..self.cases.len())
             .filter(|&i| holdout.is_none_or(|h| self.cases[i].holdout == h))
             .collect();
-        let res: Vec<Result<BTreeMap<String, f64>, String>> =
-            idx.par_iter().map(|&i| self.run_case(i, &keys)).collect();
+        let res: Vec<Result<BTreeMap<String, f64>, String>> = match &self.executor {
+            Some(e) => self.run_cases_on(&**e, &idx, &keys)?,
+            None => idx.par_iter().map(|&i| self.run_case(i, &keys)).collect(),
+        };
         let mut out = BTreeMap::new();
         for (i, r) in idx.into_iter().zip(res) {
             out.insert(self.cases[i].name.clone(), r?);

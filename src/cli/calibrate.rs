@@ -25,6 +25,10 @@ pub struct CalibrateArgs {
     /// A machine that replaces the root of every case's base chain.
     #[arg(long, value_name = "FILE")]
     machine: Option<PathBuf>,
+    /// Where the drops run: local (this machine) or slurm (each evaluation's cases as one
+    /// array job; the file's [executor] table, else its defaults). Default: the file's.
+    #[arg(long, value_enum)]
+    executor: Option<super::study::ExecutorArg>,
 }
 
 pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
@@ -32,9 +36,17 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
     let cal = Calibration::load(&a.calibration, a.machine.as_deref())?;
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&cal.spec.name));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let cal = cal
+    // One run per output folder (issue 12), as for study, optimise and pareto.
+    let _lock = catcher::lockfile::lock_dir(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut cal = cal
         .with_cache_file(&out.join("cache.jsonl"))
         .map_err(|e| format!("{}: {e}", out.display()))?;
+    let exec =
+        cal.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
+    if exec.kind == catcher::executor::ExecutorKind::Slurm {
+        let e = catcher::executor::build(&exec, &out, None, &cal.spec.name)?;
+        cal = cal.with_executor(std::sync::Arc::from(e));
+    }
     let mut command = format!("cargo run --release -- calibrate {}", a.calibration.display());
     if let Some(m) = &a.machine {
         command.push_str(&format!(" --machine {}", m.display()));

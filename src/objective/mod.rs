@@ -642,12 +642,13 @@ impl DesignProblem {
 
     /// Evaluate a physical design: every scenario, then aggregate.
     pub fn evaluate_physical(&self, x: &[f64]) -> Result<Evaluation, String> {
-        if self.sampled.is_some() {
-            // Sample sets run here (rayon over the samples); not yet through an executor.
-            return self.evaluate_sampled(x).evaluation;
-        }
+        // Through the executor: every scenario, or every sample of a sample set, as one
+        // batch of drops (the same cache keys as here, so the same numbers).
         if let Some(e) = &self.executor {
             return self.evaluate_physical_batch_on(&**e, &[x.to_vec()]).remove(0);
+        }
+        if self.sampled.is_some() {
+            return self.evaluate_sampled(x).evaluation;
         }
         let per: Vec<Result<BTreeMap<String, f64>, String>> =
             self.scenarios.par_iter().map(|s| self.run_one(x, s)).collect();
@@ -658,8 +659,8 @@ impl DesignProblem {
     /// set (one batch of designs x scenarios), else in parallel here.
     pub fn evaluate_physical_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
         match &self.executor {
-            Some(e) if self.sampled.is_none() => self.evaluate_physical_batch_on(&**e, xs),
-            _ => xs.par_iter().map(|x| self.evaluate_physical(x)).collect(),
+            Some(e) => self.evaluate_physical_batch_on(&**e, xs),
+            None => xs.par_iter().map(|x| self.evaluate_physical(x)).collect(),
         }
     }
 

@@ -118,7 +118,13 @@ impl DesignProblem {
                         })
                     })
                     .collect();
-                self.aggregate(row)
+                // A sampled objective's rows are its sample set (`scenarios` holds the
+                // samples): the statistics, as `evaluate_sampled` forms them locally.
+                if self.sampled.is_some() {
+                    self.combine_samples(row).evaluation
+                } else {
+                    self.aggregate(row)
+                }
             })
             .collect()
     }

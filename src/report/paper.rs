@@ -531,7 +531,7 @@ pub struct Reason {
 const CASE_III_1_6: [&str; 6] = ["III-1", "III-2", "III-3", "III-4", "III-5", "III-6"];
 
 /// The reasons, first match wins (so case-specific ones come before general ones).
-pub const REASONS: [Reason; 14] = [
+pub const REASONS: [Reason; 13] = [
     Reason {
         pis: &[1, 3],
         cases: &["I-4"],
@@ -645,21 +645,11 @@ pub const REASONS: [Reason; 14] = [
     },
     Reason {
         pis: &[13, 14],
-        cases: &CASE_I,
-        text: "with the 445 N side load our rotor hardly whirls at the end (PIs 13-14 of \
-               Table 4, as if the side load held it on one side of the race), while the \
-               paper's keeps whirling at 600-1800 rpm",
-        tests: &[
-            ("hubs-radial", Claim::Closes),
-            ("v0", Claim::Closes),
-            ("slide-band", Claim::Closes),
-        ],
-    },
-    Reason {
-        pis: &[13, 14],
         cases: &[],
-        text: "final whirl rates are 50 ms means of an oscillating orbit, not robust numbers \
-               (their sign changes between neighbouring cases in the paper too)",
+        text: "PIs 13-14 are, as the paper's, the whirl rate at t_end: one sample of a signal \
+               that swings by hundreds to thousands of rpm within the last 50 ms (the 50 ms \
+               means are the outputs `mean_whirl_top_rpm` / `mean_whirl_bottom_rpm`), so not \
+               robust numbers; their sign changes between neighbouring cases in the paper too",
         tests: &[("rtol", Claim::Fragile), ("slide-band", Claim::Fragile)],
     },
     Reason {

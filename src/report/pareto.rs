@@ -344,6 +344,33 @@ pub fn write(
         hv,
         HV_REFERENCE.powi(m as i32)
     );
+    // Whether each constraint binds: how many designs it alone makes infeasible, and how
+    // close the feasible designs come to it (g <= 0 holds; the largest g of the feasible).
+    let names = p.constraint_names();
+    if !names.is_empty() {
+        let _ = writeln!(s, "| constraint | designs violating it | closest feasible design (g, <= 0 holds) | binds? |");
+        let _ = writeln!(s, "|---|---|---|---|");
+        for (j, name) in names.iter().enumerate() {
+            let gs: Vec<(f64, bool)> = h
+                .records
+                .iter()
+                .filter_map(|r| r.result.as_ref().ok().map(|e| (r, e)))
+                .filter_map(|(r, e)| e.constraints.get(j).map(|g| (*g, r.feasible)))
+                .collect();
+            let violating = gs.iter().filter(|(g, _)| *g > 1e-6).count();
+            let closest =
+                gs.iter().filter(|(_, f)| *f).map(|(g, _)| *g).fold(f64::NEG_INFINITY, f64::max);
+            let binds =
+                if violating > 0 { "yes: it removes designs the optimiser proposed" } else { "no" };
+            let _ = writeln!(
+                s,
+                "| `{name}` | {violating} of {} | {} | {binds} |",
+                gs.len(),
+                fmt(closest)
+            );
+        }
+        let _ = writeln!(s);
+    }
     let _ = writeln!(
         s,
         "**Hypervolume normalisation.** Each objective (as minimised) is mapped to \
