@@ -308,7 +308,7 @@ fn a_calibration_through_slurm_gives_the_local_fit() {
         "case,output,value\nA,drag_heat_j,0.5\nB,drag_heat_j,0.3\nA,total_heat_j,60\nH,drag_heat_j,0.4\n",
     )
     .unwrap();
-    let load = || catcher::calibrate::Calibration::load(&d.join("cal.toml"), None).unwrap();
+    let load = || catcher::calibrate::Calibration::load(d.join("cal.toml"), None).unwrap();
     let local = load().run(None, None).unwrap();
     let out = d.join("slurm");
     let e =

@@ -191,6 +191,9 @@ pub struct Calibration {
     executor: Option<std::sync::Arc<dyn crate::executor::Executor>>,
 }
 
+/// One case's outputs, or why it has none.
+type CaseOutputs = Result<BTreeMap<String, f64>, String>;
+
 fn ferr(
     file: &Path,
     key: &str,
@@ -472,9 +475,9 @@ impl Calibration {
         executor: &dyn crate::executor::Executor,
         idx: &[usize],
         keys: &[(String, f64)],
-    ) -> Result<Vec<Result<BTreeMap<String, f64>, String>>, String> {
+    ) -> Result<Vec<CaseOutputs>, String> {
         use crate::executor::{run_collect, Request, Status};
-        let mut res: Vec<Option<Result<BTreeMap<String, f64>, String>>> = vec![None; idx.len()];
+        let mut res: Vec<Option<CaseOutputs>> = vec![None; idx.len()];
         let mut requests = Vec::new();
         let mut slots = Vec::new();
         for (j, &i) in idx.iter().enumerate() {
