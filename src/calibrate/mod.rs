@@ -30,7 +30,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::drop::{simulate, RunOptions, RunStatus, OUTPUT_NAMES};
+use crate::drop::OUTPUT_NAMES;
 use crate::machine::{apply_override, load_table_with_root, lookup, Machine};
 use crate::objective::cache::Cache;
 use crate::objective::spec::Scale;
@@ -433,33 +433,14 @@ impl Calibration {
     ) -> Result<BTreeMap<String, f64>, String> {
         let m = self.machine(i, keys)?;
         let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
-        let key = format!(
-            "{:016x}",
-            crate::util::fnv1a64(
-                format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
-            )
-        );
+        let key = crate::objective::drop_cache_key(&m, t_end);
         if let Some(v) = self.cache.get(&key) {
             self.cache_hits.fetch_add(1, Ordering::SeqCst);
             return v;
         }
         self.simulations.fetch_add(1, Ordering::SeqCst);
-        let r = simulate(&m, &RunOptions { t_end: Some(t_end), ..Default::default() });
-        let out = match r.status {
-            RunStatus::Completed => {
-                let mut o = BTreeMap::new();
-                for n in OUTPUT_NAMES {
-                    if let Some(v) = r.indices.get(n) {
-                        o.insert(n.to_string(), v);
-                    }
-                }
-                o.insert("energy_residual_percent".into(), r.energy.residual_percent);
-                Ok(o)
-            }
-            RunStatus::Failed { reason, .. } => {
-                Err(format!("{}: simulation failed: {reason}", self.cases[i].name))
-            }
-        };
+        let out = crate::objective::simulate_outputs(&m, t_end)
+            .map_err(|e| format!("{}: {e}", self.cases[i].name));
         if let Err(e) = self.cache.put(&key, &out) {
             eprintln!("warning: cache not written: {e}");
         }
@@ -489,12 +470,7 @@ impl Calibration {
                 }
             };
             let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
-            let key = format!(
-                "{:016x}",
-                crate::util::fnv1a64(
-                    format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
-                )
-            );
+            let key = crate::objective::drop_cache_key(&m, t_end);
             if let Some(v) = self.cache.get(&key) {
                 self.cache_hits.fetch_add(1, Ordering::SeqCst);
                 res[j] = Some(v);

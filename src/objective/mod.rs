@@ -38,6 +38,33 @@ use crate::machine::{apply_override, load_table, Machine, MachineError};
 /// Version tag mixed into cache keys: a change of the simulator's numbers must change it.
 pub const SIMULATOR_VERSION: &str = concat!("catcher-drop-", env!("CARGO_PKG_VERSION"), "-r5");
 
+/// The evaluation-cache key of a simulated drop: the simulator version, the end time and the
+/// resolved machine. One definition for objectives, remote batches and calibrations, so a
+/// drop cached by one is found by the others.
+pub fn drop_cache_key(m: &Machine, t_end: f64) -> String {
+    let text = format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml());
+    format!("{:016x}", crate::util::fnv1a64(text.as_bytes()))
+}
+
+/// Simulate `m` to `t_end` and name its outputs (every index of [`OUTPUT_NAMES`] and
+/// `energy_residual_percent`), or say why the simulation failed.
+pub fn simulate_outputs(m: &Machine, t_end: f64) -> Result<BTreeMap<String, f64>, String> {
+    let r = simulate(m, &RunOptions { t_end: Some(t_end), ..Default::default() });
+    match r.status {
+        RunStatus::Completed => {
+            let mut o = BTreeMap::new();
+            for n in OUTPUT_NAMES {
+                if let Some(v) = r.indices.get(n) {
+                    o.insert(n.to_string(), v);
+                }
+            }
+            o.insert("energy_residual_percent".into(), r.energy.residual_percent);
+            Ok(o)
+        }
+        RunStatus::Failed { reason, .. } => Err(format!("simulation failed: {reason}")),
+    }
+}
+
 /// A problem with an objective file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObjectiveError {
@@ -579,31 +606,13 @@ impl DesignProblem {
             Kind::Simulator { .. } => {
                 let m = self.machine_for(x, scenario).map_err(|e| e.to_string())?;
                 let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
-                let key = format!(
-                    "{:016x}",
-                    crate::util::fnv1a64(
-                        format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
-                    )
-                );
+                let key = drop_cache_key(&m, t_end);
                 if let Some(v) = self.cache.get(&key) {
                     self.cache_hits.fetch_add(1, Ordering::SeqCst);
                     return v;
                 }
                 self.simulations.fetch_add(1, Ordering::SeqCst);
-                let r = simulate(&m, &RunOptions { t_end: Some(t_end), ..Default::default() });
-                let out = match r.status {
-                    RunStatus::Completed => {
-                        let mut o = BTreeMap::new();
-                        for n in OUTPUT_NAMES {
-                            if let Some(v) = r.indices.get(n) {
-                                o.insert(n.to_string(), v);
-                            }
-                        }
-                        o.insert("energy_residual_percent".into(), r.energy.residual_percent);
-                        Ok(o)
-                    }
-                    RunStatus::Failed { reason, .. } => Err(format!("simulation failed: {reason}")),
-                };
+                let out = simulate_outputs(&m, t_end);
                 if let Err(e) = self.cache.put(&key, &out) {
                     eprintln!("warning: cache not written: {e}");
                 }

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
-use super::{DesignProblem, Evaluation, Kind, SIMULATOR_VERSION};
+use super::{DesignProblem, Evaluation, Kind};
 use crate::executor::{run_collect, Executor, ExecutorError, Request, Status};
 
 type Outputs = Result<BTreeMap<String, f64>, String>;
@@ -55,12 +55,7 @@ impl DesignProblem {
                     }
                 };
                 let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
-                let key = format!(
-                    "{:016x}",
-                    crate::util::fnv1a64(
-                        format!("{SIMULATOR_VERSION}\n{t_end:e}\n{}", m.to_toml()).as_bytes()
-                    )
-                );
+                let key = super::drop_cache_key(&m, t_end);
                 if let Some(v) = self.cache.get(&key) {
                     self.cache_hits.fetch_add(1, Ordering::SeqCst);
                     per[i][j] = Some(v);
