@@ -261,7 +261,7 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
                     .with(ls("top CB", |s| s.max_contact_stress_top_pa, 1e-9))
                     .with(ls("bottom CB", |s| s.max_contact_stress_bottom_pa, 1e-9))
                     .with(Series::line("stress limit", vec![(t0, lim), (t1, lim)])),
-                Panel::new("temperature rise over ambient", "t (s)", "K")
+                Panel::new("temperature rise over ambient", "t (s)", "temperature rise (K)")
                     .with(ls("inner race, top", |s| s.inner_race_rise_top_k, 1.0))
                     .with(ls("inner race, bottom", |s| s.inner_race_rise_bottom_k, 1.0))
                     .with(ls("balls, bottom", |s| s.balls_rise_bottom_k, 1.0))

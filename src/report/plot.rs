@@ -265,6 +265,7 @@ fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel)
     if any_legend {
         chart
             .configure_series_labels()
+            .position(legend_corner(p, (x0, x1), (y0, y1)))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(200, 200, 200))
             .label_font(("sans-serif", 12))
@@ -272,6 +273,61 @@ fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel)
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// The corner of the plot where the legend covers the fewest data points: each corner's box
+/// (40 % of the width, 35 % of the height, about what a legend of a few lines takes) is
+/// counted over every series' points; ties go upper right, upper left, lower right, lower
+/// left. So a legend never sits on the curves when a free corner exists.
+fn legend_corner(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let (w, h) = ((x1 - x0).max(1e-300), (y1 - y0).max(1e-300));
+    let mut counts = [0usize; 4];
+    let tx = |x: f64| {
+        if !p.x_log {
+            x
+        } else if x > 0.0 {
+            x.log10()
+        } else {
+            f64::NAN
+        }
+    };
+    for s in &p.series {
+        // A line covers its segments, not only its vertices: sample each segment too (a
+        // two-point limit line across the panel must keep the legend off it).
+        let line = !matches!(s.style, Style::Points);
+        let mut probes: Vec<(f64, f64)> = Vec::new();
+        for (k, &(x, y)) in s.points.iter().enumerate() {
+            let x = tx(x);
+            if line && k > 0 {
+                let (xp, yp) = (tx(s.points[k - 1].0), s.points[k - 1].1);
+                for i in 1..16 {
+                    let f = i as f64 / 16.0;
+                    probes.push((xp + f * (x - xp), yp + f * (y - yp)));
+                }
+            }
+            probes.push((x, y));
+        }
+        for (x, y) in probes {
+            if !(x.is_finite() && y.is_finite()) {
+                continue;
+            }
+            let (u, v) = ((x - x0) / w, (y - y0) / h);
+            let (left, right, low, high) = (u < 0.4, u > 0.6, v < 0.35, v > 0.65);
+            for (k, inside) in
+                [high && right, high && left, low && right, low && left].into_iter().enumerate()
+            {
+                counts[k] += usize::from(inside);
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ][best]
+        .clone()
 }
 
 fn short(v: f64) -> String {
@@ -292,6 +348,33 @@ fn short(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_legend_goes_to_the_emptiest_corner() {
+        // A curve rising from the lower left to the upper right: both of those corners are
+        // taken, the upper left is free.
+        let pts: Vec<(f64, f64)> =
+            (0..=100).map(|i| (i as f64, (i as f64 / 100.0).powi(3))).collect();
+        let p = Panel::new("t", "x", "y").with(Series::line("a", pts));
+        let ((x0, x1), (y0, y1)) = bounds(&p);
+        assert!(matches!(legend_corner(&p, (x0, x1), (y0, y1)), SeriesLabelPosition::UpperLeft));
+        // Falling curve: the upper left is taken, the upper right free.
+        let pts: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, 1.0 - i as f64 / 100.0)).collect();
+        let p = Panel::new("t", "x", "y").with(Series::line("a", pts));
+        let ((x0, x1), (y0, y1)) = bounds(&p);
+        assert!(matches!(legend_corner(&p, (x0, x1), (y0, y1)), SeriesLabelPosition::UpperRight));
+        // A two-point limit line along the top keeps the legend off the top corners (and a
+        // short floor line off the lower left): the lower right is the free one.
+        let noise: Vec<(f64, f64)> =
+            (0..=100).map(|i| (i as f64, 0.5 + 0.01 * (i % 3) as f64)).collect();
+        let p = Panel::new("t", "x", "y")
+            .with(Series::line("a", noise))
+            .with(Series::line("limit", vec![(0.0, 1.0), (100.0, 1.0)]))
+            .with(Series::line("floor", vec![(0.0, 0.0), (40.0, 0.0)]));
+        let ((x0, x1), (y0, y1)) = bounds(&p);
+        let c = legend_corner(&p, (x0, x1), (y0, y1));
+        assert!(matches!(c, SeriesLabelPosition::LowerRight), "{c:?}");
+    }
 
     #[test]
     fn decimation_keeps_extremes() {
