@@ -333,9 +333,12 @@ fn a_cancelled_task_is_resubmitted_and_the_study_completes() {
         return;
     }
     let d = tmp("cancel");
+    // Each task sleeps 12 s before its drop, so the task seen RUNNING is still far from done
+    // when it is cancelled (with 4 s, squeue's lag on a loaded machine once let the victim
+    // finish first: nothing to resubmit).
     let spec = small_study("cancel-slurm-test", 4, 0.01);
     let exec =
-        SlurmExecutor::new(slurm(slow_worker(4.0), 1, 2), &d.join("slurm"), &spec.name).unwrap();
+        SlurmExecutor::new(slurm(slow_worker(12.0), 1, 2), &d.join("slurm"), &spec.name).unwrap();
     let name = exec.job_name().to_string();
     let killed = std::thread::scope(|s| {
         let h = s.spawn(|| {
