@@ -26,6 +26,37 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// Complementary error function, about 1e-14 relative accuracy everywhere (Taylor series of
+/// erf for |x| < 2, Laplace's continued fraction beyond), smooth, so finite differences of it
+/// are meaningful. Shared by EGO's expected improvement and the normal distributions of
+/// `uncertainty`.
+pub fn erfc(x: f64) -> f64 {
+    // Taylor series of erf for |x| < 2, Laplace continued fraction beyond: about 1e-14
+    // relative accuracy everywhere (smooth, so finite differences of it are meaningful).
+    if x < 0.0 {
+        return 2.0 - erfc(-x);
+    }
+    if x < 2.0 {
+        let x2 = x * x;
+        let mut term = x;
+        let mut sum = x;
+        let mut n = 0.0;
+        while term.abs() > 1e-17 * sum.abs() {
+            n += 1.0;
+            term *= -x2 / n;
+            sum += term / (2.0 * n + 1.0);
+        }
+        1.0 - sum * std::f64::consts::FRAC_2_SQRT_PI
+    } else {
+        // erfc(x) = exp(-x^2) / sqrt(pi) / (x + (1/2) / (x + 1 / (x + (3/2) / (x + ...)))).
+        let mut f = x;
+        for k in (1..=60).rev() {
+            f = x + (k as f64 / 2.0) / f;
+        }
+        (-x * x).exp() / (std::f64::consts::PI.sqrt() * f)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

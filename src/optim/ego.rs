@@ -218,32 +218,7 @@ pub struct Proposal {
 
 const SQRT_2PI_LN: f64 = 0.918_938_533_204_672_7; // ln sqrt(2 pi)
 
-fn erfc(x: f64) -> f64 {
-    // Taylor series of erf for |x| < 2, Laplace continued fraction beyond: about 1e-14
-    // relative accuracy everywhere (smooth, so finite differences of it are meaningful).
-    if x < 0.0 {
-        return 2.0 - erfc(-x);
-    }
-    if x < 2.0 {
-        let x2 = x * x;
-        let mut term = x;
-        let mut sum = x;
-        let mut n = 0.0;
-        while term.abs() > 1e-17 * sum.abs() {
-            n += 1.0;
-            term *= -x2 / n;
-            sum += term / (2.0 * n + 1.0);
-        }
-        1.0 - sum * std::f64::consts::FRAC_2_SQRT_PI
-    } else {
-        // erfc(x) = exp(-x^2) / sqrt(pi) / (x + (1/2) / (x + 1 / (x + (3/2) / (x + ...)))).
-        let mut f = x;
-        for k in (1..=60).rev() {
-            f = x + (k as f64 / 2.0) / f;
-        }
-        (-x * x).exp() / (std::f64::consts::PI.sqrt() * f)
-    }
-}
+use crate::util::erfc;
 
 fn norm_cdf(z: f64) -> f64 {
     0.5 * erfc(-z / std::f64::consts::SQRT_2)
