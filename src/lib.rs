@@ -14,6 +14,7 @@
 //! * [`surrogate`]: Kriging, RBF and quadratic response surfaces.
 //! * [`study`]: parallel parameter studies with resume.
 //! * [`report`]: CSV, SVG plots and markdown reports.
+//! * [`toml_io`]: the one input-file error ([`toml_io::FileError`]) and TOML reader.
 #![warn(missing_docs)]
 
 pub mod bearing;
@@ -28,5 +29,6 @@ pub mod optim;
 pub mod report;
 pub mod study;
 pub mod surrogate;
+pub mod toml_io;
 pub mod uncertainty;
 pub mod util;

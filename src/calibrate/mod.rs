@@ -34,7 +34,8 @@ use crate::drop::OUTPUT_NAMES;
 use crate::machine::{apply_override, load_table_with_root, lookup, Machine};
 use crate::objective::cache::Cache;
 use crate::objective::spec::Scale;
-use crate::objective::{Evaluation, Objective, Variable, SIMULATOR_VERSION};
+use crate::objective::{Evaluation, Objective, Variable};
+use crate::toml_io::FileError;
 
 /// One fitted machine key.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -194,13 +195,8 @@ pub struct Calibration {
 /// One case's outputs, or why it has none.
 type CaseOutputs = Result<BTreeMap<String, f64>, String>;
 
-fn ferr(
-    file: &Path,
-    key: &str,
-    value: impl std::fmt::Display,
-    msg: impl std::fmt::Display,
-) -> String {
-    format!("{}: {key} = {value}: {msg}", file.display())
+fn ferr(file: &Path, key: &str, value: impl ToString, msg: impl ToString) -> FileError {
+    FileError::field(file, key, value, msg.to_string())
 }
 
 /// The output names a measurement may use (every drop output but the wall time).
@@ -209,21 +205,20 @@ pub fn known_outputs() -> Vec<&'static str> {
 }
 
 /// The root of a file's base chain (the file that has no `base`).
-fn chain_root(path: &Path) -> Result<PathBuf, String> {
+fn chain_root(path: &Path) -> Result<PathBuf, FileError> {
     let mut p = path.to_path_buf();
     for _ in 0..64 {
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        let t: toml::Table = text.parse().map_err(|e| format!("{}: {e}", p.display()))?;
+        let t = crate::toml_io::read_table(&p)?;
         match t.get("base").and_then(|b| b.as_str()) {
             Some(b) => p = p.parent().unwrap_or(Path::new(".")).join(b),
             None => return Ok(p),
         }
     }
-    Err(format!("{}: base chain too long", path.display()))
+    Err(FileError::content(path, "base chain too long"))
 }
 
-fn set_key(t: &mut toml::Table, file: &Path, key: &str, v: f64) -> Result<(), String> {
-    apply_override(t, file, key, &format!("{v:e}")).map_err(|e| e.to_string())
+fn set_key(t: &mut toml::Table, file: &Path, key: &str, v: f64) -> Result<(), FileError> {
+    apply_override(t, file, key, &format!("{v:e}"))
 }
 
 /// The smallest ratio simulated / measured the log loss sees: a simulated value below 1/20 of
@@ -235,12 +230,9 @@ pub const RATIO_FLOOR: f64 = 0.05;
 impl Calibration {
     /// Load and validate a calibration file (every error names the file, the key and the
     /// value). `machine`: a machine that replaces the root of every case's base chain.
-    pub fn load(path: impl AsRef<Path>, machine: Option<&Path>) -> Result<Self, String> {
+    pub fn load(path: impl AsRef<Path>, machine: Option<&Path>) -> Result<Self, FileError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let spec: CalibrationSpec = toml::from_str(&text).map_err(|e| {
-            format!("{}: {}", path.display(), e.to_string().trim_end().replace('\n', " "))
-        })?;
+        let spec: CalibrationSpec = crate::toml_io::read(path)?;
         Self::from_spec(spec, path, machine)
     }
 
@@ -249,9 +241,9 @@ impl Calibration {
         spec: CalibrationSpec,
         path: &Path,
         machine: Option<&Path>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, FileError> {
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
+        spec.executor.validate().map_err(|e| FileError::content(path, e))?;
         if spec.loss != "log" {
             return Err(ferr(path, "loss", format!("\"{}\"", spec.loss), "only \"log\" is known"));
         }
@@ -295,8 +287,8 @@ impl Calibration {
                     format!("no such file {}", file.display()),
                 ));
             }
-            let table = load_table_with_root(&file, machine).map_err(|e| e.to_string())?;
-            Machine::from_table(table.clone(), &file).map_err(|e| e.to_string())?;
+            let table = load_table_with_root(&file, machine)?;
+            Machine::from_table(table.clone(), &file)?;
             cases.push(Case { name: c.name.clone(), file, holdout: c.holdout, table });
         }
         // Parameters: bounds, scale, and that the key is a machine key.
@@ -309,11 +301,8 @@ impl Calibration {
         }
         resolve_variables(&spec.screen, path, "screen", &cases[0])?;
         // Starting values: the first case's resolved machine (defaults included).
-        let resolved: toml::Table = Machine::from_table(cases[0].table.clone(), &cases[0].file)
-            .map_err(|e| e.to_string())?
-            .to_toml()
-            .parse()
-            .map_err(|e: toml::de::Error| e.to_string())?;
+        let first = Machine::from_table(cases[0].table.clone(), &cases[0].file)?;
+        let resolved = crate::toml_io::parse_table(&first.to_toml(), &cases[0].file)?;
         let initial = spec
             .parameters
             .iter()
@@ -418,7 +407,7 @@ impl Calibration {
         for (k, v) in keys {
             set_key(&mut t, &c.file, k, *v)?;
         }
-        Machine::from_table(t, &c.file).map_err(|e| e.to_string())
+        Ok(Machine::from_table(t, &c.file)?)
     }
 
     fn keys(&self, x: &[f64]) -> Vec<(String, f64)> {
@@ -561,7 +550,7 @@ fn resolve_variables(
     path: &Path,
     what: &str,
     case: &Case,
-) -> Result<Vec<Variable>, String> {
+) -> Result<Vec<Variable>, FileError> {
     let mut out = Vec::new();
     for (i, p) in ps.iter().enumerate() {
         let at = |f: &str| format!("{what}[{i}].{f}");
@@ -579,7 +568,7 @@ fn resolve_variables(
         // The key must be a machine key: set it and build the machine.
         let mut t = case.table.clone();
         set_key(&mut t, &case.file, &p.key, p.lower)
-            .and_then(|_| Machine::from_table(t, &case.file).map_err(|e| e.to_string()))
+            .and_then(|_| Machine::from_table(t, &case.file))
             .map_err(|e| {
                 ferr(
                     path,
@@ -612,15 +601,15 @@ fn resolve_variables(
 }
 
 /// Read and check the measurements CSV against the cases.
-pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>, String> {
+pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>, FileError> {
     let mut rd = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_path(file)
-        .map_err(|e| format!("{}: {e}", file.display()))?;
+        .map_err(|e| FileError::io(file, e))?;
     let head: Vec<String> = rd
         .headers()
-        .map_err(|e| format!("{}: {e}", file.display()))?
+        .map_err(|e| FileError::content(file, e))?
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -644,7 +633,7 @@ pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>
     let mut out = Vec::new();
     for (n, rec) in rd.records().enumerate() {
         let line = n + 2;
-        let rec = rec.map_err(|e| format!("{}: line {line}: {e}", file.display()))?;
+        let rec = rec.map_err(|e| FileError::content(file, format!("line {line}: {e}")))?;
         let get = |i: usize| rec.get(i).unwrap_or("").to_string();
         let case = get(ic);
         let output = get(io);
@@ -805,13 +794,7 @@ impl Calibration {
             .collect();
         let tables: Vec<String> =
             self.cases.iter().filter(|c| !c.holdout).map(|c| c.table.to_string()).collect();
-        format!(
-            "{:016x}",
-            crate::util::fnv1a64(
-                format!("{SIMULATOR_VERSION}\n{spec}\n{}\n{}", cells.join("\n"), tables.join("\n"))
-                    .as_bytes()
-            )
-        )
+        crate::design::pipeline::resume_key(&[&spec, &cells.join("\n"), &tables.join("\n")])
     }
 
     /// Run the calibration; with `out`, its history is checkpointed there (`history.json`,
@@ -822,10 +805,9 @@ impl Calibration {
         out: Option<&Path>,
         progress: Option<Box<dyn Fn(usize) + Send>>,
     ) -> Result<Outcome, String> {
-        use crate::design::history::{load_json, Checkpoint};
-        use crate::optim::{optimize_with, Driver, History, RunSettings};
+        use crate::design::pipeline::{run_resumable, Resume};
+        use crate::optim::RunSettings;
         let t0 = std::time::Instant::now();
-        let key = self.resume_key();
         let settings = RunSettings {
             budget: self.spec.budget,
             seed: self.spec.seed,
@@ -834,22 +816,10 @@ impl Calibration {
             target: None,
         };
         let optimizer = crate::optim::registry::single_objective(&self.spec.optimizer)?;
-        let mut driver = Driver::new(self, settings);
-        let mut replayed = 0;
-        if let Some(dir) = out {
-            let json = dir.join("history.json");
-            if let Some(h) = load_json(&json, &key, 1e-4) {
-                replayed = h.records.len();
-                driver = driver.with_replay(h);
-            }
-            driver = driver.with_observer(Box::new(Checkpoint {
-                path: json,
-                key: key.clone(),
-                history: History::default(),
-                progress,
-            }));
-        }
-        let res = optimize_with(driver, optimizer.as_ref());
+        let resume =
+            out.map(|dir| Resume { json: dir.join("history.json"), key: self.resume_key() });
+        let resumed = run_resumable(self, settings, optimizer.as_ref(), resume, progress)?;
+        let (res, replayed) = (resumed.run, resumed.replayable);
         let optimise_seconds = t0.elapsed().as_secs_f64();
         let best = res
             .best_record()

@@ -38,7 +38,7 @@ fn load_err(params: &str, csv: &str) -> String {
     let f = write_cal(&d, params, csv, "");
     let e = Calibration::load(&f, None).err().expect("an error");
     let _ = std::fs::remove_dir_all(&d);
-    e
+    e.to_string()
 }
 
 #[test]

@@ -1,9 +1,7 @@
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::calibrate::{report, Calibration};
 
@@ -35,12 +33,10 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
     let t0 = std::time::Instant::now();
     let cal = Calibration::load(&a.calibration, a.machine.as_deref())?;
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&cal.spec.name));
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     // One run per output folder (issue 12), as for study, optimise and pareto.
-    let _lock = catcher::lockfile::lock_dir(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut cal = cal
-        .with_cache_file(&out.join("cache.jsonl"))
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let folder = catcher::design::pipeline::OutputFolder::open(&out)?;
+    let mut cal =
+        cal.with_cache_file(&folder.cache_file()).map_err(|e| format!("{}: {e}", out.display()))?;
     let exec =
         cal.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
     if exec.kind == catcher::executor::ExecutorKind::Slurm {
@@ -70,23 +66,9 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
-        let b = ProgressBar::new(cal.spec.budget as u64);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} evaluations, {elapsed} elapsed, ETA {eta}",
-            )
-            .unwrap(),
-        );
-        b
-    });
-    let b2 = bar.clone();
-    let progress: Option<Box<dyn Fn(usize) + Send>> =
-        b2.map(|b| Box::new(move |n: usize| b.set_position(n as u64)) as Box<dyn Fn(usize) + Send>);
-    let o = cal.run(Some(&out), progress)?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let bar = super::progress::Bar::new(cal.spec.budget, "evaluations", a.json);
+    let o = cal.run(Some(&out), bar.callback())?;
+    bar.finish();
     let machine = report::write(&cal, &o, &out, &command)?;
     if a.json {
         super::print_json(&cal.summary_json(&o, &machine))?;

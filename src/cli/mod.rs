@@ -13,6 +13,7 @@ mod drop;
 mod evaluate;
 mod optimise;
 mod pareto;
+mod progress;
 mod report;
 mod study;
 mod worker;

@@ -1,9 +1,7 @@
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::design::optimise::OptimiseStudy;
 use catcher::optim::Problem;
@@ -35,24 +33,9 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
     study.spec.executor =
         study.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
-    let budget = study.spec.budget as u64;
-    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
-        let b = ProgressBar::new(budget);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} designs, {elapsed} elapsed, ETA {eta}",
-            )
-            .unwrap(),
-        );
-        b
-    });
-    let b2 = bar.clone();
-    let progress: Option<Box<dyn Fn(usize) + Send>> =
-        b2.map(|b| Box::new(move |n: usize| b.set_position(n as u64)) as Box<dyn Fn(usize) + Send>);
-    let (study, o) = study.run(&out, progress)?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let bar = super::progress::Bar::new(study.spec.budget, "designs", a.json);
+    let (study, o) = study.run(&out, bar.callback())?;
+    bar.finish();
     let command = format!("cargo run --release -- optimise {}", a.study.display());
     let readme = catcher::report::optimise::write(&study, &o, &out, &command)
         .map_err(|e| format!("{}: {e}", out.display()))?;

@@ -2,12 +2,12 @@
 //! (every evaluation with its design in physical units, objectives, constraints and outputs).
 
 use std::io;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::objective::DesignProblem;
-use crate::optim::{Evaluation, History, Observer, Problem, Record};
+use crate::optim::{Evaluation, History, Problem, Record};
 
 #[derive(Serialize, Deserialize)]
 struct Saved {
@@ -29,25 +29,6 @@ struct SavedRecord {
 /// Write `text` to `path` atomically (temporary file, then rename).
 pub fn write_atomic(path: &Path, text: &str) -> io::Result<()> {
     crate::lockfile::write_atomic(path, text.as_bytes())
-}
-
-/// Take the lock of the output folder `out` (creating it; a second run on the same folder
-/// is refused, naming the holder's pid), attach its evaluation cache (`cache.jsonl`) to
-/// `problem` and write the resolved study (`study.toml`) there: what every design study
-/// does first. The problem holds the lock until it is dropped.
-pub fn prepare_output(
-    out: &Path,
-    problem: DesignProblem,
-    study_toml: &str,
-) -> Result<DesignProblem, String> {
-    let lock = crate::lockfile::lock_dir(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let problem = problem
-        .holding(lock)
-        .with_cache_file(&out.join("cache.jsonl"))
-        .map_err(|e| format!("{}: {e}", out.display()))?;
-    write_atomic(&out.join("study.toml"), study_toml)
-        .map_err(|e| format!("{}: {e}", out.display()))?;
-    Ok(problem)
 }
 
 /// Save a history for resume, tagged with `key` (what must match to resume).
@@ -118,30 +99,6 @@ pub fn load_json(path: &Path, key: &str, tol: f64) -> Option<History> {
         })
         .collect();
     Some(History { records })
-}
-
-/// An observer that saves the history after every evaluation.
-pub struct Checkpoint {
-    /// File.
-    pub path: PathBuf,
-    /// Resume key.
-    pub key: String,
-    /// Records so far.
-    pub history: History,
-    /// Called with (evaluations so far) for progress display.
-    pub progress: Option<Box<dyn Fn(usize) + Send>>,
-}
-
-impl Observer for Checkpoint {
-    fn record(&mut self, _index: usize, record: &Record) {
-        self.history.records.push(record.clone());
-        if let Err(e) = save_json(&self.path, &self.key, &self.history) {
-            eprintln!("warning: checkpoint {} not written: {e}", self.path.display());
-        }
-        if let Some(p) = &self.progress {
-            p(self.history.records.len());
-        }
-    }
 }
 
 /// The CSV of a history: `eval`, each variable (physical units, by key), each objective (by

@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::history::{load_json, prepare_output, save_json, write_csv, Checkpoint};
+use super::history::write_csv;
+use super::pipeline::{prepare_design, resume_key, run_resumable, Resume};
 use crate::objective::DesignProblem;
 use crate::optim::{
     optimize_with, registry, Driver, History, Problem, Record, RunResult, RunSettings,
@@ -242,27 +243,14 @@ impl OptimiseStudy {
     /// Load and validate a study file and its objective.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
         let path = path.as_ref();
-        let spec: OptimiseSpec = super::read_spec(path)?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let objective = dir.join(&spec.objective);
-        if !objective.is_file() {
-            return Err(format!(
-                "{}: objective = {:?}: objective file {} does not exist",
-                path.display(),
-                spec.objective,
-                objective.display()
-            ));
-        }
-        let problem = DesignProblem::load(objective).map_err(|e| e.to_string())?;
-        spec.optimizer()
-            .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
-        if spec.budget == 0 {
-            return Err(format!("{}: budget = 0: must be at least 1", path.display()));
-        }
-        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
-        if spec.batch_size == 0 {
-            return Err(format!("{}: batch_size = 0: must be at least 1", path.display()));
-        }
+        let (spec, problem) = super::read_study(path, |s: &OptimiseSpec| &s.objective)?;
+        super::check_run_settings(
+            path,
+            (&spec.optimizer, spec.optimizer()),
+            (spec.budget, 1),
+            spec.batch_size,
+            &spec.executor,
+        )?;
         for (i, p) in spec.initial_points.iter().enumerate() {
             if p.len() != problem.variables.len() {
                 return Err(format!(
@@ -319,12 +307,7 @@ impl OptimiseStudy {
     fn resume_key(&self) -> String {
         let obj = std::fs::read_to_string(&self.problem.path).unwrap_or_default();
         let s = toml::to_string(&self.spec).unwrap_or_default();
-        format!(
-            "{:016x}",
-            crate::util::fnv1a64(
-                format!("{}\n{s}\n{obj}", crate::objective::SIMULATOR_VERSION).as_bytes()
-            )
-        )
+        resume_key(&[&s, &obj])
     }
 
     /// Run the study into `out` (created): the optimiser, the sweep, the model; writes
@@ -336,15 +319,10 @@ impl OptimiseStudy {
     ) -> Result<(Self, OptimiseOutcome), String> {
         let t0 = Instant::now();
         let OptimiseStudy { spec, path, problem } = self;
-        let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
-        let problem = prepare_output(out, problem, &study_toml)?;
-        let problem = super::attach_executor(problem, &spec.executor, out, &spec.name)?;
+        let (folder, problem) = prepare_design(out, problem, &spec, &spec.executor, &spec.name)?;
         let me = OptimiseStudy { spec, path, problem };
-        let key = me.resume_key();
-        let json = out.join("history.json");
+        let resume = Resume { json: folder.history_json(), key: me.resume_key() };
         let view = me.problem.scalarized();
-        let previous = load_json(&json, &key, view.constraint_tolerance());
-        let reused = previous.as_ref().map(|h| h.records.len()).unwrap_or(0);
         let settings = RunSettings {
             budget: me.spec.budget,
             seed: me.spec.seed,
@@ -354,22 +332,11 @@ impl OptimiseStudy {
         };
         let optimizer = me.spec.optimizer()?;
         let settings_base = settings.clone();
-        let mut driver = Driver::new(&view, settings).with_observer(Box::new(Checkpoint {
-            path: json.clone(),
-            key: key.clone(),
-            history: History::default(),
-            progress,
-        }));
-        if let Some(h) = previous {
-            driver = driver.with_replay(h);
-        }
         let sims0 = me.problem.simulations();
-        let run = optimize_with(driver, optimizer.as_ref());
+        let resumed = run_resumable(&view, settings, optimizer.as_ref(), Some(resume), progress)?;
+        let (run, reused) = (resumed.run, resumed.replayable);
         let simulations = me.problem.simulations() - sims0;
-        save_json(&json, &key, &run.history).map_err(|e| e.to_string())?;
-        let history_csv = out.join("history.csv");
-        write_csv(&history_csv, &me.problem, &run.history)
-            .map_err(|e| format!("{}: {e}", history_csv.display()))?;
+        let history_csv = folder.write_history_csv(&me.problem, &run.history)?;
         // The sweep runs through the same cache: designs the optimiser already evaluated are free.
         let sweep = match &me.spec.sweep {
             Some(s) => {
@@ -436,7 +403,7 @@ impl OptimiseStudy {
                     .problem
                     .with_scenarios(&rs.keys, &rs.values)
                     .map_err(|e| format!("{}: [robustness]: {e}", me.path.display()))?
-                    .with_cache_file(&out.join("cache.jsonl"))
+                    .with_cache_file(&folder.cache_file())
                     .map_err(|e| format!("{}: {e}", out.display()))?;
                 let mut designs = Vec::new();
                 if let Some(b) = run.best_record().filter(|b| b.feasible) {
@@ -470,7 +437,7 @@ impl OptimiseStudy {
         };
         let optimum = run.best_record().filter(|b| b.feasible).map(|b| me.problem.physical(&b.x));
         let population = match &me.spec.population {
-            Some(ps) => Some(ps.run(&me.problem, optimum.clone(), &out.join("cache.jsonl"))?),
+            Some(ps) => Some(ps.run(&me.problem, optimum.clone(), &folder.cache_file())?),
             None => None,
         };
         // `best.json`: the optimum as `catcher evaluate --json` prints it (from the cache).

@@ -39,14 +39,14 @@ use rand::seq::SliceRandom;
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::history::{load_json, prepare_output, save_json, write_csv, Checkpoint};
+use super::pipeline::{prepare_design, resume_key, run_resumable, Resume};
 use crate::drop::{simulate, DropResult, RunOptions};
 use crate::objective::DesignProblem;
 use crate::optim::nsga2::Nsga2;
 use crate::optim::parego::ParEgo;
 use crate::optim::pareto::{front, hypervolume};
 use crate::optim::random::RandomSearch;
-use crate::optim::{optimize_with, Driver, History, Optimizer, Problem, RunResult, RunSettings};
+use crate::optim::{History, Optimizer, Problem, RunResult, RunSettings};
 use crate::surrogate::kriging::{Kriging, KrigingSettings, Trend};
 
 /// The multi-objective optimisers' names, with one line each.
@@ -213,20 +213,14 @@ impl ParetoStudy {
     /// Load and validate a study file and its objective.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
         let path = path.as_ref();
-        let spec: ParetoSpec = super::read_spec(path)?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let objective = dir.join(&spec.objective);
-        if !objective.is_file() {
-            return Err(format!(
-                "{}: objective = {:?}: objective file {} does not exist",
-                path.display(),
-                spec.objective,
-                objective.display()
-            ));
-        }
-        let problem = DesignProblem::load(objective).map_err(|e| e.to_string())?;
-        optimizer(&spec.optimizer, spec.population)
-            .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
+        let (spec, problem) = super::read_study(path, |s: &ParetoSpec| &s.objective)?;
+        super::check_run_settings(
+            path,
+            (&spec.optimizer, optimizer(&spec.optimizer, spec.population)),
+            (spec.budget, 2),
+            spec.batch_size,
+            &spec.executor,
+        )?;
         let fail = |k: &str, v: &dyn std::fmt::Display, m: &str| {
             Err(format!("{}: {k} = {v}: {m}", path.display()))
         };
@@ -236,13 +230,6 @@ impl ParetoStudy {
                 &spec.objective,
                 "a Pareto study needs an objective file with two or more objectives",
             );
-        }
-        if spec.budget < 2 {
-            return fail("budget", &spec.budget, "must be at least 2");
-        }
-        spec.executor.validate().map_err(|e| format!("{}: {e}", path.display()))?;
-        if spec.batch_size == 0 {
-            return fail("batch_size", &0, "must be at least 1");
         }
         if spec.population < 4 {
             return fail("population", &spec.population, "must be at least 4");
@@ -263,16 +250,9 @@ impl ParetoStudy {
     fn resume_key(&self) -> String {
         let s = &self.spec;
         let obj = std::fs::read_to_string(&self.problem.path).unwrap_or_default();
-        let text = format!(
-            "{}\n{}\n{}\n{}\n{}\n{}\n{obj}",
-            crate::objective::SIMULATOR_VERSION,
-            s.objective,
-            s.optimizer,
-            s.seed,
-            s.batch_size,
-            s.population
-        );
-        format!("{:016x}", crate::util::fnv1a64(text.as_bytes()))
+        let (seed, batch, population) =
+            (s.seed.to_string(), s.batch_size.to_string(), s.population.to_string());
+        resume_key(&[&s.objective, &s.optimizer, &seed, &batch, &population, &obj])
     }
 
     /// Run the study into `out` (created): writes `study.toml`, `history.json` (after every
@@ -286,38 +266,16 @@ impl ParetoStudy {
     ) -> Result<(Self, ParetoOutcome), String> {
         let t0 = Instant::now();
         let ParetoStudy { spec, path, problem } = self;
-        let study_toml = toml::to_string(&spec).map_err(|e| e.to_string())?;
-        let problem = prepare_output(out, problem, &study_toml)?;
-        let problem = super::attach_executor(problem, &spec.executor, out, &spec.name)?;
+        let (folder, problem) = prepare_design(out, problem, &spec, &spec.executor, &spec.name)?;
         let me = ParetoStudy { spec, path, problem };
-        let key = me.resume_key();
-        let json = out.join("history.json");
-        let tol = me.problem.constraint_tolerance();
-        let previous = load_json(&json, &key, tol);
-        let reused = previous.as_ref().map(|h| h.records.len().min(me.spec.budget)).unwrap_or(0);
-        let settings = RunSettings {
-            budget: me.spec.budget,
-            seed: me.spec.seed,
-            batch_size: me.spec.batch_size,
-            initial_points: Vec::new(),
-            target: None,
-        };
+        let resume = Resume { json: folder.history_json(), key: me.resume_key() };
+        let (budget, seed, batch_size) = (me.spec.budget, me.spec.seed, me.spec.batch_size);
+        let settings = RunSettings { budget, seed, batch_size, ..Default::default() };
         let opt = optimizer(&me.spec.optimizer, me.spec.population)?;
-        let mut driver = Driver::new(&me.problem, settings).with_observer(Box::new(Checkpoint {
-            path: json.clone(),
-            key: key.clone(),
-            history: History::default(),
-            progress,
-        }));
-        if let Some(h) = previous {
-            driver = driver.with_replay(h);
-        }
         let sims0 = me.problem.simulations();
-        let run = optimize_with(driver, opt.as_ref());
-        save_json(&json, &key, &run.history).map_err(|e| e.to_string())?;
-        let history_csv = out.join("history.csv");
-        write_csv(&history_csv, &me.problem, &run.history)
-            .map_err(|e| format!("{}: {e}", history_csv.display()))?;
+        let resumed = run_resumable(&me.problem, settings, opt.as_ref(), Some(resume), progress)?;
+        let (run, reused) = (resumed.run, resumed.replayable.min(me.spec.budget));
+        folder.write_history_csv(&me.problem, &run.history)?;
         let fr = front(&run.history);
         write_front_csv(&out.join("front.csv"), &me.problem, &run.history, &fr)
             .map_err(|e| format!("{}: {e}", out.join("front.csv").display()))?;

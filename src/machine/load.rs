@@ -1,9 +1,11 @@
-//! Reading machine files: `base` chains, deep merge, `--set` overrides, deserialisation with
-//! key paths in every error.
+//! Reading machine files: `base` chains, deep merge, `--set` overrides (the TOML reading and
+//! the deserialisation with key paths in every error are [`crate::toml_io`]'s).
 
 use std::path::{Path, PathBuf};
 
-use super::{MachineError, MachineSpec};
+pub use crate::toml_io::lookup;
+
+use super::MachineError;
 
 /// `--set KEY=VALUE` overrides, applied in order after the `base` merge.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -33,13 +35,6 @@ impl Overrides {
     }
 }
 
-fn read_toml(path: &Path) -> Result<toml::Table, MachineError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| MachineError::Io { file: path.to_path_buf(), message: e.to_string() })?;
-    text.parse::<toml::Table>()
-        .map_err(|e| MachineError::Syntax { file: path.to_path_buf(), message: e.to_string() })
-}
-
 /// Recursively merge `over` into `base` (tables key by key; other values replaced).
 pub(crate) fn merge(base: &mut toml::Table, over: toml::Table) {
     for (k, v) in over {
@@ -63,10 +58,7 @@ static MACHINE_ROOT: std::sync::RwLock<Option<PathBuf>> = std::sync::RwLock::new
 pub fn set_machine_root(root: Option<PathBuf>) -> Result<(), MachineError> {
     if let Some(r) = &root {
         if !r.exists() {
-            return Err(MachineError::Io {
-                file: r.clone(),
-                message: "--machine: no such file".into(),
-            });
+            return Err(MachineError::io(r, "--machine: no such file"));
         }
     }
     *MACHINE_ROOT.write().expect("machine root lock") = root;
@@ -103,7 +95,7 @@ fn load_chain(
         return Err(MachineError::field(path, "base", path.display(), "cycle in the base chain"));
     }
     chain.push(canon);
-    let mut t = read_toml(path)?;
+    let mut t = crate::toml_io::read_table(path)?;
     match t.remove("base") {
         None => match root {
             // The chain's root: the given machine (its own chain as written) in its place.
@@ -165,52 +157,4 @@ pub fn apply_override(
     }
     cur.insert(parts[parts.len() - 1].to_string(), parsed);
     Ok(())
-}
-
-/// Deserialise a merged table into the spec, naming the key path of any error.
-pub(crate) fn deserialize(table: toml::Table, file: &Path) -> Result<MachineSpec, MachineError> {
-    let value = toml::Value::Table(table.clone());
-    serde_path_to_error::deserialize::<_, MachineSpec>(value).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner().to_string();
-        // For an unknown field the path points at the parent; name the field itself.
-        let (key, val) = if let Some(f) = unknown_field(&inner) {
-            let k = if path == "." || path.is_empty() {
-                f.clone()
-            } else if path == f || path.ends_with(&format!(".{f}")) {
-                path.clone()
-            } else {
-                format!("{path}.{f}")
-            };
-            let v = lookup(&table, &k).map(|v| v.to_string()).unwrap_or_default();
-            (k, v)
-        } else if let Some(f) = missing_field(&inner) {
-            let k = if path == "." || path.is_empty() { f } else { format!("{path}.{f}") };
-            (k, "(missing)".to_string())
-        } else {
-            let v = lookup(&table, &path).map(|v| v.to_string()).unwrap_or_default();
-            (path, v)
-        };
-        MachineError::field(file, &key, val, inner)
-    })
-}
-
-fn unknown_field(msg: &str) -> Option<String> {
-    let rest = msg.strip_prefix("unknown field `")?;
-    Some(rest.split('`').next()?.to_string())
-}
-
-fn missing_field(msg: &str) -> Option<String> {
-    let rest = msg.strip_prefix("missing field `")?;
-    Some(rest.split('`').next()?.to_string())
-}
-
-/// Look up a dotted key path in a TOML table.
-pub fn lookup<'a>(t: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let mut parts = key.split('.');
-    let mut v = t.get(parts.next()?)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
-    }
-    Some(v)
 }

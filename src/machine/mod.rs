@@ -25,55 +25,11 @@ pub use validate::{
 };
 
 use crate::bearing::{BallBearing, Material};
+pub use crate::toml_io::FileError;
 
-/// A problem with a machine file.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum MachineError {
-    /// The file could not be read.
-    #[error("{file}: cannot read: {message}")]
-    Io {
-        /// The file.
-        file: PathBuf,
-        /// The OS error.
-        message: String,
-    },
-    /// TOML syntax.
-    #[error("{file}: invalid TOML: {message}")]
-    Syntax {
-        /// The file.
-        file: PathBuf,
-        /// The parser's message (with line and column).
-        message: String,
-    },
-    /// A key's value is wrong, unknown or missing.
-    #[error("{file}: {key} = {value}: {message}")]
-    Field {
-        /// The file (for merged files, the case file; its bases are listed in `message`).
-        file: PathBuf,
-        /// Dotted key path.
-        key: String,
-        /// The offending value as written (or `(missing)`).
-        value: String,
-        /// What is wrong.
-        message: String,
-    },
-}
-
-impl MachineError {
-    pub(crate) fn field(
-        file: &Path,
-        key: &str,
-        value: impl ToString,
-        message: impl Into<String>,
-    ) -> Self {
-        MachineError::Field {
-            file: file.to_path_buf(),
-            key: key.to_string(),
-            value: value.to_string(),
-            message: message.into(),
-        }
-    }
-}
+/// A problem with a machine file: every machine error is a file error (a value that fails
+/// validation, e.g. impossible bearing geometry, is a [`FileError::Field`] naming the key).
+pub type MachineError = FileError;
 
 /// A validated machine, with the derived quantities the simulator needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,7 +59,7 @@ impl Machine {
 
     /// Validate an already merged TOML table (named `source` in messages).
     pub fn from_table(table: toml::Table, source: &Path) -> Result<Machine, MachineError> {
-        let spec: MachineSpec = load::deserialize(table, source)?;
+        let spec: MachineSpec = crate::toml_io::deserialize(&table, source)?;
         Self::from_spec(spec, source)
     }
 

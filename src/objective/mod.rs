@@ -65,33 +65,9 @@ pub fn simulate_outputs(m: &Machine, t_end: f64) -> Result<BTreeMap<String, f64>
     }
 }
 
-/// A problem with an objective file.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ObjectiveError {
-    /// Reading or parsing.
-    #[error("{file}: {message}")]
-    File {
-        /// The file.
-        file: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-    /// A field's value.
-    #[error("{file}: {key} = {value}: {message}")]
-    Field {
-        /// The file.
-        file: PathBuf,
-        /// Key path in the objective file.
-        key: String,
-        /// The value.
-        value: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// The base machine.
-    #[error("{0}")]
-    Machine(#[from] MachineError),
-}
+/// A problem with an objective file or its base machine: a file error (the objective
+/// file's key, or the machine file's, named with its value).
+pub type ObjectiveError = crate::toml_io::FileError;
 
 /// A design variable, resolved.
 #[derive(Debug, Clone, PartialEq)]
@@ -168,36 +144,14 @@ pub struct DesignProblem {
 }
 
 fn ferr(file: &Path, key: &str, value: impl ToString, msg: impl Into<String>) -> ObjectiveError {
-    ObjectiveError::Field {
-        file: file.to_path_buf(),
-        key: key.into(),
-        value: value.to_string(),
-        message: msg.into(),
-    }
+    ObjectiveError::field(file, key, value, msg)
 }
 
 impl DesignProblem {
     /// Load and validate an objective file (without a persistent cache).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ObjectiveError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ObjectiveError::File {
-            file: path.into(),
-            message: format!("cannot read: {e}"),
-        })?;
-        let table: toml::Table = text.parse().map_err(|e| ObjectiveError::File {
-            file: path.into(),
-            message: format!("invalid TOML: {e}"),
-        })?;
-        let spec: ObjectiveSpec = serde_path_to_error::deserialize(toml::Value::Table(table))
-            .map_err(|e| {
-                let p = e.path().to_string();
-                ObjectiveError::Field {
-                    file: path.into(),
-                    key: p,
-                    value: String::new(),
-                    message: e.into_inner().to_string(),
-                }
-            })?;
+        let spec: ObjectiveSpec = crate::toml_io::read(path)?;
         Self::from_spec(spec, path)
     }
 
@@ -538,7 +492,7 @@ impl DesignProblem {
         for (k, val) in scenario {
             set_value(&mut t, &self.path, k, toml::Value::Float(*val))?;
         }
-        Ok(Machine::from_table(t, &self.path)?)
+        Machine::from_table(t, &self.path)
     }
 
     fn run_one(
@@ -947,7 +901,7 @@ fn set_value(
         toml::Value::String(s) => format!("{s:?}"),
         other => other.to_string(),
     };
-    apply_override(t, file, key, &text).map_err(ObjectiveError::Machine)
+    apply_override(t, file, key, &text)
 }
 
 mod remote;

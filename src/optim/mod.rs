@@ -182,6 +182,9 @@ pub enum Status {
     Converged,
     /// A target value was reached.
     TargetReached,
+    /// An observer failed (e.g. a checkpoint could not be written): the run stopped there;
+    /// [`try_optimize_with`] returns the observer's error.
+    Aborted,
 }
 
 /// Returned by [`Driver::evaluate`] when the budget is used up (or the target is reached):
@@ -238,10 +241,20 @@ impl RunResult {
     }
 }
 
-/// A callback told of every new record (progress bars, checkpoints, logs).
+/// A callback told of a run's start, every new record and its end (progress bars,
+/// checkpoints, logs). An error from any hook stops the run ([`Status::Aborted`]) and is
+/// returned by [`try_optimize_with`].
 pub trait Observer: Send {
-    /// Called after each record is appended (with its index).
-    fn record(&mut self, index: usize, record: &Record);
+    /// Called once before the optimiser starts.
+    fn init(&mut self, _settings: &RunSettings) -> Result<(), String> {
+        Ok(())
+    }
+    /// Called after each record is appended (with its index), replayed records included.
+    fn record(&mut self, index: usize, record: &Record) -> Result<(), String>;
+    /// Called once when the run has ended, with its whole history.
+    fn finish(&mut self, _history: &History) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 struct DriverState {
@@ -250,6 +263,8 @@ struct DriverState {
     replay_pos: usize,
     stopped: Option<Status>,
     clamped: usize,
+    /// The first error of an observer (the run stops there).
+    observer_error: Option<String>,
 }
 
 /// Owns the loop's bookkeeping; optimisers ask it to evaluate points.
@@ -276,6 +291,7 @@ impl<'a> Driver<'a> {
                 replay_pos: 0,
                 stopped: None,
                 clamped: 0,
+                observer_error: None,
             }),
             observers: Mutex::new(Vec::new()),
         }
@@ -426,23 +442,45 @@ impl<'a> Driver<'a> {
             st.history.records.push(rec.clone());
             let idx = st.history.records.len() - 1;
             for o in obs.iter_mut() {
-                o.record(idx, &rec);
+                if let Err(e) = o.record(idx, &rec) {
+                    st.stopped = Some(Status::Aborted);
+                    st.observer_error.get_or_insert(e);
+                }
             }
             recs.push(rec);
         }
         Ok(recs)
     }
 
-    fn finish(self, optimizer: String, status: Status, total_seconds: f64) -> RunResult {
-        let st = self.state.into_inner().expect("driver lock");
+    /// Every observer's `init` hook; the first error.
+    fn init_observers(&self) -> Result<(), String> {
+        let mut obs = self.observers.lock().expect("observer lock");
+        obs.iter_mut().try_for_each(|o| o.init(&self.settings))
+    }
+
+    /// End the run: every observer's `finish` hook, then the result and the first observer
+    /// error of the run.
+    fn finish(
+        self,
+        optimizer: String,
+        status: Status,
+        total_seconds: f64,
+    ) -> (RunResult, Option<String>) {
+        let mut st = self.state.into_inner().expect("driver lock");
+        for o in self.observers.into_inner().expect("observer lock").iter_mut() {
+            if let Err(e) = o.finish(&st.history) {
+                st.observer_error.get_or_insert(e);
+            }
+        }
         let best = st.history.best_index();
-        RunResult {
+        let result = RunResult {
             optimizer,
             status: st.stopped.unwrap_or(status),
             best,
             overhead_seconds: (total_seconds - st.objective_seconds).max(0.0),
             history: st.history,
-        }
+        };
+        (result, st.observer_error)
     }
 }
 
@@ -464,12 +502,33 @@ pub fn optimize(
     optimize_with(Driver::new(problem, settings), optimizer)
 }
 
-/// Run `optimizer` with a prepared driver (replay, observers).
+/// Run `optimizer` with a prepared driver (replay, observers). An observer's error stops
+/// the run with [`Status::Aborted`]; [`try_optimize_with`] returns the error itself.
 pub fn optimize_with(driver: Driver, optimizer: &dyn Optimizer) -> RunResult {
+    run_observed(driver, optimizer).0
+}
+
+/// [`optimize_with`], with the first error of an observer (`init`, `record` or `finish`) as
+/// the run's error: an `init` error before any evaluation, a `record` error after the
+/// evaluation it could not record (the run stops there).
+pub fn try_optimize_with(driver: Driver, optimizer: &dyn Optimizer) -> Result<RunResult, String> {
+    match run_observed(driver, optimizer) {
+        (_, Some(e)) => Err(e),
+        (r, None) => Ok(r),
+    }
+}
+
+fn run_observed(driver: Driver, optimizer: &dyn Optimizer) -> (RunResult, Option<String>) {
     let t0 = Instant::now();
-    let status = match optimizer.run(&driver) {
-        Ok(()) => Status::Converged,
-        Err(Stop(s)) => s,
+    let status = match driver.init_observers() {
+        Err(e) => {
+            driver.state.lock().expect("driver lock").observer_error = Some(e);
+            Status::Aborted
+        }
+        Ok(()) => match optimizer.run(&driver) {
+            Ok(()) => Status::Converged,
+            Err(Stop(s)) => s,
+        },
     };
     driver.finish(optimizer.name(), status, t0.elapsed().as_secs_f64())
 }
@@ -572,5 +631,65 @@ mod tests {
         let second = optimize_with(d, &Fixed(pts.clone()));
         assert_eq!(second.history.records.len(), 4);
         assert_eq!(p.0.load(std::sync::atomic::Ordering::SeqCst), 4); // 2 + 2 new, not 6
+    }
+
+    /// Counts its hooks into a shared log; fails `record` at index `fail_at`, `init` when
+    /// `fail_init`.
+    struct Hooks {
+        log: std::sync::Arc<Mutex<Vec<String>>>,
+        fail_at: Option<usize>,
+        fail_init: bool,
+    }
+    impl Observer for Hooks {
+        fn init(&mut self, s: &RunSettings) -> Result<(), String> {
+            self.log.lock().unwrap().push(format!("init {}", s.budget));
+            if self.fail_init {
+                return Err("cannot start".into());
+            }
+            Ok(())
+        }
+        fn record(&mut self, i: usize, _r: &Record) -> Result<(), String> {
+            self.log.lock().unwrap().push(format!("record {i}"));
+            match self.fail_at {
+                Some(k) if k == i => Err(format!("record {i} not written")),
+                _ => Ok(()),
+            }
+        }
+        fn finish(&mut self, h: &History) -> Result<(), String> {
+            self.log.lock().unwrap().push(format!("finish {}", h.records.len()));
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn observer_hooks_run_in_order_and_an_error_stops_the_run() {
+        let pts: Vec<Vec<f64>> = (0..5).map(|i| vec![0.1 * i as f64, 0.0]).collect();
+        let run = |fail_at, fail_init| {
+            let log = std::sync::Arc::new(Mutex::new(Vec::new()));
+            let obs = Hooks { log: log.clone(), fail_at, fail_init };
+            let d = Driver::new(&Sphere, RunSettings { budget: 4, ..Default::default() })
+                .with_observer(Box::new(obs));
+            let r = try_optimize_with(d, &Fixed(pts.clone()));
+            let log = log.lock().unwrap().clone();
+            (r, log)
+        };
+        let (r, log) = run(None, false);
+        let r = r.unwrap();
+        assert_eq!(r.status, Status::BudgetExhausted);
+        assert_eq!(log, ["init 4", "record 0", "record 1", "record 2", "record 3", "finish 4"]);
+        // A failed record stops the run after that evaluation; finish still sees the history.
+        let (r, log) = run(Some(1), false);
+        assert_eq!(r.unwrap_err(), "record 1 not written");
+        assert_eq!(log, ["init 4", "record 0", "record 1", "finish 2"]);
+        // A failed init: no evaluation at all.
+        let (r, log) = run(None, true);
+        assert_eq!(r.unwrap_err(), "cannot start");
+        assert_eq!(log, ["init 4", "finish 0"]);
+        // Without try_: the status says the run was aborted.
+        let log = std::sync::Arc::new(Mutex::new(Vec::new()));
+        let d = Driver::new(&Sphere, RunSettings { budget: 4, ..Default::default() })
+            .with_observer(Box::new(Hooks { log, fail_at: Some(0), fail_init: false }));
+        let r = optimize_with(d, &Fixed(pts));
+        assert_eq!((r.status, r.history.records.len()), (Status::Aborted, 1));
     }
 }

@@ -62,38 +62,16 @@ pub use table::StudyTable;
 
 use std::path::PathBuf;
 
+use crate::toml_io::FileError;
+
 /// A problem with a study file or its output folder. A bad case machine is not an error:
 /// it is a failed row.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StudyError {
-    /// The study file could not be read.
-    #[error("{file}: cannot read: {message}")]
-    Io {
-        /// The file.
-        file: PathBuf,
-        /// The OS error.
-        message: String,
-    },
-    /// TOML syntax.
-    #[error("{file}: invalid TOML: {message}")]
-    Syntax {
-        /// The file.
-        file: PathBuf,
-        /// The parser's message (with line and column).
-        message: String,
-    },
-    /// A key's value is wrong, unknown or missing.
-    #[error("{file}: {key} = {value}: {message}")]
-    Field {
-        /// The study file.
-        file: PathBuf,
-        /// Dotted key path in the study file.
-        key: String,
-        /// The offending value as written (or `(missing)`).
-        value: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// The study file (or a file it names): it cannot be read, is not TOML, or a key's value
+    /// is wrong, unknown or missing.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// Writing or reading the output folder failed.
     #[error("{path}: {message}")]
     Output {
@@ -111,12 +89,7 @@ impl StudyError {
         value: impl ToString,
         message: impl Into<String>,
     ) -> Self {
-        StudyError::Field {
-            file: file.to_path_buf(),
-            key: key.to_string(),
-            value: value.to_string(),
-            message: message.into(),
-        }
+        StudyError::File(FileError::field(file, key, value, message))
     }
 
     pub(crate) fn output(path: &std::path::Path, e: impl ToString) -> Self {

@@ -39,6 +39,7 @@ use serde::Deserialize;
 use super::sobol::{sobol_points, SOBOL_MAX_DIM};
 use super::StudyError;
 use crate::machine::{Machine, Overrides};
+use crate::toml_io::FileError;
 
 /// How a range is spaced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
@@ -434,34 +435,14 @@ impl StudySpec {
     /// Read and validate a study file.
     pub fn load(path: impl AsRef<Path>) -> Result<StudySpec, StudyError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| StudyError::Io { file: path.to_path_buf(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| FileError::io(path, e))?;
         Self::parse(&text, path)
     }
 
     /// Validate study-file text; relative paths are taken from `path`'s folder.
     pub fn parse(text: &str, path: &Path) -> Result<StudySpec, StudyError> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| StudyError::Syntax {
-            file: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let f: StudyFile = serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
-            .map_err(|e| {
-                let mut key = e.path().to_string();
-                let msg = e.into_inner().to_string();
-                // For an unknown field the path names the parent: name the field itself.
-                if let Some(f) =
-                    msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next())
-                {
-                    key = if key == "." || key.is_empty() {
-                        f.to_string()
-                    } else {
-                        format!("{key}.{f}")
-                    };
-                }
-                let value = lookup(&table, &key).map(|v| v.to_string()).unwrap_or_default();
-                StudyError::field(path, &key, value, msg)
-            })?;
+        let table = crate::toml_io::parse_table(text, path)?;
+        let f: StudyFile = crate::toml_io::deserialize(&table, path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         if f.name.trim().is_empty() || f.name.contains(['/', '\\']) {
             return Err(StudyError::field(
@@ -841,29 +822,6 @@ pub fn sample_cases(
                 .collect()
         })
         .collect()
-}
-
-/// Look up a dotted key path in a table (study-file keys have no dots of their own except
-/// quoted override keys, which the messages quote).
-fn lookup<'a>(t: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let mut v: Option<&toml::Value> = None;
-    for part in key.split('.') {
-        let (name, idx) = match part.split_once('[') {
-            Some((n, rest)) => (n, rest.trim_end_matches(']').parse::<usize>().ok()),
-            None => (part, None),
-        };
-        let table = match v {
-            None => t,
-            Some(toml::Value::Table(tt)) => tt,
-            _ => return None,
-        };
-        let mut x = table.get(name)?;
-        if let Some(i) = idx {
-            x = x.as_array()?.get(i)?;
-        }
-        v = Some(x);
-    }
-    v
 }
 
 /// `path` relative to `dir` (both made absolute); `path` itself when that fails.
