@@ -176,6 +176,15 @@ pub enum StepFailure {
     },
 }
 
+/// How [`Stepper::step`] ended an accepted step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// The step was accepted and `t_stop` is still ahead.
+    Accepted,
+    /// The step was accepted and landed on `t_stop` exactly: the integration is done.
+    ReachedStop,
+}
+
 /// The stepper: holds the current state, the last step's stages (its dense output) and the
 /// controller.
 pub struct Stepper<const N: usize> {
@@ -251,8 +260,13 @@ impl<const N: usize> Stepper<N> {
         self.linearized = false;
     }
 
-    /// Take one accepted step, not beyond `t_stop`. Rejected attempts are retried inside.
-    pub fn step<S: System<N>>(&mut self, sys: &mut S, t_stop: f64) -> Result<(), StepFailure> {
+    /// Take one accepted step, not beyond `t_stop`: whether it reached `t_stop`, or why no
+    /// step could be taken. Rejected attempts are retried inside.
+    pub fn step<S: System<N>>(
+        &mut self,
+        sys: &mut S,
+        t_stop: f64,
+    ) -> Result<StepOutcome, StepFailure> {
         let mut ynew = [0.0; N];
         loop {
             let s = &self.settings;
@@ -310,7 +324,7 @@ impl<const N: usize> Stepper<N> {
                 self.rejected_last = false;
                 // Keep the controller's proposal even when the last step was cut short.
                 self.h = if last { self.h.max(h) } else { h * fac };
-                return Ok(());
+                return Ok(if last { StepOutcome::ReachedStop } else { StepOutcome::Accepted });
             }
             let fac = (err.powf(-expo) * safety).max(fac_min);
             self.h = h * fac;
@@ -623,6 +637,33 @@ mod tests {
         let ratio = c2.steps as f64 / c1.steps as f64;
         assert!(ratio > 2.5 && ratio < 6.0, "{ratio}");
         assert_eq!(c1.rhs_evaluations, 1 + 6 * (c1.steps + c1.rejected_steps));
+    }
+
+    #[test]
+    fn step_says_when_it_reaches_the_stop_time() {
+        let s = Settings {
+            rtol: 1e-6,
+            atol: [1e-6; 2],
+            h_max: 0.3,
+            h_min: 1e-12,
+            h0: 1e-3,
+            method: Method::Dp5,
+        };
+        let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s.clone());
+        let mut accepted = 0;
+        while let StepOutcome::Accepted = st.step(&mut Osc, 1.0).unwrap() {
+            assert!(st.t < 1.0, "{}", st.t);
+            accepted += 1;
+        }
+        // The last step lands on the stop time exactly, and every step is counted.
+        assert_eq!(st.t, 1.0);
+        assert_eq!(st.counters.steps, accepted + 1);
+        // The integration goes on to a later stop time.
+        assert_eq!(st.step(&mut Osc, 5.0).unwrap(), StepOutcome::Accepted);
+        assert!(st.t > 1.0);
+        // A step size floor above the first step: no step, the failure says where and why.
+        let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], Settings { h_min: 0.01, ..s });
+        assert_eq!(st.step(&mut Osc, 1.0), Err(StepFailure::StepCollapse { t: 0.0, h: 1e-3 }));
     }
 
     #[test]
