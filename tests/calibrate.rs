@@ -19,7 +19,8 @@ fn run(m: &Machine, t_end: f64, history: bool) -> catcher::drop::DropResult {
     let r = simulate(
         m,
         &RunOptions { t_end: Some(t_end), record_history: history, ..Default::default() },
-    );
+    )
+    .unwrap();
     assert!(r.completed(), "{:?}", r.status);
     r
 }

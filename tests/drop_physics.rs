@@ -15,7 +15,8 @@ fn run(sets: &[(&str, &str)], t_end: f64, history: bool) -> (Machine, DropResult
     let r = simulate(
         &m,
         &RunOptions { t_end: Some(t_end), record_history: history, ..Default::default() },
-    );
+    )
+    .unwrap();
     assert!(r.completed(), "{:?}", r.status);
     (m, r)
 }
@@ -161,7 +162,8 @@ fn top_race_reaches_the_rolling_speed_and_stays() {
 fn first_impact_peak_force_converges_with_tolerance() {
     let (_, a) = run(&CASE_I_2, 0.03, false);
     let m = machine(&CASE_I_2);
-    let b = simulate(&m, &RunOptions { t_end: Some(0.03), rtol: Some(1e-7), ..Default::default() });
+    let b = simulate(&m, &RunOptions { t_end: Some(0.03), rtol: Some(1e-7), ..Default::default() })
+        .unwrap();
     let (pa, pb) = (a.indices.peak_radial_force_n, b.indices.peak_radial_force_n);
     assert!(pa > 500.0);
     assert!((pa / pb - 1.0).abs() < 0.01, "peak {pa} vs {pb} at 10x tighter tolerance");
@@ -169,6 +171,7 @@ fn first_impact_peak_force_converges_with_tolerance() {
 
 #[test]
 fn failures_are_reported_with_time_and_reason_not_panics() {
+    use catcher::drop::{Failure, FailureCause, RunStatus};
     let cases = [
         ("simulation.min_step_s", "1e-4", "step size collapsed"),
         ("simulation.max_steps", "50", "more than 50 steps"),
@@ -176,15 +179,40 @@ fn failures_are_reported_with_time_and_reason_not_panics() {
     ];
     for (k, v, msg) in cases {
         let m = machine(&[(k, v)]);
-        let r = simulate(&m, &RunOptions { t_end: Some(0.05), ..Default::default() });
-        match &r.status {
-            catcher::drop::RunStatus::Failed { t, reason } => {
-                assert!(reason.contains(msg), "{k}: {reason}");
-                assert!(*t >= 0.0 && *t < 0.05 && reason.contains("t = "), "{k}: {reason}");
+        let r = simulate(&m, &RunOptions { t_end: Some(0.05), ..Default::default() }).unwrap();
+        let RunStatus::Failed(f @ Failure { t, cause }) = r.status else {
+            panic!("{k} = {v} should fail, got {:?}", r.status);
+        };
+        // The cause names what went wrong, with the numbers it compared.
+        match (k, cause) {
+            ("simulation.min_step_s", FailureCause::StepCollapse { h }) => assert!(h < 1e-4),
+            ("simulation.max_steps", FailureCause::StepLimit { max_steps }) => {
+                assert_eq!(max_steps, 50);
+                assert_eq!(r.solver.steps, 50);
             }
-            s => panic!("{k} = {v} should fail, got {s:?}"),
+            (
+                "simulation.max_penetration_clearances",
+                FailureCause::Penetration { penetration_m, limit_m },
+            ) => {
+                assert!(penetration_m > limit_m);
+                assert!((limit_m / m.catcher_bearing.radial_clearance_m - 0.001).abs() < 1e-12);
+            }
+            _ => panic!("{k} = {v}: {cause:?}"),
         }
+        // Its text (what reports, CSVs and JSON give) says the same, with the time.
+        let reason = f.to_string();
+        assert!(reason.contains(msg), "{k}: {reason}");
+        assert!((0.0..0.05).contains(&t) && reason.contains("t = "), "{k}: {reason}");
+        assert_eq!(r.solver.simulated_seconds, t);
     }
+}
+
+#[test]
+fn a_bearing_model_that_cannot_be_solved_is_an_error_before_the_run() {
+    // No run at t = 0 with a failed status: nothing is simulated, the error names the key.
+    let m = machine(&[("initial.spin_rpm", "1e7")]);
+    let e = simulate(&m, &RunOptions { t_end: Some(0.005), ..Default::default() }).unwrap_err();
+    assert!(e.starts_with("bearing model:") && e.contains("initial.spin_rpm = 10000000"), "{e}");
 }
 
 #[test]

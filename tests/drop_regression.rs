@@ -42,7 +42,7 @@ struct Snapshot {
 fn run_case(file: &str) -> CaseSnapshot {
     let path = format!("{}/studies/paper/{file}", env!("CARGO_MANIFEST_DIR"));
     let m = Machine::load(&path, &Overrides::default()).unwrap();
-    let r = simulate(&m, &RunOptions { t_end: Some(T_END), ..Default::default() });
+    let r = simulate(&m, &RunOptions { t_end: Some(T_END), ..Default::default() }).unwrap();
     assert!(r.completed(), "{file}: {:?}", r.status);
     let mut outputs = BTreeMap::new();
     for name in OUTPUT_NAMES {

@@ -333,11 +333,13 @@ fn defects_4_10_11_12_drop_refuses_impossible_input_and_reports_failure_first() 
     let (code, _, err) = run(&d, &["drop", &c, "--json", "--set", "contact.bogus=1"]);
     assert_eq!(code, 2);
     assert!(err.starts_with("error: --set contact.bogus=1"), "{err}");
-    // 11: a spin speed the bearing model cannot solve names initial.spin_rpm.
-    let (code, _, err) =
+    // 11: a spin speed the bearing model cannot solve names initial.spin_rpm; it is bad
+    // input (exit 2, nothing simulated), not a failed run.
+    let (code, out, err) =
         run(&d, &["drop", &c, "--json", "--t-end", "0.005", "--set", "initial.spin_rpm=1e7"]);
-    assert_eq!(code, 1);
-    assert!(err.contains("initial.spin_rpm"), "{err}");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.starts_with("error: bearing model") && err.contains("initial.spin_rpm"), "{err}");
+    assert!(out.is_empty(), "no run, no JSON: {out}");
     // 12: a loose tolerance runs with a warning.
     let (code, _, err) = run(
         &d,

@@ -94,7 +94,7 @@ fn bench_drop(m: &Machine, repeats: usize, method: Option<Method>) -> Result<(),
     let opts = RunOptions { method, ..Default::default() };
     for _ in 0..repeats.max(1) {
         let c0 = cpu_seconds();
-        let r = simulate(m, &opts);
+        let r = simulate(m, &opts)?;
         if let (Some(a), Some(b)) = (c0, cpu_seconds()) {
             cpus.push(b - a);
         }

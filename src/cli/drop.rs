@@ -76,6 +76,8 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    // A bearing model that cannot be solved is bad input (exit 2), not a failed run.
+    let r = r?;
     if a.json {
         let v = serde_json::json!({
             "case": m.name,
@@ -94,13 +96,9 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             "friction_law": r.friction_law,
         });
         super::print_json(&v)?;
-    } else if let RunStatus::Failed { t, reason } = &r.status {
+    } else if let RunStatus::Failed(f) = &r.status {
         // A failed run has no indices worth a table: the failure, its time and reason first.
-        println!(
-            "case {} ({}): simulation FAILED at t = {t} s: {reason}",
-            m.name,
-            a.case.display()
-        );
+        println!("case {} ({}): simulation FAILED at t = {} s: {f}", m.name, a.case.display(), f.t);
         println!("no performance indices: the run did not complete");
         if !r.history.is_empty() {
             // The time history up to the failure, for diagnosis (no plots, no indices).
@@ -132,8 +130,8 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
     }
     Ok(match r.status {
         RunStatus::Completed => ExitCode::SUCCESS,
-        RunStatus::Failed { reason, .. } => {
-            eprintln!("simulation failed: {reason}");
+        RunStatus::Failed(f) => {
+            eprintln!("simulation failed: {f}");
             ExitCode::from(1)
         }
     })

@@ -386,7 +386,8 @@ impl ParetoStudy {
         let result = simulate(
             &m,
             &RunOptions { t_end: Some(t_end), record_history: true, ..Default::default() },
-        );
+        )
+        .ok()?;
         Some(KneeDrop {
             scenario: worst,
             scenario_values: scen[worst].clone(),

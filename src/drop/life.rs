@@ -33,6 +33,7 @@
 
 use serde::Serialize;
 
+use super::indices::Indices;
 use super::model::Forces;
 use super::state::*;
 use crate::bearing::ball_stress::{row_pair, RowPeak, StressTable};
@@ -137,6 +138,19 @@ pub struct LifeSummary {
     pub wall_seconds: f64,
     /// Of that, wall time of the quasi-static solves, s.
     pub solve_seconds: f64,
+}
+
+impl LifeSummary {
+    /// Write the summary's numbers that are also outputs into the run's indices.
+    pub fn write_indices(&self, ix: &mut Indices) {
+        ix.max_ball_load_n = self.max_ball_load_n;
+        ix.max_contact_stress_inner_pa = self.max_contact_stress_inner_pa;
+        ix.max_contact_stress_outer_pa = self.max_contact_stress_outer_pa;
+        ix.time_above_stress_limit_s = self.time_above_stress_limit_s;
+        ix.stress_damage_per_drop = self.stress_damage_per_drop;
+        ix.drops_to_failure = self.drops_to_failure;
+        ix.max_inner_race_temperature_rise_k = self.max_inner_race_temperature_rise_k;
+    }
 }
 
 /// The life model of one run (module docs).

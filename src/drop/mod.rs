@@ -9,7 +9,9 @@
 //! * [`indices`]: the 15 performance indices.
 //! * [`initial`]: the state at t = 0 (at rest, or on the steady unbalance orbit).
 //! * [`life`]: ball contact stress, fatigue damage and race temperature per drop.
-//! * [`run`]: a whole drop: loop, divergence checks, history, energy account.
+//! * [`run`]: a whole drop: the loop, its stop and divergence checks, the energy account.
+//! * [`track`]: what the loop hands each accepted step to: the contact peaks, events, whirl,
+//!   the other indices, the output samples (time history, life model).
 
 pub mod contact;
 pub mod indices;
@@ -20,7 +22,10 @@ pub mod model;
 pub mod run;
 pub mod state;
 pub mod stiff;
+pub mod track;
 
 pub use indices::{Indices, OUTPUT_NAMES, PI_NAMES};
 pub use model::{CbStiffness, ConstantStiffness};
-pub use run::{simulate, simulate_with, DropResult, RunOptions, RunStatus, Sample};
+pub use run::{
+    simulate, simulate_with, DropResult, Failure, FailureCause, RunOptions, RunStatus, Sample,
+};

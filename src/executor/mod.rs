@@ -384,7 +384,9 @@ pub fn evaluate(request: &Request) -> Response {
             let start = Instant::now();
             let opts = RunOptions { t_end: Some(*t_end), ..Default::default() };
             let r = catch_unwind(AssertUnwindSafe(|| match cb_stiffness {
-                Some((kr, ka)) => simulate_with(&m, Box::new(ConstantStiffness(*kr, *ka)), &opts),
+                Some((kr, ka)) => {
+                    Ok(simulate_with(&m, Box::new(ConstantStiffness(*kr, *ka)), &opts))
+                }
                 None => simulate(&m, &opts),
             }));
             let wall_seconds = start.elapsed().as_secs_f64();
@@ -393,7 +395,9 @@ pub fn evaluate(request: &Request) -> Response {
                     wall_seconds,
                     ..Response::error(format!("simulator panicked: {}", panic_message(&*p)))
                 },
-                Ok(r) => {
+                // Bad input the bearing model cannot solve: nothing was simulated.
+                Ok(Err(message)) => Response { wall_seconds, ..Response::error(message) },
+                Ok(Ok(r)) => {
                     let mut values = BTreeMap::new();
                     for n in OUTPUT_NAMES {
                         if let Some(v) = r.indices.get(n) {
@@ -403,7 +407,9 @@ pub fn evaluate(request: &Request) -> Response {
                     values.insert("energy_residual_percent".into(), r.energy.residual_percent);
                     let status = match r.status {
                         RunStatus::Completed => Status::Completed,
-                        RunStatus::Failed { t, reason } => Status::SimulationFailed { t, reason },
+                        RunStatus::Failed(f) => {
+                            Status::SimulationFailed { t: f.t, reason: f.to_string() }
+                        }
                     };
                     Response { status, values, wall_seconds }
                 }

@@ -80,7 +80,7 @@ fn a_machine_survives_its_toml_so_workers_simulate_the_same_drop() {
     // And the evaluation equals a direct simulation, bit for bit.
     let m = case("case-I-2");
     let r = evaluate(&Request::drop(&m, 0.01, None));
-    let d = simulate(&m, &RunOptions { t_end: Some(0.01), ..Default::default() });
+    let d = simulate(&m, &RunOptions { t_end: Some(0.01), ..Default::default() }).unwrap();
     assert!(r.ok(), "{:?}", r.status);
     for (n, v) in d.indices.pis() {
         assert_eq!(r.values[n].to_bits(), v.to_bits(), "{n}");

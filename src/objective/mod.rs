@@ -49,7 +49,7 @@ pub fn drop_cache_key(m: &Machine, t_end: f64) -> String {
 /// Simulate `m` to `t_end` and name its outputs (every index of [`OUTPUT_NAMES`] and
 /// `energy_residual_percent`), or say why the simulation failed.
 pub fn simulate_outputs(m: &Machine, t_end: f64) -> Result<BTreeMap<String, f64>, String> {
-    let r = simulate(m, &RunOptions { t_end: Some(t_end), ..Default::default() });
+    let r = simulate(m, &RunOptions { t_end: Some(t_end), ..Default::default() })?;
     match r.status {
         RunStatus::Completed => {
             let mut o = BTreeMap::new();
@@ -61,7 +61,7 @@ pub fn simulate_outputs(m: &Machine, t_end: f64) -> Result<BTreeMap<String, f64>
             o.insert("energy_residual_percent".into(), r.energy.residual_percent);
             Ok(o)
         }
-        RunStatus::Failed { reason, .. } => Err(format!("simulation failed: {reason}")),
+        RunStatus::Failed(f) => Err(format!("simulation failed: {f}")),
     }
 }
 
