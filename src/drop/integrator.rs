@@ -602,6 +602,17 @@ impl<const N: usize> Stepper<N> {
 mod tests {
     use super::*;
 
+    /// Test settings: `h_min` 1e-12, the rest as given.
+    fn settings<const M: usize>(
+        method: Method,
+        rtol: f64,
+        atol: [f64; M],
+        h_max: f64,
+        h0: f64,
+    ) -> Settings<M> {
+        Settings { rtol, atol, h_max, h_min: 1e-12, h0, method }
+    }
+
     struct Osc;
     impl System<2> for Osc {
         fn rhs(&mut self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
@@ -611,14 +622,7 @@ mod tests {
     }
 
     fn run(rtol: f64) -> (f64, Counters) {
-        let s = Settings {
-            rtol,
-            atol: [rtol; 2],
-            h_max: 1.0,
-            h_min: 1e-12,
-            h0: 1e-3,
-            method: Method::Dp5,
-        };
+        let s = settings(Method::Dp5, rtol, [rtol; 2], 1.0, 1e-3);
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let t_end = 10.0;
         while st.t < t_end {
@@ -641,14 +645,7 @@ mod tests {
 
     #[test]
     fn step_says_when_it_reaches_the_stop_time() {
-        let s = Settings {
-            rtol: 1e-6,
-            atol: [1e-6; 2],
-            h_max: 0.3,
-            h_min: 1e-12,
-            h0: 1e-3,
-            method: Method::Dp5,
-        };
+        let s = settings(Method::Dp5, 1e-6, [1e-6; 2], 0.3, 1e-3);
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s.clone());
         let mut accepted = 0;
         while let StepOutcome::Accepted = st.step(&mut Osc, 1.0).unwrap() {
@@ -668,14 +665,7 @@ mod tests {
 
     #[test]
     fn dense_output_is_accurate_inside_steps() {
-        let s = Settings {
-            rtol: 1e-8,
-            atol: [1e-8; 2],
-            h_max: 0.5,
-            h_min: 1e-12,
-            h0: 0.5,
-            method: Method::Dp5,
-        };
+        let s = settings(Method::Dp5, 1e-8, [1e-8; 2], 0.5, 0.5);
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let mut worst: f64 = 0.0;
         while st.t < 5.0 {
@@ -697,14 +687,7 @@ mod tests {
                 dy[1] = (1e4 * t).sin() * 1e6; // wild quadrature
             }
         }
-        let s = Settings {
-            rtol: 1e-6,
-            atol: [1e-6, f64::INFINITY],
-            h_max: 1.0,
-            h_min: 1e-12,
-            h0: 0.1,
-            method: Method::Dp5,
-        };
+        let s = settings(Method::Dp5, 1e-6, [1e-6, f64::INFINITY], 1.0, 0.1);
         let mut st = Stepper::new(&mut Q, 0.0, [0.0, 0.0], s);
         while st.t < 10.0 {
             st.step(&mut Q, 10.0).unwrap();
@@ -724,14 +707,7 @@ mod tests {
 
     /// Fixed steps of `h` to t = 2 (no controlled component: every step is accepted at h_max).
     fn fixed_step_error(method: Method, h: f64) -> f64 {
-        let s = Settings {
-            rtol: 1e-6,
-            atol: [f64::INFINITY; 2],
-            h_max: h,
-            h_min: 1e-12,
-            h0: h,
-            method,
-        };
+        let s = settings(method, 1e-6, [f64::INFINITY; 2], h, h);
         let mut st = Stepper::new(&mut Smooth, 0.0, [1.0, 1.0], s);
         while st.t < 2.0 {
             st.step(&mut Smooth, 2.0).unwrap();
@@ -782,14 +758,7 @@ mod tests {
 
     #[test]
     fn dop853_adaptive_and_dense_output() {
-        let s = Settings {
-            rtol: 1e-9,
-            atol: [1e-9; 2],
-            h_max: 0.5,
-            h_min: 1e-12,
-            h0: 1e-3,
-            method: Method::Dop853,
-        };
+        let s = settings(Method::Dop853, 1e-9, [1e-9; 2], 0.5, 1e-3);
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
         let mut worst: f64 = 0.0;
         let mut h: f64 = 0.0;
@@ -888,14 +857,7 @@ mod tests {
 
     #[test]
     fn ark_takes_accuracy_sized_steps_on_a_stiff_linear_system() {
-        let s = Settings {
-            rtol: 1e-6,
-            atol: [1e-8; 2],
-            h_max: 1.0,
-            h_min: 1e-12,
-            h0: 1e-4,
-            method: Method::Ark4,
-        };
+        let s = settings(Method::Ark4, 1e-6, [1e-8; 2], 1.0, 1e-4);
         let mut sys = StiffLinear::new();
         let mut st = Stepper::new(&mut sys, 0.0, [1.0, -1.0], s.clone());
         let t_end = 5.0;
@@ -938,14 +900,7 @@ mod tests {
             }
         }
         thread_local!(static G: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) });
-        let s = Settings {
-            rtol: 1e-6,
-            atol: [f64::INFINITY; 3],
-            h_max: h,
-            h_min: 1e-12,
-            h0: h,
-            method: Method::Ark4,
-        };
+        let s = settings(Method::Ark4, 1e-6, [f64::INFINITY; 3], h, h);
         let mut st = Stepper::new(&mut Mixed, 0.0, [1.0, 1.0, 1.0], s);
         while st.t < 2.0 {
             st.step(&mut Mixed, 2.0).unwrap();
@@ -993,14 +948,8 @@ mod tests {
         let mut sys = Ball { blk };
         const W: f64 = 1e5;
         const ZETA: f64 = 0.01;
-        let s = Settings {
-            rtol: 1e-8,
-            atol: [1e-9, 1e-9, f64::INFINITY, f64::INFINITY],
-            h_max: 0.05,
-            h_min: 1e-12,
-            h0: 1e-3,
-            method: Method::Ark4,
-        };
+        let s =
+            settings(Method::Ark4, 1e-8, [1e-9, 1e-9, f64::INFINITY, f64::INFINITY], 0.05, 1e-3);
         let e = 0.8;
         let mut st = Stepper::new(&mut sys, 0.0, [1.0, 0.0, 1.0 - G0 / (W * W), 0.0], s);
         let t1 = (2.0 / G0).sqrt();
