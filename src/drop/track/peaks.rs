@@ -96,8 +96,7 @@ impl<'a> ContactPeaks<'a> {
         for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2, v(ZR), v(ZI2)] {
             self.scratch[i] = s.dense(i, t);
         }
-        let q = self.scratch;
-        self.curves(&q)
+        self.curves(&self.scratch)
     }
 
     /// The step's contact: the forces at its end, and inside contact steps the refined
@@ -120,8 +119,7 @@ impl<'a> ContactPeaks<'a> {
             }
             for j in 1..4 {
                 let v = self.probe(s, ta + dt * j as f64);
-                let q = self.scratch;
-                self.max_exc2 = self.max_exc2.max(self.excursion2(&q));
+                self.max_exc2 = self.max_exc2.max(self.excursion2(&self.scratch));
                 for (row, x) in smp.iter_mut().zip(v) {
                     row[j] = x;
                 }

@@ -66,8 +66,7 @@ impl Tracker for Whirl<'_> {
     fn step(&mut self, s: &Step) {
         if !self.in_window && s.t >= self.t_window {
             s.dense_all(self.t_window, &mut self.scratch);
-            let q = self.scratch;
-            self.alpha_prev = self.alphas(&q);
+            self.alpha_prev = self.alphas(&self.scratch);
             self.in_window = true;
         }
         if self.in_window {
