@@ -126,34 +126,65 @@ impl StiffnessTable {
     /// clamps to the table's end beyond its range (and for a NaN speed). O(1), no allocation.
     #[inline]
     pub fn at(&self, speed_rad_s: f64) -> (f64, f64) {
+        match self.locate(speed_rad_s) {
+            Some((c, t)) => Self::value(c, t),
+            None => self.end_value(),
+        }
+    }
+
+    /// The interval's coefficients and the position `t` in it of `|speed|`, or `None` beyond
+    /// the table (and for a NaN speed).
+    #[inline(always)]
+    fn locate(&self, speed_rad_s: f64) -> Option<(&[f64; 8], f64)> {
         let s = speed_rad_s.abs();
-        let (i, t) = if s < self.max_speed_rad_s {
+        if s < self.max_speed_rad_s {
             let u = s * self.inv_h;
             let i = (u as usize).min(self.coeffs.len() - 1);
-            (i, u - i as f64)
+            Some((&self.coeffs[i], u - i as f64))
         } else {
-            (self.coeffs.len() - 1, 1.0)
-        };
-        let c = &self.coeffs[i];
+            None
+        }
+    }
+
+    /// The cubics' values at `t`.
+    #[inline(always)]
+    fn value(c: &[f64; 8], t: f64) -> (f64, f64) {
         (c[0] + t * (c[1] + t * (c[2] + t * c[3])), c[4] + t * (c[5] + t * (c[6] + t * c[7])))
+    }
+
+    /// The cubics' derivatives in speed at `t`.
+    #[inline(always)]
+    fn derivative(&self, c: &[f64; 8], t: f64) -> (f64, f64) {
+        (
+            (c[1] + t * (2.0 * c[2] + 3.0 * t * c[3])) * self.inv_h,
+            (c[5] + t * (2.0 * c[6] + 3.0 * t * c[7])) * self.inv_h,
+        )
+    }
+
+    /// The value at the table's end (the clamp).
+    #[inline(always)]
+    fn end_value(&self) -> (f64, f64) {
+        Self::value(&self.coeffs[self.coeffs.len() - 1], 1.0)
     }
 
     /// Derivatives d(radial)/d|speed| and d(axial)/d|speed|, N m^-1 per rad/s, of the
     /// interpolant at `speed_rad_s` (0 beyond the table). For the simulator's energy account.
     #[inline]
     pub fn slope(&self, speed_rad_s: f64) -> (f64, f64) {
-        let s = speed_rad_s.abs();
-        if s.is_nan() || s >= self.max_speed_rad_s {
-            return (0.0, 0.0);
+        match self.locate(speed_rad_s) {
+            Some((c, t)) => self.derivative(c, t),
+            None => (0.0, 0.0),
         }
-        let u = s * self.inv_h;
-        let i = (u as usize).min(self.coeffs.len() - 1);
-        let t = u - i as f64;
-        let c = &self.coeffs[i];
-        (
-            (c[1] + t * (2.0 * c[2] + 3.0 * t * c[3])) * self.inv_h,
-            (c[5] + t * (2.0 * c[6] + 3.0 * t * c[7])) * self.inv_h,
-        )
+    }
+
+    /// `(at(speed), slope(speed))` with one interval search: the simulator's right-hand side
+    /// needs both for each race.
+    #[inline]
+    pub fn at_with_slope(&self, speed_rad_s: f64) -> ((f64, f64), (f64, f64)) {
+        match self.locate(speed_rad_s) {
+            Some((c, t)) => (Self::value(c, t), self.derivative(c, t)),
+            None => (self.end_value(), (0.0, 0.0)),
+        }
     }
 
     /// The largest tabulated speed, rad/s.
@@ -214,6 +245,13 @@ mod tests {
             assert!(dr < 0.0 && da < 0.0);
         }
         assert_eq!(t.slope(1e9), (0.0, 0.0));
+        // The fused lookup is the two lookups, bit for bit, inside, at the ends and beyond.
+        for w in [0.0, 100.0, -0.37 * W40, 0.9 * W40, 1.1 * W40, 1e9, f64::NAN] {
+            let (k, d) = t.at_with_slope(w);
+            let (k1, d1) = (t.at(w), t.slope(w));
+            assert_eq!((k.0.to_bits(), k.1.to_bits()), (k1.0.to_bits(), k1.1.to_bits()), "{w}");
+            assert_eq!((d.0.to_bits(), d.1.to_bits()), (d1.0.to_bits(), d1.1.to_bits()), "{w}");
+        }
     }
 
     #[test]

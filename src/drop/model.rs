@@ -31,6 +31,11 @@ pub trait CbStiffness: Send + Sync {
     fn at(&self, speed_rad_s: f64) -> (f64, f64);
     /// d(stiffness)/d|speed| (radial, axial), for the energy account.
     fn slope(&self, speed_rad_s: f64) -> (f64, f64);
+    /// Both at one speed, `(at, slope)`: the right-hand side's form (one lookup per race).
+    #[inline]
+    fn at_with_slope(&self, speed_rad_s: f64) -> ((f64, f64), (f64, f64)) {
+        (self.at(speed_rad_s), self.slope(speed_rad_s))
+    }
 }
 
 impl CbStiffness for StiffnessTable {
@@ -41,6 +46,10 @@ impl CbStiffness for StiffnessTable {
     #[inline]
     fn slope(&self, speed_rad_s: f64) -> (f64, f64) {
         StiffnessTable::slope(self, speed_rad_s)
+    }
+    #[inline]
+    fn at_with_slope(&self, speed_rad_s: f64) -> ((f64, f64), (f64, f64)) {
+        StiffnessTable::at_with_slope(self, speed_rad_s)
     }
 }
 
@@ -77,6 +86,10 @@ struct Hub {
     cr: f64,
     ka: f64,
     ca: f64,
+    /// Antisymmetric (non-conservative) parts of the cross stiffnesses, `(K_xy - K_yx) / 2`,
+    /// lateral and tilt.
+    ka_t: f64,
+    ka_r: f64,
 }
 
 /// Everything the right-hand side needs, precomputed from a [`Machine`].
@@ -173,7 +186,24 @@ fn hub_of(b: &crate::machine::spec::HubbedBodySpec) -> Hub {
         cr: h.tilt_damping_n_m_s_per_rad,
         ka: h.axial_stiffness_n_per_m,
         ca: h.axial_damping_n_s_per_m,
+        // Antisymmetric parts do work: K_xy = ks + ka, K_yx = ks - ka.
+        ka_t: 0.5 * (h.cross_stiffness_xy_n_per_m - h.cross_stiffness_yx_n_per_m),
+        ka_r: 0.5 * (h.tilt_cross_stiffness_xy_n_m_per_rad - h.tilt_cross_stiffness_yx_n_m_per_rad),
     }
+}
+
+/// Deflection of hub `h`'s body `b` relative to the shaft point at z = d (Appendix A):
+/// `[e_x, e_y, e_tx, e_ty, e_z]`. With both groups' velocity indices ([`Body::vel`]) the
+/// deflection rates.
+#[inline(always)]
+fn hub_deflection(h: &Hub, y: &[f64; N], b: Body, s: Body) -> [f64; 5] {
+    [
+        y[b.x] - y[s.x] - h.d * y[s.ty],
+        y[b.y] - y[s.y] + h.d * y[s.tx],
+        y[b.tx] - y[s.tx],
+        y[b.ty] - y[s.ty],
+        y[b.z] - y[s.z],
+    ]
 }
 
 /// Forces and moments a hub puts on its body (the shaft gets the opposite, at z = d).
@@ -190,20 +220,10 @@ struct HubLoads {
     cross: f64,
 }
 
-#[inline]
-fn hub_loads(h: &Hub, y: &[f64; N], b: [usize; 5]) -> HubLoads {
-    let [bx, by, bz, btx, bty] = b;
-    // Relative displacement of the body to the shaft point at z = d (Appendix A).
-    let ex = y[bx] - y[XR] - h.d * y[TYR];
-    let ey = y[by] - y[YR] + h.d * y[TXR];
-    let vex = y[v(bx)] - y[v(XR)] - h.d * y[v(TYR)];
-    let vey = y[v(by)] - y[v(YR)] + h.d * y[v(TXR)];
-    let etx = y[btx] - y[TXR];
-    let ety = y[bty] - y[TYR];
-    let vetx = y[v(btx)] - y[v(TXR)];
-    let vety = y[v(bty)] - y[v(TYR)];
-    let ez = y[bz] - y[ZR];
-    let vez = y[v(bz)] - y[v(ZR)];
+#[inline(always)]
+fn hub_loads(h: &Hub, y: &[f64; N], b: Body) -> HubLoads {
+    let [ex, ey, etx, ety, ez] = hub_deflection(h, y, b, SHAFT);
+    let [vex, vey, vetx, vety, vez] = hub_deflection(h, y, b.vel(), SHAFT.vel());
     let fx = -h.kt * ex - h.kxy * ey - h.ct * vex;
     let fy = -h.kt * ey - h.kyx * ex - h.ct * vey;
     let mx = -h.kr * etx - h.krxy * ety - h.cr * vetx;
@@ -211,10 +231,7 @@ fn hub_loads(h: &Hub, y: &[f64; N], b: [usize; 5]) -> HubLoads {
     let fz = -h.ka * ez - h.ca * vez;
     let diss =
         h.ct * (vex * vex + vey * vey) + h.cr * (vetx * vetx + vety * vety) + h.ca * vez * vez;
-    // Antisymmetric parts do work: K_xy = ks + ka, K_yx = ks - ka.
-    let ka_t = 0.5 * (h.kxy - h.kyx);
-    let ka_r = 0.5 * (h.krxy - h.kryx);
-    let cross = -ka_t * (ey * vex - ex * vey) - ka_r * (ety * vetx - etx * vety);
+    let cross = -h.ka_t * (ey * vex - ex * vey) - h.ka_r * (ety * vetx - etx * vety);
     HubLoads { fx, fy, mx, my, fz, diss, cross }
 }
 
@@ -319,10 +336,7 @@ impl Model {
         let c = &self.contact;
 
         // Kinematic rows: d(position)/dt = velocity.
-        for i in 0..NDOF {
-            dy[i] = y[v(i)];
-        }
-        dy[SPIN] = y[v(SPIN)];
+        dy[..NDOF].copy_from_slice(&y[NDOF..2 * NDOF]);
 
         // --- Radial contacts (Eqs. 1-2) at the two CBs.
         let (x1, y1, vx1, vy1) = self.rotor_at(y, self.z1);
@@ -359,8 +373,8 @@ impl Model {
         let fy2 = -g2.fn_ * g2.sa - ft[1] * g2.ca;
 
         // --- Hubs.
-        let hf = hub_loads(&self.fly, y, [XF, YF, ZF, TXF, TYF]);
-        let hm = hub_loads(&self.mot, y, [XM, YM, ZM, TXM, TYM]);
+        let hf = hub_loads(&self.fly, y, FLYWHEEL);
+        let hm = hub_loads(&self.mot, y, MOTOR);
 
         // --- Unbalance (motor leads with phase 0, flywheel with its phase; Appendix A).
         let w2sq = w * w;
@@ -377,15 +391,15 @@ impl Model {
         let (umx, umy) = (self.mot.me * w2sq * cm, self.mot.me * w2sq * sm);
 
         // --- Flywheel and motor.
-        for (h, l, (ux, uy), [bx, by, bz, btx, bty]) in [
-            (&self.fly, &hf, (ufx, ufy), [XF, YF, ZF, TXF, TYF]),
-            (&self.mot, &hm, (umx, umy), [XM, YM, ZM, TXM, TYM]),
+        for (h, l, (ux, uy), b) in [
+            (&self.fly, &hf, (ufx, ufy), FLYWHEEL.vel()),
+            (&self.mot, &hm, (umx, umy), MOTOR.vel()),
         ] {
-            dy[v(bx)] = (l.fx + ux) / h.m;
-            dy[v(by)] = (l.fy + uy) / h.m;
-            dy[v(bz)] = l.fz / h.m + self.g;
-            dy[v(btx)] = (-h.ip * w * y[v(bty)] + l.mx) / h.it;
-            dy[v(bty)] = (h.ip * w * y[v(btx)] + l.my) / h.it;
+            dy[b.x] = (l.fx + ux) / h.m;
+            dy[b.y] = (l.fy + uy) / h.m;
+            dy[b.z] = l.fz / h.m + self.g;
+            dy[b.tx] = (-h.ip * w * y[b.ty] + l.mx) / h.it;
+            dy[b.ty] = (h.ip * w * y[b.tx] + l.my) / h.it;
         }
 
         // --- Shaft: hub reactions at z = d, contacts at z1, z2, side load at the centre.
@@ -407,12 +421,15 @@ impl Model {
         dy[v(SPIN)] = dw;
 
         // --- Catcher bearings (Appendix A, Fig. 2-3).
-        let (kb1, _) = self.stiffness.at(w1);
-        let (kb2, kba) = self.stiffness.at(w2);
+        // One lookup per race for the stiffness and its slope (the slope is for the energy
+        // account's parametric term below).
+        let ((kb1, _), (dk1, _)) = self.stiffness.at_with_slope(w1);
+        let ((kb2, kba), (dk2, dka)) = self.stiffness.at_with_slope(w2);
         let mut d_cb = 0.0;
         let mut d_sup = 0.0;
-        let races = [(XI1, YI1, XO1, YO1, kb1, g1, ft[0]), (XI2, YI2, XO2, YO2, kb2, g2, ft[1])];
-        for (xi, yi, xo, yo, kb, g, f) in races {
+        for (Races { xi, yi, xo, yo, .. }, kb, g, f) in
+            [(TOP_CB, kb1, g1, ft[0]), (BOTTOM_CB, kb2, g2, ft[1])]
+        {
             let dxb = y[xi] - y[xo];
             let dyb = y[yi] - y[yo];
             let dvx = y[v(xi)] - y[v(xo)];
@@ -441,8 +458,6 @@ impl Model {
         d_sup += self.csa * y[v(ZO2)].powi(2);
 
         // Parametric stiffness power 1/2 dK/dt d^2 (for the energy account only).
-        let (dk1, _) = self.stiffness.slope(w1);
-        let (dk2, dka) = self.stiffness.slope(w2);
         let d1sq = (y[XI1] - y[XO1]).powi(2) + (y[YI1] - y[YO1]).powi(2);
         let d2sq = (y[XI2] - y[XO2]).powi(2) + (y[YI2] - y[YO2]).powi(2);
         let p_param = 0.5
@@ -579,24 +594,17 @@ impl Model {
             + 0.5 * self.ms * (sq(y[v(XR)], y[v(YR)]) + y[v(ZR)].powi(2))
             + 0.5 * self.its * sq(y[v(TXR)], y[v(TYR)]);
         let mut pe_g = -self.ms * self.g * y[ZR];
-        for (h, [bx, by, bz, btx, bty]) in
-            [(&self.fly, [XF, YF, ZF, TXF, TYF]), (&self.mot, [XM, YM, ZM, TXM, TYM])]
-        {
-            ke += 0.5 * h.m * (sq(y[v(bx)], y[v(by)]) + y[v(bz)].powi(2))
-                + 0.5 * h.it * sq(y[v(btx)], y[v(bty)]);
-            pe_g -= h.m * self.g * y[bz];
+        for (h, b) in [(&self.fly, FLYWHEEL), (&self.mot, MOTOR)] {
+            let u = b.vel();
+            ke += 0.5 * h.m * (sq(y[u.x], y[u.y]) + y[u.z].powi(2))
+                + 0.5 * h.it * sq(y[u.tx], y[u.ty]);
+            pe_g -= h.m * self.g * y[b.z];
         }
         let pe_side = -(self.fsl.0 * y[XR] + self.fsl.1 * y[YR]);
         // Hubs (symmetric part of the cross coupling is conservative).
         let mut pe_hub = 0.0;
-        for (h, [bx, by, bz, btx, bty]) in
-            [(&self.fly, [XF, YF, ZF, TXF, TYF]), (&self.mot, [XM, YM, ZM, TXM, TYM])]
-        {
-            let ex = y[bx] - y[XR] - h.d * y[TYR];
-            let ey = y[by] - y[YR] + h.d * y[TXR];
-            let etx = y[btx] - y[TXR];
-            let ety = y[bty] - y[TYR];
-            let ez = y[bz] - y[ZR];
+        for (h, b) in [(&self.fly, FLYWHEEL), (&self.mot, MOTOR)] {
+            let [ex, ey, etx, ety, ez] = hub_deflection(h, y, b, SHAFT);
             pe_hub += 0.5 * h.kt * sq(ex, ey)
                 + 0.5 * (h.kxy + h.kyx) * ex * ey
                 + 0.5 * h.kr * sq(etx, ety)

@@ -74,6 +74,60 @@ pub const YO2: usize = 26;
 /// Bottom outer race z.
 pub const ZO2: usize = 27;
 
+/// The five position indices of a rigid rotor body (x, y, z, tilt about x, tilt about y);
+/// its velocities are the same group shifted by [`NDOF`] ([`Body::vel`]). The right-hand
+/// side and the energy account name a body by its group ([`SHAFT`], [`FLYWHEEL`],
+/// [`MOTOR`]) instead of repeating the index list.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Body {
+    /// Lateral x.
+    pub x: usize,
+    /// Lateral y.
+    pub y: usize,
+    /// Axial z (down).
+    pub z: usize,
+    /// Tilt about x.
+    pub tx: usize,
+    /// Tilt about y.
+    pub ty: usize,
+}
+
+impl Body {
+    /// The same body's velocity indices.
+    #[inline]
+    pub const fn vel(self) -> Body {
+        Body { x: v(self.x), y: v(self.y), z: v(self.z), tx: v(self.tx), ty: v(self.ty) }
+    }
+}
+
+/// The shaft's group (its spin, [`SPIN`], is apart).
+pub const SHAFT: Body = Body { x: XR, y: YR, z: ZR, tx: TXR, ty: TYR };
+/// The flywheel's group.
+pub const FLYWHEEL: Body = Body { x: XF, y: YF, z: ZF, tx: TXF, ty: TYF };
+/// The motor's group.
+pub const MOTOR: Body = Body { x: XM, y: YM, z: ZM, tx: TXM, ty: TYM };
+
+/// The lateral indices of one catcher bearing's races: inner race x, y, spin angle; outer
+/// race x, y (the bottom CB's axial pair, [`ZI2`] and [`ZO2`], is apart).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Races {
+    /// Inner race x.
+    pub xi: usize,
+    /// Inner race y.
+    pub yi: usize,
+    /// Inner race spin angle.
+    pub spin: usize,
+    /// Outer race x.
+    pub xo: usize,
+    /// Outer race y.
+    pub yo: usize,
+}
+
+/// The top CB's races.
+pub const TOP_CB: Races = Races { xi: XI1, yi: YI1, spin: SI1, xo: XO1, yo: YO1 };
+/// The bottom CB's races (lateral and spin).
+pub const BOTTOM_CB: Races = Races { xi: XI2, yi: YI2, spin: SI2, xo: XO2, yo: YO2 };
+
 /// Velocity index of position index `i`.
 #[inline]
 pub const fn v(i: usize) -> usize {
@@ -116,3 +170,29 @@ pub const Q_BW1: usize = Q0 + 13;
 pub const Q_BW2: usize = Q0 + 14;
 /// Contact time (either CB in radial contact), s.
 pub const Q_TCONT: usize = Q0 + 15;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn body_and_race_groups_cover_every_degree_of_freedom_once() {
+        let mut seen = [0u32; NDOF];
+        for b in [SHAFT, FLYWHEEL, MOTOR] {
+            for i in [b.x, b.y, b.z, b.tx, b.ty] {
+                seen[i] += 1;
+            }
+            let bv = b.vel();
+            assert_eq!([bv.x, bv.tx], [b.x + NDOF, b.tx + NDOF]);
+        }
+        for r in [TOP_CB, BOTTOM_CB] {
+            for i in [r.xi, r.yi, r.spin, r.xo, r.yo] {
+                seen[i] += 1;
+            }
+        }
+        for i in [SPIN, ZI2, ZO2] {
+            seen[i] += 1;
+        }
+        assert_eq!(seen, [1; NDOF]);
+    }
+}
