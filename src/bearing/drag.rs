@@ -12,6 +12,7 @@
 //! Torques are returned as magnitudes in N m; the simulator applies them against the race's
 //! rotation. The total drag is `T_d = T_dl + T_dv` (paper, after Eq. 16).
 
+use super::hertz::cbrt_pos;
 use super::BallBearing;
 
 /// Palmgren's drag model of one catcher bearing, with its constants precomputed so that the
@@ -80,6 +81,20 @@ impl PalmgrenDrag {
         }
     }
 
+    /// [`PalmgrenDrag::viscous_torque`] with `n^(2/3)` as the cube root of `n^2`
+    /// ([`cbrt_pos`]) instead of libm `pow` (`simulation.power_laws = "fast_drag"` or
+    /// `"fast"`): equal to a few roundings (`2.0 / 3.0` is itself rounded), a third of the
+    /// cost.
+    #[inline]
+    pub fn viscous_torque_fast(&self, speed_rad_s: f64) -> f64 {
+        let n = speed_rad_s.abs() * RAD_S_TO_RPM;
+        if n > self.threshold_rpm {
+            self.viscous_coeff * cbrt_pos(n * n)
+        } else {
+            self.viscous_low_n_m
+        }
+    }
+
     /// Viscous torque of one row in Palmgren's units, N mm, at `n_rpm` (for checks and tables).
     pub fn viscous_torque_per_row_n_mm(&self, n_rpm: f64) -> f64 {
         self.viscous_torque(n_rpm / RAD_S_TO_RPM) / self.rows * 1e3
@@ -89,6 +104,12 @@ impl PalmgrenDrag {
     #[inline]
     pub fn torque(&self, f_ax: f64, f_r: f64, speed_rad_s: f64) -> f64 {
         self.load_torque(f_ax, f_r) + self.viscous_torque(speed_rad_s)
+    }
+
+    /// [`PalmgrenDrag::torque`] with [`PalmgrenDrag::viscous_torque_fast`].
+    #[inline]
+    pub fn torque_fast(&self, f_ax: f64, f_r: f64, speed_rad_s: f64) -> f64 {
+        self.load_torque(f_ax, f_r) + self.viscous_torque_fast(speed_rad_s)
     }
 }
 
@@ -105,6 +126,19 @@ mod tests {
         let w = 40_000.0 * std::f64::consts::PI / 30.0;
         assert!((d.viscous_torque(w) - 2.0 * t * 1e-3).abs() < 1e-12);
         assert_eq!(d.viscous_torque(-w), d.viscous_torque(w));
+    }
+
+    #[test]
+    fn fast_viscous_torque_equals_pow_to_rounding() {
+        let d = PalmgrenDrag::new(&BallBearing::reference());
+        for rpm in [10.0, 41.0, 100.0, 3686.0, 40_000.0, 46_000.0] {
+            let w = rpm / RAD_S_TO_RPM;
+            let (a, b) = (d.viscous_torque(w), d.viscous_torque_fast(-w));
+            assert!((b / a - 1.0).abs() < 2e-15, "{rpm} rpm: {a} vs {b}");
+            assert!(
+                (d.torque_fast(88.964, 500.0, w) / d.torque(88.964, 500.0, w) - 1.0).abs() < 2e-15
+            );
+        }
     }
 
     #[test]

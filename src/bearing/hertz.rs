@@ -25,9 +25,50 @@
 //! pitch diameter d_m, with `gamma = D cos(alpha)/d_m` (Harris ch. 2):
 //! inner race `1/R_x = 2/D + 2/D gamma/(1-gamma)`, outer race `1/R_x = 2/D - 2/D gamma/(1+gamma)`,
 //! both `1/R_y = 2/D - 1/r`.
+//!
+//! Also the fast positive roots the simulator's power laws use ([`cbrt_pos`],
+//! [`ninth_root_pos`]): Newton-type iterations, each step Halley's for `y^k = x`
+//! (`y <- y ((k-1) y^k + (k+1) x) / ((k+1) y^k + (k-1) x)`, cubic convergence).
 
 use super::{BallBearing, BearingError, Material};
 use std::f64::consts::PI;
+
+/// Cube root of a positive finite number to full double precision: an exponent-bit
+/// estimate (about 3% off) refined by three Halley steps `y <- y (y^3 + 2x) / (2 y^3 + x)`
+/// (cubic convergence: 3e-2, 1e-5, 1e-15, below rounding). About 4x faster than `f64::cbrt`
+/// on this toolchain, whose software cube root was a third of the simulator's time.
+#[inline]
+pub fn cbrt_pos(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_normal()) {
+        return x.cbrt();
+    }
+    let mut y = f64::from_bits(x.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
+    for _ in 0..3 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    y
+}
+
+/// Ninth root of a positive finite number to full double precision: an exponent-bit
+/// estimate (under 4% off) refined by three Halley steps for `y^9 = x`,
+/// `y <- y (4 y^9 + 5 x) / (5 y^9 + 4 x)` (cubic convergence, error constant 20/3:
+/// 4e-2, 4e-4, 4e-10, below rounding). Half the divisions of two [`cbrt_pos`] calls.
+#[inline]
+pub fn ninth_root_pos(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_normal()) {
+        return x.cbrt().cbrt();
+    }
+    // (1023 - 1023/9) in the exponent field, less a shift that centres the estimate's error.
+    let mut y = f64::from_bits(x.to_bits() / 9 + 0x38D4_9555_5555_5600);
+    for _ in 0..3 {
+        let y2 = y * y;
+        let y4 = y2 * y2;
+        let y9 = y4 * y4 * y;
+        y *= (4.0 * y9 + 5.0 * x) / (5.0 * y9 + 4.0 * x);
+    }
+    y
+}
 
 /// Complete elliptic integrals `(K(m), E(m))` of parameter `m = e^2` (`0 <= m < 1`), by the
 /// arithmetic-geometric mean (Abramowitz & Stegun 17.6.1-17.6.4):
@@ -221,6 +262,22 @@ pub fn series_stiffness(k_inner: f64, k_outer: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_roots_are_exact_to_rounding() {
+        for x in [1e-300, 1e-20, 3.7e-9, 0.5, 1.0, 2.0, 27.0, 1e5, 8.9e150, 1e300] {
+            let y = cbrt_pos(x);
+            assert!((y / x.cbrt() - 1.0).abs() < 4e-16, "{x}: {y} vs {}", x.cbrt());
+            let z = ninth_root_pos(x);
+            // Against the ninth power (exact to a few roundings), not against powf(1/9),
+            // whose exponent 1/9 is itself rounded.
+            let z9 = z.powi(9);
+            assert!((z9 / x - 1.0).abs() < 2e-15, "{x}: {z}^9 = {z9}");
+        }
+        assert_eq!(cbrt_pos(0.0), 0.0);
+        assert_eq!(ninth_root_pos(0.0), 0.0);
+        assert!((ninth_root_pos(512.0) - 2.0).abs() <= 2.0 * f64::EPSILON);
+    }
 
     #[test]
     fn elliptic_integrals_known_values() {

@@ -25,6 +25,10 @@ pub struct BenchArgs {
     /// each case's own).
     #[arg(long)]
     integrator: Option<String>,
+    /// Fractional powers of the drops' right-hand side (`simulation.power_laws`: reference,
+    /// fast_drag, fast; default: each case's own). The study is run at its cases' own.
+    #[arg(long)]
+    power_laws: Option<String>,
     /// The study run as a whole on 2 threads (target for the paper study's 19 one-second
     /// drops: 1.5 s). `none` skips it.
     #[arg(long, default_value = "studies/paper.toml")]
@@ -68,8 +72,12 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         ),
         None => None,
     };
+    let overrides = match &a.power_laws {
+        Some(p) => Overrides(vec![("simulation.power_laws".into(), format!("{p:?}"))]),
+        None => Overrides::none(),
+    };
     for case in &a.case {
-        let m = Machine::load(case, &Overrides::none()).map_err(|e| e.to_string())?;
+        let m = Machine::load(case, &overrides).map_err(|e| e.to_string())?;
         bench_drop(&m, a.repeats, method)?;
     }
     if a.study != "none" {
@@ -112,7 +120,11 @@ fn bench_drop(m: &Machine, repeats: usize, method: Option<Method>) -> Result<(),
         "case-I-5" => " (target 0.2)",
         _ => "",
     };
-    let name = method.map(|x| format!("{x:?}")).unwrap_or_else(|| m.simulation.integrator.clone());
+    let mut name =
+        method.map(|x| format!("{x:?}")).unwrap_or_else(|| m.simulation.integrator.clone());
+    if m.simulation.power_laws != "reference" {
+        name = format!("{name}, power laws {}", m.simulation.power_laws);
+    }
     println!(
         "drop {} ({} s simulated, {}, {} runs): median {:.3} s wall per simulated second{target}; min {:.3}, max {:.3}",
         m.name,

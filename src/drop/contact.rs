@@ -17,6 +17,8 @@
 //!   the race in backward whirl. There an exact sign flips the force at every step, and a
 //!   tiny `v_s` is a stiff viscous law that forces steps of a few 1e-8 s.
 
+pub use crate::bearing::hertz::{cbrt_pos, ninth_root_pos};
+
 /// Contact and friction constants.
 #[derive(Debug, Clone, Copy)]
 pub struct CbContact {
@@ -42,6 +44,51 @@ pub struct CbContact {
     pub band: f64,
     /// Regularisation velocity of the sliding direction, m/s.
     pub slide_band: f64,
+    /// How `k s^n` is evaluated (chosen once from `n` and `simulation.power_laws`).
+    pub form: HertzForm,
+}
+
+/// The evaluation of the Hertz law `k s^n`, chosen once per run instead of testing `n` in
+/// every call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HertzForm {
+    /// n = 10/9: `k s cbrt(cbrt(s))` (the reference form).
+    TenNinthsCubeRoots,
+    /// n = 10/9: `k s s^(1/9)` by [`ninth_root_pos`] (`simulation.power_laws = "fast"`):
+    /// half the divisions, equal to rounding.
+    TenNinthsNinthRoot,
+    /// n = 3/2: `k s sqrt(s)`.
+    ThreeHalves,
+    /// Any other n: `k s.powf(n)`.
+    Powf,
+}
+
+impl HertzForm {
+    /// The form for exponent `n`; `fast`: the ninth root for n = 10/9.
+    pub fn of(n: f64, fast: bool) -> Self {
+        if (n - 10.0 / 9.0).abs() < 1e-12 {
+            if fast {
+                HertzForm::TenNinthsNinthRoot
+            } else {
+                HertzForm::TenNinthsCubeRoots
+            }
+        } else if (n - 1.5).abs() < 1e-12 {
+            HertzForm::ThreeHalves
+        } else {
+            HertzForm::Powf
+        }
+    }
+
+    /// `k s^n` (`s > 0`).
+    #[inline(always)]
+    pub fn eval(self, k: f64, n: f64, s: f64) -> f64 {
+        match self {
+            HertzForm::TenNinthsCubeRoots => k * s * cbrt_pos(cbrt_pos(s)),
+            HertzForm::TenNinthsNinthRoot => k * s * ninth_root_pos(s),
+            HertzForm::ThreeHalves => k * s * s.sqrt(),
+            HertzForm::Powf => k * s.powf(n),
+        }
+    }
 }
 
 /// Geometry of one contact: rotor relative to its inner race.
@@ -89,41 +136,20 @@ pub fn geometry(c: &CbContact, dx: f64, dy: f64, dvx: f64, dvy: f64) -> ContactG
     debug_assert!(r.is_finite() || r.is_nan());
     let (ca, sa) = if r > 0.0 { (dx / r, dy / r) } else { (1.0, 0.0) };
     let s = r - c.c;
-    let fn_ = if s > 0.0 { hertz(c.k, c.n, s) } else { 0.0 };
+    let fn_ = if s > 0.0 { c.form.eval(c.k, c.n, s) } else { 0.0 };
     ContactGeometry { s, ca, sa, fn_, vt: -dvx * sa + dvy * ca, cross: dx * dvy - dy * dvx, r2 }
 }
 
-/// Cube root of a positive finite number to full double precision: an exponent-bit
-/// estimate (about 3% off) refined by three Halley steps `y <- y (y^3 + 2x) / (2 y^3 + x)`
-/// (cubic convergence: 3e-2, 1e-5, 1e-15, below rounding). About 4x faster than `f64::cbrt`
-/// on this toolchain, whose software cube root was a third of the simulator's time.
-#[inline]
-pub fn cbrt_pos(x: f64) -> f64 {
-    if !(x > 0.0 && x.is_normal()) {
-        return x.cbrt();
-    }
-    let mut y = f64::from_bits(x.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
-    for _ in 0..3 {
-        let y3 = y * y * y;
-        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
-    }
-    y
-}
-
-/// `k s^n`, with a fast path for n = 10/9 (s^(1/9) by two cube roots).
+/// `k s^n` in the reference form ([`HertzForm::of`]`(n, false)`): for n = 10/9 s^(1/9) by
+/// two cube roots.
 ///
-/// (A direct ninth root by three Halley steps, half the divisions, was tried: it agrees
+/// (The direct ninth root, [`HertzForm::TenNinthsNinthRoot`], half the divisions, agrees
 /// with this to rounding, but the rounding alone moves the first-impact peak of the
-/// half-turn symmetry test by 0.1%, which is that test's tolerance.)
+/// half-turn symmetry test by 0.1%, which is that test's tolerance: it is opt-in,
+/// `simulation.power_laws = "fast"`.)
 #[inline]
 pub fn hertz(k: f64, n: f64, s: f64) -> f64 {
-    if (n - 10.0 / 9.0).abs() < 1e-12 {
-        k * s * cbrt_pos(cbrt_pos(s))
-    } else if (n - 1.5).abs() < 1e-12 {
-        k * s * s.sqrt()
-    } else {
-        k * s.powf(n)
-    }
+    HertzForm::of(n, false).eval(k, n, s)
 }
 
 /// Friction forces on the two inner races and which contacts roll.
@@ -216,16 +242,8 @@ mod tests {
             mu_d: 0.1,
             band: 1e-4,
             slide_band: 1e-3,
+            form: HertzForm::of(10.0 / 9.0, false),
         }
-    }
-
-    #[test]
-    fn fast_cube_root_is_exact_to_rounding() {
-        for x in [1e-300, 1e-20, 3.7e-9, 0.5, 1.0, 2.0, 27.0, 1e5, 8.9e150] {
-            let y = cbrt_pos(x);
-            assert!((y / x.cbrt() - 1.0).abs() < 4e-16, "{x}: {y} vs {}", x.cbrt());
-        }
-        assert_eq!(cbrt_pos(0.0), 0.0);
     }
 
     #[test]
@@ -233,7 +251,14 @@ mod tests {
         for s in [1e-9, 3e-7, 5e-6] {
             assert!((hertz(2.0, 10.0 / 9.0, s) / (2.0 * s.powf(10.0 / 9.0)) - 1.0).abs() < 1e-13);
             assert!((hertz(2.0, 1.5, s) / (2.0 * s.powf(1.5)) - 1.0).abs() < 1e-13);
+            let fast = HertzForm::of(10.0 / 9.0, true);
+            assert_eq!(fast, HertzForm::TenNinthsNinthRoot);
+            let r = fast.eval(2.0, 10.0 / 9.0, s) / hertz(2.0, 10.0 / 9.0, s) - 1.0;
+            assert!(r.abs() < 1e-15, "{s}: {r}");
         }
+        assert_eq!(HertzForm::of(1.5, true), HertzForm::ThreeHalves);
+        assert_eq!(HertzForm::of(1.2, false), HertzForm::Powf);
+        assert_eq!(HertzForm::Powf.eval(2.0, 1.2, 0.25), 2.0 * 0.25f64.powf(1.2));
     }
 
     #[test]

@@ -155,6 +155,17 @@ fn syntax_and_missing_files() {
 }
 
 #[test]
+fn power_laws_must_be_known_and_stay_out_of_the_toml_at_their_default() {
+    let (key, value, msg) = err_of(&[("simulation.power_laws", "\"approx\"")]);
+    assert_eq!(key, "simulation.power_laws");
+    assert!(value.contains("approx") && msg.contains("fast_drag"), "{value} {msg}");
+    let fast = load_with(&[("simulation.power_laws", "\"fast\"")]).unwrap();
+    assert!(fast.to_toml().contains("power_laws = \"fast\""));
+    let default = load_with(&[]).unwrap();
+    assert!(!default.to_toml().contains("power_laws"));
+}
+
+#[test]
 fn integrator_must_be_known() {
     let (key, value, msg) = err_of(&[("simulation.integrator", "\"rk4\"")]);
     assert_eq!(key, "simulation.integrator");

@@ -358,6 +358,13 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
             "must be \"continuous\" or \"output\"",
         )?;
     }
+    if !["reference", "fast_drag", "fast"].contains(&sim.power_laws.as_str()) {
+        c.fail(
+            "simulation.power_laws",
+            format!("{:?}", sim.power_laws),
+            "must be \"reference\", \"fast_drag\" or \"fast\"",
+        )?;
+    }
     if crate::drop::integrator::Method::parse(&sim.integrator).is_none() {
         c.fail(
             "simulation.integrator",
