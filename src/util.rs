@@ -1,6 +1,7 @@
-//! Small shared helpers: seeded random numbers and stable hashing.
+//! Small shared helpers: seeded random numbers, normal deviates, stable hashing and the
+//! complementary error function.
 
-use rand::SeedableRng;
+use rand::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// The one random number generator of catcher: seeded, portable, identical on every
@@ -13,6 +14,37 @@ pub fn rng(seed: u64, stream: u64) -> Rng {
     let mut r = ChaCha8Rng::seed_from_u64(seed);
     r.set_stream(stream);
     r
+}
+
+/// A standard normal deviate by the Box-Muller transform (Box & Muller 1958), cosine branch
+/// only (G. E. P. Box, M. E. Muller (1958), A note on the generation of random normal
+/// deviates, Ann. Math. Stat. 29, 610-611): `sqrt(-2 ln u1) cos(2 pi u2)` with `u1 = max(U1, 1e-300)`, `u2 = U2` the next two
+/// uniforms of `rng`. Used by EGO's and ParEGO's infill candidates and the stochastic RBF
+/// method.
+///
+/// Not `rand_distr`'s `StandardNormal` (a ziggurat) on purpose: it draws a different number
+/// of uniforms and maps them differently, so switching would move every seeded result of
+/// catcher (optimiser runs, benchmark tables, the committed reports). The sine branch is not
+/// cached either, for the same reason: each call takes exactly two uniforms, as the copies
+/// this function replaces did.
+pub fn normal(rng: &mut Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(1e-300);
+    let u2: f64 = rng.random();
+    box_muller(u1, u2)
+}
+
+/// As [`normal`] but with `u1 = 1 - U1` (in `(0, 1]`, so no floor is needed): the form
+/// CMA-ES has always drawn. A different sequence from [`normal`] for the same stream, kept
+/// so that CMA-ES runs, the calibrations and the robust designs built on it do not move.
+pub fn normal_complement(rng: &mut Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random();
+    box_muller(u1, u2)
+}
+
+/// `sqrt(-2 ln u1) cos(2 pi u2)` for `u1` in `(0, 1]`, `u2` in `[0, 1)`.
+fn box_muller(u1: f64, u2: f64) -> f64 {
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
 /// 64-bit FNV-1a hash of bytes: stable across runs, platforms and Rust versions
@@ -60,13 +92,34 @@ pub fn erfc(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::Rng as _;
 
     #[test]
     fn fnv_known_values() {
         // Published FNV-1a 64 test vectors.
         assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
         assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+    }
+
+    #[test]
+    fn normal_deviates_are_the_box_muller_cosines_of_the_stream() {
+        // Each deviate takes exactly two uniforms of the stream, in order.
+        let (mut a, mut b, mut u) = (rng(3, 9), rng(3, 9), rng(3, 9));
+        for _ in 0..100 {
+            let (u1, u2): (f64, f64) = (u.random(), u.random());
+            let r = (-2.0 * u1.max(1e-300).ln()).sqrt();
+            let c = (std::f64::consts::TAU * u2).cos();
+            assert_eq!(normal(&mut a), r * c);
+            let r1 = (-2.0 * (1.0 - u1).ln()).sqrt();
+            assert_eq!(normal_complement(&mut b), r1 * c);
+        }
+        // Moments of a standard normal (4 standard errors).
+        let n = 200_000;
+        let mut r = rng(11, 0);
+        let xs: Vec<f64> = (0..n).map(|_| normal(&mut r)).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        assert!(mean.abs() < 4.0 / (n as f64).sqrt(), "mean {mean}");
+        assert!((var - 1.0).abs() < 4.0 * (2.0 / n as f64).sqrt(), "variance {var}");
     }
 
     #[test]

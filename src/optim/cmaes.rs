@@ -54,7 +54,7 @@ use rand::Rng as _;
 
 use super::doe::{to_bounds, to_unit};
 use super::{Driver, Optimizer, Status, Stop};
-use crate::util::{rng, Rng};
+use crate::util::{normal_complement as normal, rng, Rng};
 
 /// Settings of CMA-ES.
 ///
@@ -174,13 +174,6 @@ impl Default for CmaEs {
             rates: Rates::Pycma,
         }
     }
-}
-
-/// A standard normal deviate by the Box-Muller transform.
-fn normal(r: &mut Rng) -> f64 {
-    let u1: f64 = 1.0 - r.random::<f64>(); // (0, 1]
-    let u2: f64 = r.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
 impl CmaEs {

@@ -26,10 +26,10 @@
 //!   handles them. The default settings are a cheap form of EGO's (one likelihood start of
 //!   20 L-BFGS iterations, two gradient-ascent starts of 20 steps), because each iteration
 //!   fits a fresh model for a new weight vector.
-//! * **Minimal**: a small private Gaussian process, several times cheaper: inputs scaled to
-//!   the unit cube, outputs standardised, constant mean by generalised least squares,
-//!   squared-exponential kernel `k(a, b) = exp(-sum_k (a_k - b_k)^2 / (2 l_k^2))` with a small
-//!   nugget; the length scales maximise the concentrated log-likelihood, found cheaply: a
+//! * **Minimal**: the same Kriging ([`crate::surrogate::kriging`]: inputs in the unit cube,
+//!   outputs standardised, constant mean by generalised least squares, squared-exponential
+//!   kernel with a small nugget) with a cheap length-scale search instead of L-BFGS, several
+//!   times cheaper: the length scales maximise the concentrated log-likelihood over a
 //!   common `l` on a geometric grid (refined once), then one coordinate sweep rescaling each
 //!   `l_k` by 1/3, 1/1.7, 1.7 or 3 where that helps (about 40 Cholesky factorisations). At
 //!   most [`ParEgo::max_model_points`] records enter the model (the best half by
@@ -38,7 +38,7 @@
 //!   violation divided by the largest finite violation seen, so every infeasible point
 //!   models worse than every feasible one and less infeasible ones better; failed
 //!   evaluations are left out. Expected improvement (in logarithms, with the asymptotic
-//!   tail) is maximised over random points, Gaussian perturbations of the best records
+//!   tail: EGO's [`crate::optim::ego::log_expected_improvement`]) is maximised over random points, Gaussian perturbations of the best records
 //!   (clamped to the bounds), copies of them with coordinates snapped to a bound, and a
 //!   short (1+1) local search from the best three candidates.
 //!
@@ -53,15 +53,15 @@
 //! * D. R. Jones, M. Schonlau, W. J. Welch, "Efficient global optimization of expensive
 //!   black-box functions", J. Global Optim. 13, 455-492, 1998.
 
-use nalgebra::{DMatrix, DVector};
 use rand::seq::SliceRandom;
 use rand::Rng as _;
 use rayon::prelude::*;
 
 use super::doe::{latin_hypercube, to_bounds, to_unit};
-use super::ego::{propose, EgoSettings};
+use super::ego::{log_expected_improvement, propose, EgoSettings};
 use super::{Driver, Optimizer, Record, Stop};
-use crate::util::{rng, Rng};
+use crate::surrogate::kriging::{Kriging, KrigingSettings};
+use crate::util::{normal as gauss, rng, Rng};
 
 /// Random stream of ParEGO.
 const STREAM: u64 = 0x5061_7245;
@@ -71,8 +71,8 @@ const STREAM: u64 = 0x5061_7245;
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum ParEgoModel {
-    /// The small private GP of this module (grid-searched anisotropic length scales,
-    /// penalty for infeasible records). Cheap: about 40 factorisations per iteration.
+    /// The shared Kriging with grid-searched anisotropic length scales and a penalty for
+    /// infeasible records. Cheap: about 40 factorisations per iteration.
     Minimal,
     /// The shared Kriging/EGO infill of [`crate::optim::ego::propose`] with these settings:
     /// likelihood by multi-start L-BFGS, constraints modelled by their own Kriging models
@@ -153,193 +153,53 @@ pub fn augmented_chebyshev(f: &[f64], w: &[f64], rho: f64) -> f64 {
 }
 
 // ---------------------------------------------------------------------------------------
-// A minimal Gaussian process.
+// The minimal model: the shared Kriging with a cheap length-scale search.
 
-/// A fitted Gaussian process on unit-cube inputs.
-struct Gp {
-    x: Vec<Vec<f64>>,
-    /// Lower Cholesky factor of the correlation matrix, row-major `n x n`.
-    l: Vec<f64>,
-    /// `K^-1 (y - mu)` in standardised units.
-    alpha: Vec<f64>,
-    mu: f64,
-    sigma2: f64,
-    /// Kernel weights `theta_k = 1 / (2 l_k^2)`, one per input.
-    theta: Vec<f64>,
-    y_mean: f64,
-    y_std: f64,
-}
+/// Log length-scale factors of the minimal model's refinement of the common scale.
+const REFINE: [f64; 4] = [0.75, 0.87, 1.15, 1.33];
+/// Log length-scale factors of its coordinate sweep.
+const SWEEP: [f64; 4] = [1.0 / 3.0, 1.0 / 1.7, 1.7, 3.0];
 
-/// One fit for given kernel weights.
-struct FitAt {
-    ll: f64,
-    l: Vec<f64>,
-    alpha: Vec<f64>,
-    mu: f64,
-    sigma2: f64,
+/// The model of [`ParEgoModel::Minimal`]: a [`Kriging`] fit on unit-cube inputs (squared
+/// exponential, constant trend, nugget `1e-8` raised automatically) whose length-scales
+/// maximise the concentrated likelihood over a few candidates, each one factorisation
+/// ([`Kriging::fit_with_theta`]): a common length `l = 0.02 sqrt(d) 1.8^k`, `k = 0..9`,
+/// refined by the factors [`REFINE`], then one coordinate sweep rescaling each `l_k` by the
+/// factors [`SWEEP`] where that raises the likelihood (about 40 factorisations).
+fn fit_minimal(xs: &[Vec<f64>], ys: &[f64]) -> Option<Kriging> {
+    let d = xs.first()?.len();
+    let unit = vec![(0.0, 1.0); d];
+    let settings = KrigingSettings::default();
+    let mut best: Option<Kriging> = None;
+    let consider = |theta: Vec<f64>, best: &mut Option<Kriging>| {
+        if let Ok(m) = Kriging::fit_with_theta(xs, ys, &unit, &settings, &theta) {
+            if best.as_ref().is_none_or(|b| m.log_likelihood() > b.log_likelihood()) {
+                *best = Some(m);
+            }
+        }
+    };
+    for k in 0..10 {
+        consider(vec![((d as f64).sqrt() * 0.02 * 1.8f64.powi(k)).ln(); d], &mut best);
+    }
+    let common = best.as_ref()?.theta().to_vec();
+    for f in REFINE {
+        consider(common.iter().map(|t| t + f.ln()).collect(), &mut best);
+    }
+    if d > 1 {
+        for k in 0..d {
+            let base = best.as_ref()?.theta().to_vec();
+            for f in SWEEP {
+                let mut t = base.clone();
+                t[k] += f.ln();
+                consider(t, &mut best);
+            }
+        }
+    }
+    best
 }
 
 fn sq_dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum()
-}
-
-impl Gp {
-    /// Fit the kernel weights by concentrated likelihood: first a common length scale on a
-    /// geometric grid (refined once), then one coordinate sweep that rescales each input's
-    /// length scale by factors 1/3, 1/1.7, 1.7, 3 when that raises the likelihood.
-    fn fit(x: Vec<Vec<f64>>, y: &[f64]) -> Option<Gp> {
-        let n = y.len();
-        if n < 2 {
-            return None;
-        }
-        let d = x[0].len();
-        let y_mean = y.iter().sum::<f64>() / n as f64;
-        let var = y.iter().map(|v| (v - y_mean).powi(2)).sum::<f64>() / n as f64;
-        let y_std = if var > 0.0 { var.sqrt() } else { 1.0 };
-        let ys: Vec<f64> = y.iter().map(|v| (v - y_mean) / y_std).collect();
-        // Per-input squared differences, [(i * n + j) * d + k].
-        let mut diffs = vec![0.0; n * n * d];
-        for i in 0..n {
-            for j in 0..n {
-                for k in 0..d {
-                    diffs[(i * n + j) * d + k] = (x[i][k] - x[j][k]).powi(2);
-                }
-            }
-        }
-        let try_fit = |theta: &[f64]| Self::fit_theta(n, d, &diffs, &ys, theta);
-        let iso = |length: f64| vec![1.0 / (2.0 * length * length); d];
-        let mut best: Option<(f64, Vec<f64>)> = None;
-        let consider = |theta: Vec<f64>, best: &mut Option<(f64, Vec<f64>)>| {
-            if let Some(f) = try_fit(&theta) {
-                if best.as_ref().is_none_or(|(b, _)| f.ll > *b) {
-                    *best = Some((f.ll, theta));
-                }
-            }
-        };
-        for k in 0..10 {
-            consider(iso((d as f64).sqrt() * 0.02 * 1.8f64.powi(k)), &mut best);
-        }
-        let (_, t0) = best.clone()?;
-        for f in [0.75, 0.87, 1.15, 1.33] {
-            consider(t0.iter().map(|t| t / (f * f)).collect(), &mut best);
-        }
-        if d > 1 {
-            for k in 0..d {
-                let (_, base) = best.clone()?;
-                for f in [1.0 / 3.0, 1.0 / 1.7, 1.7, 3.0] {
-                    let mut t = base.clone();
-                    t[k] /= f * f;
-                    consider(t, &mut best);
-                }
-            }
-        }
-        let (_, theta) = best?;
-        let f = try_fit(&theta)?;
-        Some(Gp { x, l: f.l, alpha: f.alpha, mu: f.mu, sigma2: f.sigma2, theta, y_mean, y_std })
-    }
-
-    /// The fit for kernel weights `theta`, with the smallest nugget (from 1e-8, times 100
-    /// per failure) that lets the Cholesky factorisation succeed.
-    fn fit_theta(n: usize, d: usize, diffs: &[f64], ys: &[f64], theta: &[f64]) -> Option<FitAt> {
-        let mut nugget = 1e-8;
-        while nugget < 1e-1 {
-            let k = DMatrix::from_fn(n, n, |i, j| {
-                let q: f64 = diffs[(i * n + j) * d..(i * n + j + 1) * d]
-                    .iter()
-                    .zip(theta)
-                    .map(|(a, b)| a * b)
-                    .sum();
-                (-q).exp() + if i == j { nugget } else { 0.0 }
-            });
-            if let Some(ch) = k.cholesky() {
-                let ones = DVector::from_element(n, 1.0);
-                let yv = DVector::from_column_slice(ys);
-                let ki1 = ch.solve(&ones);
-                let kiy = ch.solve(&yv);
-                let mu = kiy.sum() / ki1.sum();
-                let r = &yv - &ones * mu;
-                let alpha = ch.solve(&r);
-                let sigma2 = (r.dot(&alpha) / n as f64).max(1e-12);
-                let lm = ch.l();
-                let logdet: f64 = (0..n).map(|i| lm[(i, i)].ln()).sum::<f64>() * 2.0;
-                let ll = -0.5 * n as f64 * sigma2.ln() - 0.5 * logdet;
-                let l: Vec<f64> = (0..n)
-                    .flat_map(|i| (0..n).map(move |j| (i, j)))
-                    .map(|(i, j)| lm[(i, j)])
-                    .collect();
-                return Some(FitAt { ll, l, alpha: alpha.as_slice().to_vec(), mu, sigma2 });
-            }
-            nugget *= 100.0;
-        }
-        None
-    }
-
-    /// Predicted mean and standard deviation, in the units of the fitted `y`.
-    fn predict(&self, p: &[f64]) -> (f64, f64) {
-        let n = self.x.len();
-        let k: Vec<f64> = self
-            .x
-            .iter()
-            .map(|xi| {
-                let q: f64 = xi
-                    .iter()
-                    .zip(p)
-                    .zip(&self.theta)
-                    .map(|((a, b), t)| t * (a - b) * (a - b))
-                    .sum();
-                (-q).exp()
-            })
-            .collect();
-        let mean = self.mu + k.iter().zip(&self.alpha).map(|(a, b)| a * b).sum::<f64>();
-        // v = L^-1 k by forward substitution; var = sigma2 (1 - v.v).
-        let mut v = vec![0.0; n];
-        for i in 0..n {
-            let row = &self.l[i * n..i * n + i];
-            let s: f64 = row.iter().zip(&v[..i]).map(|(a, b)| a * b).sum();
-            v[i] = (k[i] - s) / self.l[i * n + i];
-        }
-        let var = self.sigma2 * (1.0 - v.iter().map(|a| a * a).sum::<f64>()).max(0.0);
-        (mean * self.y_std + self.y_mean, var.sqrt() * self.y_std)
-    }
-}
-
-/// Complementary error function (Numerical Recipes' Chebyshev fit, |rel. error| < 1.2e-7).
-fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = -z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let r = t * poly.exp();
-    if x >= 0.0 {
-        r
-    } else {
-        2.0 - r
-    }
-}
-
-/// Logarithm of the expected improvement below `best` of a normal `(mean, sd)`; finite far
-/// into the tail (asymptotic form), so that candidates stay comparable where EI underflows.
-fn log_ei(mean: f64, sd: f64, best: f64) -> f64 {
-    if sd <= 1e-300 {
-        return if mean < best { (best - mean).ln() } else { f64::NEG_INFINITY };
-    }
-    let z = (best - mean) / sd;
-    let log_pdf = |z: f64| -0.5 * z * z - 0.5 * (2.0 * std::f64::consts::PI).ln();
-    if z > -6.0 {
-        let cdf = 0.5 * erfc(-z / std::f64::consts::SQRT_2);
-        let ei = sd * (z * cdf + log_pdf(z).exp());
-        if ei > 0.0 {
-            return ei.ln();
-        }
-    }
-    // EI ~ sd phi(z) / z^2 for z -> -inf.
-    sd.ln() + log_pdf(z) - 2.0 * z.abs().ln()
 }
 
 // ---------------------------------------------------------------------------------------
@@ -449,7 +309,7 @@ impl ParEgo {
         es
     }
 
-    /// ParEGO with the private minimal GP ([`ParEgoModel::Minimal`]).
+    /// ParEGO with the minimal model ([`ParEgoModel::Minimal`]).
     pub fn minimal() -> Self {
         ParEgo { model: ParEgoModel::Minimal, ..Default::default() }
     }
@@ -481,16 +341,17 @@ impl ParEgo {
         };
         let xs: Vec<Vec<f64>> = chosen.iter().map(|&i| data.u[i].clone()).collect();
         let ys: Vec<f64> = chosen.iter().map(|&i| s[i]).collect();
-        let Some(gp) = Gp::fit(xs, &ys) else {
+        let Some(gp) = fit_minimal(&xs, &ys) else {
             return random_point(rng);
         };
         let best = ys.iter().copied().fold(f64::INFINITY, f64::min);
+        let floor = 1e-9 * gp.process_variance().sqrt().max(1e-300);
         let score = |p: &[f64]| {
             if avoid.iter().any(|a| sq_dist(a, p) < 1e-16) {
                 return f64::NEG_INFINITY;
             }
             let (mean, sd) = gp.predict(p);
-            log_ei(mean, sd, best)
+            log_expected_improvement(best, mean, sd.max(floor))
         };
         // Candidates: random points and perturbations of the best records.
         let mut cands: Vec<Vec<f64>> = (0..self.candidates).map(|_| random_point(rng)).collect();
@@ -555,13 +416,6 @@ impl ParEgo {
     fn scalarise_all(&self, data: &Data, w: &[f64]) -> Vec<f64> {
         data.scalarise(w, self.rho)
     }
-}
-
-/// A standard normal deviate (Box-Muller).
-fn gauss(rng: &mut Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(1e-300);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
 impl Optimizer for ParEgo {
@@ -669,19 +523,27 @@ mod tests {
     }
 
     #[test]
-    fn gp_interpolates_and_ei_behaves() {
+    fn minimal_model_interpolates_and_picks_a_likely_length_scale() {
         let xs: Vec<Vec<f64>> = (0..12).map(|i| vec![i as f64 / 11.0]).collect();
         let ys: Vec<f64> = xs.iter().map(|x| (6.0 * x[0]).sin()).collect();
-        let gp = Gp::fit(xs.clone(), &ys).unwrap();
+        let gp = fit_minimal(&xs, &ys).unwrap();
         let (m, s) = gp.predict(&[0.5 / 11.0]);
         assert!((m - (6.0 * 0.5f64 / 11.0).sin()).abs() < 1e-2, "{m}");
         let (m0, s0) = gp.predict(&xs[3]);
         assert!((m0 - ys[3]).abs() < 1e-4 && s0 < s);
-        // EI grows with the standard deviation and as the mean drops.
-        assert!(log_ei(0.0, 1.0, 0.0) > log_ei(0.0, 0.5, 0.0));
-        assert!(log_ei(-1.0, 1.0, 0.0) > log_ei(0.0, 1.0, 0.0));
-        assert!(log_ei(30.0, 1.0, 0.0).is_finite());
-        assert!((erfc(0.5) - 0.479_500_122).abs() < 1e-6);
+        // No candidate of the grid is more likely than the chosen length-scale.
+        let unit = [(0.0, 1.0)];
+        for k in 0..10 {
+            let t = [(0.02 * 1.8f64.powi(k)).ln()];
+            let other = Kriging::fit_with_theta(&xs, &ys, &unit, &KrigingSettings::default(), &t);
+            assert!(other.unwrap().log_likelihood() <= gp.log_likelihood() + 1e-12, "k {k}");
+        }
+        // Anisotropy: a response along x_0 only gets a longer length-scale along x_1.
+        let xs: Vec<Vec<f64>> =
+            (0..20).map(|i| vec![(i as f64 * 0.37).fract(), (i as f64 * 0.61).fract()]).collect();
+        let ys: Vec<f64> = xs.iter().map(|x| (5.0 * x[0]).sin()).collect();
+        let gp = fit_minimal(&xs, &ys).unwrap();
+        assert!(gp.theta()[1] > gp.theta()[0], "{:?}", gp.theta());
     }
 
     #[test]

@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 use super::doe::{latin_hypercube, to_bounds, to_unit};
 use super::{Driver, Optimizer, Stop};
 use crate::surrogate::rbf::{Rbf, RbfKernel};
+use crate::util::normal as gauss;
 
 /// Settings of [`StochasticRbf`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,12 +76,6 @@ pub struct StochasticRbf {
 }
 
 const WEIGHTS: [f64; 4] = [0.3, 0.5, 0.8, 0.95];
-
-fn gauss(rng: &mut crate::util::Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(1e-300);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
 
 fn dist2(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()

@@ -319,6 +319,11 @@ impl Gradient for NegLik<'_> {
     }
 }
 
+/// The lower corners and widths of `bounds` (the map to the unit box).
+fn box_scaling(bounds: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+    bounds.iter().map(|b| (b.0, (b.1 - b.0).max(1e-300))).unzip()
+}
+
 impl Kriging {
     /// Fit on `xs`, `ys`, scaling the inputs by the data's bounding box.
     pub fn fit(
@@ -345,8 +350,7 @@ impl Kriging {
         if bounds.len() != d {
             return Err(SurrogateError::BadData("bounds dimension".into()));
         }
-        let lo = bounds.iter().map(|b| b.0).collect();
-        let scale = bounds.iter().map(|b| (b.1 - b.0).max(1e-300)).collect();
+        let (lo, scale) = box_scaling(bounds);
         Self::fit_scaled(xs, ys, settings, lo, scale, warm)
     }
 
@@ -363,8 +367,7 @@ impl Kriging {
         if bounds.len() != d || theta.len() != d {
             return Err(SurrogateError::BadData("bounds or theta dimension".into()));
         }
-        let lo = bounds.iter().map(|b| b.0).collect();
-        let scale = bounds.iter().map(|b| (b.1 - b.0).max(1e-300)).collect();
+        let (lo, scale) = box_scaling(bounds);
         Self::build(xs, ys, settings, lo, scale, |_| Ok(theta.to_vec()))
     }
 
