@@ -319,9 +319,18 @@ impl Gradient for NegLik<'_> {
     }
 }
 
-/// The lower corners and widths of `bounds` (the map to the unit box).
-fn box_scaling(bounds: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
-    bounds.iter().map(|b| (b.0, (b.1 - b.0).max(1e-300))).unzip()
+/// The lower corners and widths of `bounds` (the map to the unit box), after checking the
+/// data and that `bounds` has their dimension.
+type Scaling = (Vec<f64>, Vec<f64>);
+fn box_scaling(
+    xs: &[Vec<f64>],
+    ys: &[f64],
+    bounds: &[(f64, f64)],
+) -> Result<Scaling, SurrogateError> {
+    if bounds.len() != check_data(xs, ys, 2)? {
+        return Err(SurrogateError::BadData("bounds dimension".into()));
+    }
+    Ok(bounds.iter().map(|b| (b.0, (b.1 - b.0).max(1e-300))).unzip())
 }
 
 impl Kriging {
@@ -346,11 +355,7 @@ impl Kriging {
         settings: &KrigingSettings,
         warm: Option<&[f64]>,
     ) -> Result<Kriging, SurrogateError> {
-        let d = check_data(xs, ys, 2)?;
-        if bounds.len() != d {
-            return Err(SurrogateError::BadData("bounds dimension".into()));
-        }
-        let (lo, scale) = box_scaling(bounds);
+        let (lo, scale) = box_scaling(xs, ys, bounds)?;
         Self::fit_scaled(xs, ys, settings, lo, scale, warm)
     }
 
@@ -363,11 +368,10 @@ impl Kriging {
         settings: &KrigingSettings,
         theta: &[f64],
     ) -> Result<Kriging, SurrogateError> {
-        let d = check_data(xs, ys, 2)?;
-        if bounds.len() != d || theta.len() != d {
-            return Err(SurrogateError::BadData("bounds or theta dimension".into()));
+        let (lo, scale) = box_scaling(xs, ys, bounds)?;
+        if theta.len() != lo.len() {
+            return Err(SurrogateError::BadData("theta dimension".into()));
         }
-        let (lo, scale) = box_scaling(bounds);
         Self::build(xs, ys, settings, lo, scale, |_| Ok(theta.to_vec()))
     }
 

@@ -388,7 +388,6 @@ fn too_close(u: &[f64], pts: &[Vec<f64>]) -> bool {
     pts.iter().any(|p| p.iter().zip(u).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() < 1e-12)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -443,20 +442,25 @@ mod tests {
             let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
             let (lv, dmu, ds) = log_ei_of_max(y, &mu, &s);
             assert!((lv.exp() - mean).abs() < 4.0 * se + 1e-12, "{} vs {mean} +- {se}", lv.exp());
-            for j in 0..3 {
+            // Central differences in mu_j (of_mu) or s_j.
+            let central = |j: usize, of_mu: bool| {
                 let e = 1e-6;
-                let mut a = mu;
-                let mut b = mu;
-                a[j] += e;
-                b[j] -= e;
-                let fd = (log_ei_of_max(y, &a, &s).0 - log_ei_of_max(y, &b, &s).0) / (2.0 * e);
-                assert!((dmu[j] - fd).abs() < 1e-4 * fd.abs().max(1.0), "{j}: {} vs {fd}", dmu[j]);
-                let mut a = s;
-                let mut b = s;
-                a[j] += e;
-                b[j] -= e;
-                let fd = (log_ei_of_max(y, &mu, &a).0 - log_ei_of_max(y, &mu, &b).0) / (2.0 * e);
-                assert!((ds[j] - fd).abs() < 1e-4 * fd.abs().max(1.0), "{j}: {} vs {fd}", ds[j]);
+                let at = |h: f64| {
+                    let (mut m, mut sd) = (mu, s);
+                    if of_mu {
+                        m[j] += h;
+                    } else {
+                        sd[j] += h;
+                    }
+                    log_ei_of_max(y, &m, &sd).0
+                };
+                (at(e) - at(-e)) / (2.0 * e)
+            };
+            for j in 0..3 {
+                for (g, of_mu) in [(dmu[j], true), (ds[j], false)] {
+                    let fd = central(j, of_mu);
+                    assert!((g - fd).abs() < 1e-4 * fd.abs().max(1.0), "{j} {of_mu}: {g} vs {fd}");
+                }
             }
         }
         // A part far below the others changes nothing: the maximum is the other part's.

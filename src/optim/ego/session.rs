@@ -266,12 +266,16 @@ impl EgoSession {
         let local =
             (self.local_next || exploit) && best_before.as_ref().is_some_and(|b| b.feasible);
         let q = self.batch_size;
-        let p = if local {
-            let c = best_before.as_ref().map(|b| b.x.clone()).unwrap_or_default();
-            self.propose_local(xs, ys, cs, q, &c, self.radius, rng)
-        } else {
-            self.propose(xs, ys, cs, q, rng)
-        };
+        if let Some(b) = best_before.as_ref().filter(|_| local) {
+            // The local step: the search in the box of half-width `radius` (unit-box units)
+            // about the best point.
+            let c = to_unit(&b.x, &self.bounds);
+            let lo = c.iter().map(|v| (v - self.radius).max(0.0)).collect();
+            let hi = c.iter().map(|v| (v + self.radius).min(1.0)).collect();
+            self.region = Some((lo, hi));
+        }
+        let p = self.propose(xs, ys, cs, q, rng);
+        self.region = None;
         if !local
             && p.feasible_found
             && p.criterion < self.settings.ei_tolerance * p.y_range.max(1e-300)
@@ -398,29 +402,6 @@ impl EgoSession {
         let m = m.ok()?;
         self.thetas[slot] = Some(m.theta().to_vec());
         Some(m)
-    }
-
-    /// As [`EgoSession::propose`], with the infill search restricted to the box of
-    /// half-width `radius` (unit-box units) about `centre` (problem coordinates): the local
-    /// step of TREGO.
-    #[allow(clippy::too_many_arguments)]
-    pub fn propose_local(
-        &mut self,
-        xs: &[Vec<f64>],
-        ys: &[f64],
-        constraints: &[Vec<f64>],
-        q: usize,
-        centre: &[f64],
-        radius: f64,
-        rng: &mut Rng,
-    ) -> Proposal {
-        let c = to_unit(centre, &self.bounds);
-        let lo = c.iter().map(|v| (v - radius).max(0.0)).collect();
-        let hi = c.iter().map(|v| (v + radius).min(1.0)).collect();
-        self.region = Some((lo, hi));
-        let p = self.propose(xs, ys, constraints, q, rng);
-        self.region = None;
-        p
     }
 
     /// Propose `q` points from the evaluations `xs` (problem coordinates), `ys` the
