@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use std::path::{Component, Path, PathBuf};
 
 use super::{Calibration, Outcome, ScreenRow};
+use crate::report::format::{format_number, CALIBRATION_STYLE};
 use crate::report::plot::{write_figure, Panel, Series, Style};
 
 /// `target` relative to the folder `from` (both made absolute).
@@ -47,21 +48,7 @@ pub fn calibrated_machine_toml(cal: &Calibration, o: &Outcome, dir: &Path) -> St
 }
 
 fn fmt(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e6).contains(&a) {
-        format!("{v:.3e}")
-    } else if a >= 100.0 {
-        format!("{v:.0}")
-    } else if a >= 1.0 {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.4}")
-    }
+    format_number(v, &CALIBRATION_STYLE)
 }
 
 fn get(o: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, out: &str) -> f64 {

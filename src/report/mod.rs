@@ -2,6 +2,7 @@
 
 pub mod bearing;
 pub mod drop;
+pub mod format;
 pub mod optimise;
 pub mod paper;
 pub mod pareto;

@@ -8,6 +8,7 @@
 //! and over all feasible designs), its importance from Morris `mu*` on the Kriging models
 //! (see [`crate::design::pareto`]).
 
+use super::format::{format_number, DESIGN_STYLE};
 use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -52,18 +53,7 @@ fn value(r: &Record, name: &str) -> f64 {
 }
 
 fn fmt(v: f64) -> String {
-    let a = v.abs();
-    if !v.is_finite() {
-        "-".into()
-    } else if a != 0.0 && !(1e-3..1e6).contains(&a) {
-        format!("{v:.3e}")
-    } else if a >= 100.0 {
-        format!("{v:.0}")
-    } else if a >= 1.0 {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.4}")
-    }
+    format_number(v, &DESIGN_STYLE)
 }
 
 fn strength(rho: f64) -> &'static str {

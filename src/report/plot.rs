@@ -1,8 +1,11 @@
 //! Multi-panel SVG figures with plotters' SVG backend (no system fonts needed).
 
+use super::format::{format_number, AXIS_STYLE};
 use std::io;
 use std::path::Path;
 
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// How a series is drawn.
@@ -188,23 +191,132 @@ fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
 
 fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> io::Result<()> {
     let ((x0, x1), (y0, y1)) = bounds(p);
-    let mut chart = ChartBuilder::on(area)
+    let mut builder = ChartBuilder::on(area);
+    builder
         .caption(&p.title, ("sans-serif", 16))
         .margin(8)
         .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    let log = p.x_log;
-    let fmt_x = move |v: &f64| {
-        let v = if log { 10f64.powf(*v) } else { *v };
-        short(v)
+        .y_label_area_size(70);
+    if p.x_log {
+        // Ticks at 1, 2, 5 x 10^k (or decades) in data units, placed on the log10 axis.
+        let t = log_ticks(10f64.powf(x0), 10f64.powf(x1), MAX_LOG_LABELS);
+        let xs = LogAxis {
+            inner: (x0..x1).into(),
+            labels: t.labels.iter().map(|v| v.log10()).collect(),
+            grid: t.grid.iter().map(|v| v.log10()).collect(),
+        };
+        let mut chart = builder.build_cartesian_2d(xs, y0..y1).map_err(err)?;
+        draw_chart(&mut chart, p, (x0, x1), (y0, y1), &|v: &f64| tick_label(10f64.powf(*v)))
+    } else {
+        let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+        draw_chart(&mut chart, p, (x0, x1), (y0, y1), &|v: &f64| short(*v))
+    }
+}
+
+/// A log10 axis with its own ticks (plotters' linear ticks would fall at 1.58, 2.51, ...).
+struct LogAxis {
+    inner: RangedCoordf64,
+    labels: Vec<f64>,
+    grid: Vec<f64>,
+}
+
+impl Ranged for LogAxis {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(v, limit)
+    }
+    fn key_points<H: plotters::coord::ranged1d::KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.grid.clone()
+        } else {
+            self.labels.clone()
+        }
+    }
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+/// At most this many labelled ticks on a log axis.
+const MAX_LOG_LABELS: usize = 8;
+
+/// The ticks of a log axis, in data units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogTicks {
+    /// Labelled ticks: 1, 2, 5 x 10^k when few enough fit, else decades (every m-th one when
+    /// the range spans many).
+    pub labels: Vec<f64>,
+    /// Grid lines: 1..9 x 10^k within the range (decades only beyond ten decades).
+    pub grid: Vec<f64>,
+}
+
+/// Readable ticks for a log axis over `[lo, hi]` (both > 0) with at most `max_labels` labels:
+/// 1-2-5 per decade if they fit, otherwise the decades, thinned to every m-th one. A range
+/// narrower than 1 to 2 gets 1..9 x 10^k, and one without two of those its ends.
+pub fn log_ticks(lo: f64, hi: f64, max_labels: usize) -> LogTicks {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return LogTicks { labels: Vec::new(), grid: Vec::new() };
+    }
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let inside = |v: &f64| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9);
+    let at = |mantissas: &[u32], every: i32| -> Vec<f64> {
+        (k0..=k1)
+            .filter(|k| k.rem_euclid(every) == 0)
+            .flat_map(|k| mantissas.iter().map(move |&m| f64::from(m) * 10f64.powi(k)))
+            .filter(inside)
+            .collect()
     };
+    let nine: Vec<u32> = (1..=9).collect();
+    let grid = if k1 - k0 > 10 { at(&[1], 1) } else { at(&nine, 1) };
+    let max_labels = max_labels.max(2);
+    let labels = [at(&[1, 2, 5], 1), at(&nine, 1)]
+        .into_iter()
+        .find(|l| l.len() >= 2 && l.len() <= max_labels)
+        .or_else(|| {
+            let decades = at(&[1], 1).len();
+            let every = decades.div_ceil(max_labels).max(1) as i32;
+            let l = at(&[1], every);
+            (l.len() >= 2).then_some(l)
+        })
+        .unwrap_or_else(|| vec![lo, hi]);
+    LogTicks { labels, grid }
+}
+
+/// A log-axis tick label: `0.5`, `2`, `50`, `1000`; `2e-5`, `1e6` outside 1e-3 .. 1e5.
+pub fn tick_label(v: f64) -> String {
+    if !(v > 0.0 && v.is_finite()) {
+        return short(v);
+    }
+    let k = (v.log10() + 1e-9).floor() as i32;
+    // Two significant digits at most (1-2-5 ticks have one).
+    let m = (v / 10f64.powi(k) * 10.0).round() / 10.0;
+    let frac = usize::from(m.fract() != 0.0);
+    if (-3..5).contains(&k) {
+        let decimals = (-k).max(0) as usize + frac;
+        format!("{:.*}", decimals, m * 10f64.powi(k))
+    } else {
+        format!("{m}e{k}")
+    }
+}
+
+/// Mesh, series and legend of one panel, on either kind of x axis.
+fn draw_chart<'a, 'b: 'a, X>(
+    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, RangedCoordf64>>,
+    p: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    fmt_x: &dyn Fn(&f64) -> String,
+) -> io::Result<()>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let log = p.x_log;
     chart
         .configure_mesh()
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
-        .x_label_formatter(&fmt_x)
+        .x_label_formatter(fmt_x)
         .y_label_formatter(&|v| short(*v))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
@@ -331,18 +443,7 @@ fn legend_corner(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Serie
 }
 
 fn short(v: f64) -> String {
-    let a = v.abs();
-    if a < 1e-12 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.2e}")
-    } else if a >= 100.0 {
-        format!("{v:.0}")
-    } else if a >= 1.0 {
-        format!("{v:.2}")
-    } else {
-        format!("{v:.4}")
-    }
+    format_number(v, &AXIS_STYLE)
 }
 
 #[cfg(test)]
