@@ -16,7 +16,8 @@ enum Which {
     /// The paper's parameter studies: Tables 4-6 beside ours, Figs. 23-30, the trends.
     ///
     /// Reads DIR/indices.csv (from `catcher study studies/paper.toml`) and, if present,
-    /// the sensitivity study's CSV; writes DIR/README.md and DIR/fig23.svg ... fig30.svg.
+    /// the sensitivity study's CSV and the calibrated machine's run; writes DIR/README.md
+    /// and DIR/fig23.svg ... fig30.svg.
     Paper {
         /// Folder of the paper study.
         #[arg(long = "study-dir", default_value = "reports/paper")]
@@ -24,13 +25,31 @@ enum Which {
         /// Folder of the sensitivity study (studies/paper-sensitivity.toml); skipped if absent.
         #[arg(long = "sensitivity-dir", default_value = "reports/paper-sensitivity")]
         sensitivity_dir: PathBuf,
+        /// Folder of the paper study run on the calibrated machine (`catcher study
+        /// studies/paper.toml --machine studies/reference-machine-calibrated.toml --out DIR`):
+        /// the report then shows both machines side by side. Default
+        /// reports/paper-calibrated, used if it holds an indices.csv.
+        #[arg(long = "calibrated-dir")]
+        calibrated_dir: Option<PathBuf>,
     },
 }
 
 pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
     match a.which {
-        Which::Paper { study_dir, sensitivity_dir } => {
-            let files = paper::write_report(&study_dir, &sensitivity_dir)?;
+        Which::Paper { study_dir, sensitivity_dir, calibrated_dir } => {
+            let default = PathBuf::from("reports/paper-calibrated");
+            let calibrated = match calibrated_dir {
+                Some(d) if !d.join("indices.csv").is_file() => {
+                    return Err(format!(
+                        "--calibrated-dir {}: no indices.csv in it (write it with `{}`)",
+                        d.display(),
+                        paper::machines::CALIBRATED_RUN
+                    ))
+                }
+                Some(d) => Some(d),
+                None => default.join("indices.csv").is_file().then_some(default),
+            };
+            let files = paper::write_report(&study_dir, &sensitivity_dir, calibrated.as_deref())?;
             for f in files {
                 println!("wrote {}", f.display());
             }

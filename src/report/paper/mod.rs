@@ -13,6 +13,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+pub mod machines;
 pub mod sensitivity;
 pub mod tables;
 pub mod trends;
@@ -20,7 +21,7 @@ pub mod trends;
 pub use crate::report::format::fmt_num;
 pub use sensitivity::*;
 pub use tables::*;
-pub use trends::{trends, Lookup, Trend, MUCH_HIGHER};
+pub use trends::{trends, verdict, Trend, MUCH_HIGHER};
 
 use super::plot::{write_figure, Panel, Series};
 use crate::drop::run::stiffness_table;
@@ -75,32 +76,78 @@ fn model_state(study_dir: &Path) -> Result<String, String> {
     ))
 }
 
-/// Write `README.md` and `fig23.svg` ... `fig30.svg` into `study_dir` from its
-/// `indices.csv`; the sensitivity study's CSV is used if it exists. Returns the files.
-pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let csv = study_dir.join("indices.csv");
+/// The paper study's table, the sensitivity study's (if any) and their folders: what every
+/// section of the report reads.
+struct Study<'a> {
+    dir: &'a Path,
+    sens_dir: &'a Path,
+    t: StudyTable,
+    sens: Option<StudyTable>,
+}
+
+impl Study<'_> {
+    /// Our value of PI `pi` (1-15) for a case.
+    fn ours(&self, c: &str, pi: usize) -> Option<f64> {
+        self.t.value(c, pi_col(pi))
+    }
+}
+
+/// Read a paper study's `indices.csv`: every case of Table 3 must have a row (`run` says how
+/// to make it).
+fn read_paper_study(dir: &Path, run: &str) -> Result<StudyTable, String> {
+    let csv = dir.join("indices.csv");
     let t = StudyTable::read(&csv).map_err(|e| e.to_string())?;
-    let sens = StudyTable::read(&sensitivity_dir.join("indices.csv")).ok();
-    let ours = |c: &str, pi: usize| t.value(c, pi_col(pi));
-    let ours_bw = |c: &str, _: usize| t.value(c, "backward_whirl_rpm");
     for c in TABLE3 {
         if t.row(c.name).is_none() {
             return Err(format!(
-                "{}: no row for case {}: run `catcher study studies/paper.toml` first",
+                "{}: no row for case {}: run `{run}` first",
                 csv.display(),
                 c.name
             ));
         }
     }
-    let mut files = Vec::new();
-    let mut md = String::new();
-    let run: Option<serde_json::Value> = std::fs::read_to_string(study_dir.join("run.json"))
-        .ok()
-        .and_then(|s| serde_json::from_str(&s).ok());
-    let status_col = t.column("status").ok_or("indices.csv has no status column")?;
-    let failed: Vec<String> =
-        t.rows.iter().filter(|r| r[status_col] != "ok").map(|r| r[0].clone()).collect();
+    Ok(t)
+}
 
+/// Write `README.md` and `fig23.svg` ... `fig30.svg` into `study_dir` from its
+/// `indices.csv`; the sensitivity study's CSV is used if it exists. With `calibrated_dir`
+/// (a run of the paper study on the calibrated machine) the report also compares the two
+/// machines; without it the report is the reference machine's alone. Returns the files.
+pub fn write_report(
+    study_dir: &Path,
+    sensitivity_dir: &Path,
+    calibrated_dir: Option<&Path>,
+) -> Result<Vec<PathBuf>, String> {
+    let t = read_paper_study(study_dir, "catcher study studies/paper.toml")?;
+    let calibrated = calibrated_dir
+        .map(|d| read_paper_study(d, machines::CALIBRATED_RUN).map(|t| (d, t)))
+        .transpose()?;
+    let sens = StudyTable::read(&sensitivity_dir.join("indices.csv")).ok();
+    let s = Study { dir: study_dir, sens_dir: sensitivity_dir, t, sens };
+    let mut md = String::new();
+    intro(&mut md, &s);
+    regenerate(&mut md, &s);
+    completion(&mut md, &s)?;
+    if let Some((dir, cal)) = &calibrated {
+        let runs = [
+            machines::MachineRun { label: "reference machine", table: &s.t },
+            machines::MachineRun { label: "calibrated machine", table: cal },
+        ];
+        machines::section(&mut md, &runs, dir);
+    }
+    trends_section(&mut md, &s);
+    let big = tables_section(&mut md, &s);
+    differences_section(&mut md, &s, &big);
+    sensitivity_runs(&mut md, &s);
+    let mut files = figures(&mut md, &s)?;
+    let readme = study_dir.join("README.md");
+    std::fs::write(&readme, md).map_err(|e| format!("{}: {e}", readme.display()))?;
+    files.push(readme);
+    Ok(files)
+}
+
+/// Title, what the report is, and the model state read from the study's machines.
+fn intro(md: &mut String, s: &Study) {
     let _ = writeln!(md, "# The paper's parameter studies, reproduced\n");
     let _ = writeln!(
         md,
@@ -112,7 +159,7 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
          (`src/report/paper.rs`) are only the paper's own numbers and the wording of the \
          reasons.\n"
     );
-    match model_state(study_dir) {
+    match model_state(s.dir) {
         Ok(text) => {
             let _ = writeln!(md, "{text}\n");
         }
@@ -120,6 +167,14 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             let _ = writeln!(md, "**Model state.** Could not be read from the study: {e}.\n");
         }
     }
+}
+
+/// How to regenerate, and the last runs' times from `run.json` / `bench.json`.
+fn regenerate(md: &mut String, s: &Study) {
+    let (study_dir, sensitivity_dir) = (s.dir, s.sens_dir);
+    let run: Option<serde_json::Value> = std::fs::read_to_string(study_dir.join("run.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str(&s).ok());
     let _ = writeln!(md, "## Regenerate\n");
     let _ = writeln!(
         md,
@@ -189,6 +244,14 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
          (style.md), several minutes on the shared one. The study times come from `run.json` \
          and `bench.json`, written by `catcher study`."
     );
+}
+
+/// Which cases failed, and the determinism check (equal inputs, equal PIs).
+fn completion(md: &mut String, s: &Study) -> Result<(), String> {
+    let ours = |c: &str, pi: usize| s.ours(c, pi);
+    let status_col = s.t.column("status").ok_or("indices.csv has no status column")?;
+    let failed: Vec<String> =
+        s.t.rows.iter().filter(|r| r[status_col] != "ok").map(|r| r[0].clone()).collect();
     if failed.is_empty() {
         let _ = writeln!(md, "\nAll 19 cases completed.\n");
     } else {
@@ -206,7 +269,14 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
         if same { "identical" } else { "NOT identical (the simulator is not deterministic)" }
     );
 
-    // ---- Trends -----------------------------------------------------------------------
+    Ok(())
+}
+
+/// The paper's trends, checked on our numbers and on the paper's.
+fn trends_section(md: &mut String, s: &Study) {
+    let ours = |c: &str, pi: usize| s.ours(c, pi);
+    let ours_bw = |c: &str, _: usize| s.t.value(c, "backward_whirl_rpm");
+    let sens = &s.sens;
     let tr = trends(&ours, &ours_bw);
     let _ = writeln!(md, "## The paper's trends\n");
     let _ = writeln!(
@@ -219,11 +289,6 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
         md,
         "| | trend | source | ours | paper | our numbers |\n|---|---|---|---|---|---|"
     );
-    let verdict = |v: Option<bool>| match v {
-        Some(true) => "holds",
-        Some(false) => "does not hold",
-        None => "n/a",
-    };
     for (i, x) in tr.iter().enumerate() {
         let _ = writeln!(
             md,
@@ -273,8 +338,15 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
         }
     }
     let _ = writeln!(md);
+}
 
-    // ---- Tables -------------------------------------------------------------------------
+/// A cell of Tables 4-6 where ours differs from the paper's by more than 30 %:
+/// `(pi, case, ours, paper)`.
+type Gap = (usize, String, f64, f64);
+
+/// Tables 4-6, ours beside the paper's, and our Case IV; returns the cells more than 30 % off.
+fn tables_section(md: &mut String, s: &Study) -> Vec<Gap> {
+    let ours = |c: &str, pi: usize| s.ours(c, pi);
     let mut big: Vec<(usize, String, f64, f64)> = Vec::new();
     for tab in TABLES {
         let _ = writeln!(md, "## Table {}: {}\n", tab.number, tab.title);
@@ -320,7 +392,14 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
         let _ = writeln!(md);
     }
 
-    // ---- Differences and reasons -------------------------------------------------------
+    big
+}
+
+/// The cells more than 30 % off, grouped by reason, each reason checked on the sensitivity
+/// runs.
+fn differences_section(md: &mut String, s: &Study, big: &[Gap]) {
+    let ours = |c: &str, pi: usize| s.ours(c, pi);
+    let sens = &s.sens;
     // Every sensitivity run's effect on every PI.
     let mut effects: Vec<Vec<Effect>> = vec![Vec::new(); 16];
     if let Some(s) = &sens {
@@ -442,6 +521,12 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             let _ = writeln!(md, "{}", others.join("\n"));
         }
     }
+}
+
+/// The sensitivity runs' relative changes of every PI.
+fn sensitivity_runs(md: &mut String, s: &Study) {
+    let ours = |c: &str, pi: usize| s.ours(c, pi);
+    let (sens, sensitivity_dir) = (&s.sens, s.sens_dir);
     let _ = writeln!(md, "\n### The sensitivity runs\n");
     match &sens {
         None => {
@@ -494,8 +579,13 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
             }
         }
     }
+}
 
-    // ---- Figures -----------------------------------------------------------------------
+/// Figs. 23-30 (ours as lines, the paper's as points); returns the SVG files.
+fn figures(md: &mut String, s: &Study) -> Result<Vec<PathBuf>, String> {
+    let ours = |c: &str, pi: usize| s.ours(c, pi);
+    let (t, study_dir) = (&s.t, s.dir);
+    let mut files = Vec::new();
     let _ = writeln!(md, "\n## Figures 23-30\n");
     let _ = writeln!(
         md,
@@ -563,8 +653,5 @@ pub fn write_report(study_dir: &Path, sensitivity_dir: &Path) -> Result<Vec<Path
         let _ = writeln!(md, "![Fig. {num}](fig{num}.svg)\n");
         files.push(file);
     }
-    let readme = study_dir.join("README.md");
-    std::fs::write(&readme, md).map_err(|e| format!("{}: {e}", readme.display()))?;
-    files.push(readme);
     Ok(files)
 }

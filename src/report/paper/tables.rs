@@ -185,9 +185,67 @@ pub const CASE_IV: [&str; 4] = ["IV-1", "IV-2", "IV-3", "IV-4"];
 /// Case I cases with the mu_d of IV-1..IV-4 (with side load).
 pub const CASE_I_SL: [&str; 4] = ["I-2", "I-3", "I-4", "I-5"];
 
+/// A source of PI values: `(case, pi 1-15) -> value`.
+pub type Lookup<'a> = dyn Fn(&str, usize) -> Option<f64> + 'a;
+
+/// The PIs whose cells are counted when a set of numbers is compared with Tables 4-6: all but
+/// PI 4 (the axial impulse is the weight times the time in every case) and PIs 13/14 (one
+/// sample of an oscillating whirl rate at t_end, their sign flips), as in the calibration.
+pub const COMPARED_PIS: [usize; 12] = [1, 2, 3, 5, 6, 7, 8, 9, 10, 11, 12, 15];
+
+/// How close a set of numbers comes to the paper's tables over some cells.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Agreement {
+    /// Cells compared (a published value for each).
+    pub cells: usize,
+    /// Cells within 30 % of the paper's value.
+    pub within_30_percent: usize,
+    /// Median over the cells of |ln(ours / paper)|; a missing value or a ratio <= 0 counts as
+    /// infinitely far.
+    pub median_abs_log_ratio: f64,
+}
+
+/// Compare `ours` with the paper on PIs [`COMPARED_PIS`] of `cases` (those with a published
+/// value; a missing one of ours counts as a cell outside 30 %).
+pub fn agreement(ours: &Lookup, cases: &[&str]) -> Agreement {
+    let mut logs = Vec::new();
+    let mut within = 0;
+    for c in cases {
+        for pi in COMPARED_PIS {
+            let Some(p) = paper_value(c, pi) else { continue };
+            let o = ours(c, pi).unwrap_or(f64::NAN);
+            within += usize::from(((o - p) / p).abs() <= 0.3);
+            let r = o / p;
+            logs.push(if r > 0.0 { r.ln().abs() } else { f64::INFINITY });
+        }
+    }
+    logs.sort_by(f64::total_cmp);
+    let n = logs.len();
+    let median = if n == 0 { f64::NAN } else { 0.5 * (logs[(n - 1) / 2] + logs[n / 2]) };
+    Agreement { cells: n, within_30_percent: within, median_abs_log_ratio: median }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn agreement_counts_cells_and_takes_the_median() {
+        // The paper against itself: every cell, all within, median 0.
+        let paper = |c: &str, pi: usize| paper_value(c, pi);
+        let all: Vec<&str> = TABLES.iter().flat_map(|t| t.cases.iter().copied()).collect();
+        let a = agreement(&paper, &all);
+        assert_eq!((a.cells, a.within_30_percent, a.median_abs_log_ratio), (180, 180, 0.0));
+        // Case II at x1.5 but PI 1 at x1.2: 3 of 36 within; the median is ln 1.5.
+        let off = |c: &str, pi: usize| Some(paper_value(c, pi)? * if pi == 1 { 1.2 } else { 1.5 });
+        let a = agreement(&off, &CASE_II);
+        assert_eq!((a.cells, a.within_30_percent), (36, 3));
+        assert!((a.median_abs_log_ratio - 1.5f64.ln()).abs() < 1e-12);
+        // Missing or sign-flipped values are outside, infinitely far; IV-3 has no paper cell.
+        let flip = |c: &str, pi: usize| if pi < 12 { None } else { Some(-paper_value(c, pi)?) };
+        let a = agreement(&flip, &["I-1", "IV-3"]);
+        assert_eq!((a.cells, a.within_30_percent, a.median_abs_log_ratio), (12, 0, f64::INFINITY));
+    }
 
     #[test]
     fn paper_lookup_and_case_iv_aliases() {

@@ -3,11 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::tables::{paper_value, CASE_I, CASE_II, CASE_III, CASE_IV, CASE_I_SL, TABLE3};
+use super::tables::{paper_value, Lookup, CASE_I, CASE_II, CASE_III, CASE_IV, CASE_I_SL, TABLE3};
 use crate::report::format::fmt_num;
-
-/// A source of PI values: `(case, pi 1-15) -> value`.
-pub type Lookup<'a> = dyn Fn(&str, usize) -> Option<f64> + 'a;
 
 /// One trend of the paper and whether it holds for a set of numbers.
 #[derive(Debug, Clone)]
@@ -291,6 +288,15 @@ pub fn trends(ours: &Lookup, ours_bw: &Lookup) -> Vec<Trend> {
         })
         .collect()
 }
+/// A trend verdict as the report writes it.
+pub fn verdict(v: Option<bool>) -> &'static str {
+    match v {
+        Some(true) => "holds",
+        Some(false) => "does not hold",
+        None => "n/a",
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
