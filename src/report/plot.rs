@@ -478,6 +478,38 @@ mod tests {
     }
 
     #[test]
+    fn log_ticks_are_1_2_5_per_decade_and_thin_out_over_many_decades() {
+        // Fig. 27's damping axis, 0.876 to 87.6 N s/mm: 1-2-5 labels, 1..9 grid.
+        let t = log_ticks(0.8, 100.0, 8);
+        assert_eq!(t.labels, [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]);
+        assert_eq!(t.grid.len(), 2 + 9 + 9 + 1); // 0.8, 0.9; 1..9; 10..90; 100
+        let labels: Vec<String> = t.labels.iter().map(|v| tick_label(*v)).collect();
+        assert_eq!(labels, ["1", "2", "5", "10", "20", "50", "100"]);
+        // Five decades: 1-2-5 would be 16 labels, so decades only.
+        let t = log_ticks(1e-3, 1e2, 8);
+        assert_eq!(t.labels.len(), 6);
+        assert!(t
+            .labels
+            .iter()
+            .zip([1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0])
+            .all(|(a, b)| (a / b - 1.0).abs() < 1e-12));
+        // Twenty decades: every third decade (7 labels), grid on decades only.
+        let t = log_ticks(1e-10, 1e10, 8);
+        assert!(t.labels.len() <= 8 && t.labels.len() >= 2, "{:?}", t.labels);
+        assert!(t.labels.iter().all(|v| (v.log10().round() as i32).rem_euclid(3) == 0));
+        assert_eq!(t.grid.len(), 21);
+        // Inside one decade: 1..9 mantissas; inside a factor 1.3: the ends.
+        assert_eq!(log_ticks(2.5, 9.5, 8).labels, [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+        assert_eq!(log_ticks(3.1, 4.0, 8).labels, [3.1, 4.0]);
+        assert!(log_ticks(-1.0, 10.0, 8).labels.is_empty());
+        // Labels are short, never 1.58 or 2.51.
+        assert_eq!(
+            [tick_label(0.5), tick_label(0.02), tick_label(2e-5), tick_label(1e6), tick_label(3.5)],
+            ["0.5", "0.02", "2e-5", "1e6", "3.5"]
+        );
+    }
+
+    #[test]
     fn decimation_keeps_extremes() {
         let pts: Vec<(f64, f64)> = (0..10_000)
             .map(|i| (i as f64, if i == 4321 { 99.0 } else { (i as f64).sin() }))

@@ -87,11 +87,8 @@ pub fn section(md: &mut String, machines: &[MachineRun], calibrated_dir: &Path) 
     for m in machines {
         let _ = write!(md, " {} |", m.label);
     }
-    let _ = write!(
-        md,
-        " {} machine's numbers |\n|---|---|---|",
-        machines.last().map_or("", |m| m.label)
-    );
+    let last = machines.last().map_or("", |m| m.label);
+    let _ = write!(md, " numbers ({last}) |\n|---|---|---|");
     for _ in machines {
         let _ = write!(md, "---|");
     }

@@ -156,7 +156,7 @@ fn intro(md: &mut String, s: &Study) {
          (`studies/reference-machine.toml`, `/work/shared/reference-machine.md`), beside the \
          paper's Tables 4-6 and Figs. 23-30. Every verdict below is computed from \
          `indices.csv` and the sensitivity study's CSV by `catcher report paper`; typed in \
-         (`src/report/paper.rs`) are only the paper's own numbers and the wording of the \
+         (`src/report/paper/tables.rs`, `sensitivity.rs`) are only the paper's own numbers and the wording of the \
          reasons.\n"
     );
     match model_state(s.dir) {
