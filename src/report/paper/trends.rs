@@ -39,8 +39,6 @@ fn fmt_list(v: &[f64]) -> String {
     v.iter().map(|x| fmt_num(*x)).collect::<Vec<_>>().join(", ")
 }
 
-/// A number with about four significant digits.
-
 /// Evaluate one claim on a lookup: `(holds, detail)` or None when a value is missing.
 type Check = fn(&Lookup, Option<&Lookup>) -> Option<(bool, String)>;
 
