@@ -10,13 +10,17 @@
 //!   the speed-dependent stiffness table, Palmgren drag (Eqs. 14-16).
 //! * [`drop`]: the rotor-drop simulator (paper section 2 and Appendix A).
 //! * [`objective`]: black-box objectives over a bounded design space.
-//! * [`optim`]: the optimisation driver and the optimisers.
+//! * [`sampling`]: Latin hypercubes and the Sobol sequence (below `optim`, `surrogate`,
+//!   `study` and `uncertainty`).
+//! * [`optim`]: the optimisation driver, the optimisers and their catalogue.
+//! * [`benchmark`]: test problems, the peers' figures and the optimiser benchmark.
 //! * [`surrogate`]: Kriging, RBF and quadratic response surfaces.
 //! * [`study`]: parallel parameter studies with resume.
 //! * [`report`]: CSV, SVG plots and markdown reports.
 #![warn(missing_docs)]
 
 pub mod bearing;
+pub mod benchmark;
 pub mod calibrate;
 pub mod design;
 pub mod drop;
@@ -26,6 +30,7 @@ pub mod machine;
 pub mod objective;
 pub mod optim;
 pub mod report;
+pub mod sampling;
 pub mod study;
 pub mod surrogate;
 pub mod uncertainty;

@@ -139,6 +139,22 @@ fn help_explains_every_command() {
 }
 
 #[test]
+fn optimiser_lists_in_help_come_from_the_catalogue() {
+    use catcher::optim::catalogue::methods;
+    for (cmd, multi) in [("optimise", false), ("pareto", true)] {
+        let (code, out, _) = catcher(&[cmd, "--help"]);
+        assert_eq!(code, 0);
+        // Each method of the right kind is listed, its key first on its line.
+        let listed: Vec<&str> = out.lines().filter_map(|l| l.split_whitespace().next()).collect();
+        for m in methods(multi) {
+            assert!(listed.contains(&m.key), "{} missing from {cmd} --help:\n{out}", m.key);
+        }
+        let other = if multi { "nelder-mead" } else { "nsga2" };
+        assert!(!listed.contains(&other), "{other} listed by {cmd} --help:\n{out}");
+    }
+}
+
+#[test]
 fn evaluate_json_on_fresh_samples_has_the_documented_keys() {
     let dir = std::env::temp_dir().join(format!("catcher-cli-sampled-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

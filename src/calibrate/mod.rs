@@ -34,7 +34,7 @@ use crate::drop::OUTPUT_NAMES;
 use crate::machine::{apply_override, load_table_with_root, lookup, Machine};
 use crate::objective::cache::Cache;
 use crate::objective::spec::Scale;
-use crate::objective::{Evaluation, Objective, Variable, SIMULATOR_VERSION};
+use crate::objective::{Evaluation, Problem, Variable, SIMULATOR_VERSION};
 
 /// One fitted machine key.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -85,9 +85,10 @@ pub struct CalibrationSpec {
     /// One line of description.
     #[serde(default)]
     pub description: String,
-    /// A single-objective optimiser of `optim::registry` (default `cma-es`).
+    /// A single-objective optimiser of [`crate::optim::catalogue`] (default `cma-es`), or an
+    /// `[optimizer]` table with `method` and the method's settings.
     #[serde(default = "d_optimizer")]
-    pub optimizer: String,
+    pub optimizer: crate::optim::catalogue::OptimizerChoice,
     /// Evaluations (each runs every fit case).
     #[serde(default = "d_budget")]
     pub budget: usize,
@@ -123,7 +124,7 @@ pub struct CalibrationSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
-fn d_optimizer() -> String {
+fn d_optimizer() -> crate::optim::catalogue::OptimizerChoice {
     "cma-es".into()
 }
 fn d_budget() -> usize {
@@ -255,7 +256,8 @@ impl Calibration {
         if spec.loss != "log" {
             return Err(ferr(path, "loss", format!("\"{}\"", spec.loss), "only \"log\" is known"));
         }
-        crate::optim::registry::single_objective(&spec.optimizer)
+        spec.optimizer
+            .build(false)
             .map_err(|e| ferr(path, "optimizer", format!("\"{}\"", spec.optimizer), e))?;
         if spec.budget == 0 {
             return Err(ferr(path, "budget", 0, "needs at least 1 evaluation"));
@@ -701,7 +703,7 @@ pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>
 }
 
 /// The optimisation problem on the unit box: one objective, the loss.
-impl Objective for Calibration {
+impl Problem for Calibration {
     fn name(&self) -> String {
         self.spec.name.clone()
     }
@@ -833,7 +835,7 @@ impl Calibration {
             initial_points: vec![self.unit(&self.initial)],
             target: None,
         };
-        let optimizer = crate::optim::registry::single_objective(&self.spec.optimizer)?;
+        let optimizer = self.spec.optimizer.build(false)?;
         let mut driver = Driver::new(self, settings);
         let mut replayed = 0;
         if let Some(dir) = out {

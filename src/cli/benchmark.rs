@@ -2,10 +2,11 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
-use catcher::optim::benchmark::{run_benchmarks, standard_problems, BenchEntry, BenchmarkConfig};
+use catcher::benchmark::multi;
+use catcher::benchmark::single::{
+    catalogue_entries, run_benchmarks, standard_problems, BenchEntry, BenchmarkConfig,
+};
 use catcher::optim::cmaes::{Boundary, CmaEs, Rates};
-use catcher::optim::ego::surrogate_optimizers;
-use catcher::optim::mo_benchmark;
 
 #[derive(Clone, Debug, ValueEnum)]
 pub enum Suite {
@@ -42,35 +43,21 @@ pub struct BenchmarkArgs {
     extended: bool,
 }
 
-/// Peer of each surrogate method in shared/peers.md.
-fn surrogate_peer(name: &str) -> Option<&'static str> {
-    match name {
-        "EGO" | "EGO (q = 4)" => Some("egobox Egor"),
-        "TR-RSM" => Some("nlopt BOBYQA"),
-        _ => None,
-    }
-}
-
 pub fn run(a: BenchmarkArgs) -> Result<ExitCode, String> {
     match a.suite {
         Suite::Optimisers => {
-            let mut cfg = BenchmarkConfig { seeds: seeds(a.seeds)?, ..Default::default() };
-            if !a.no_surrogates {
-                for (name, make) in surrogate_optimizers() {
-                    let mut e = BenchEntry::new(&name, 200, make);
-                    if let Some(p) = surrogate_peer(&name) {
-                        e = e.with_peer(p);
-                    }
-                    cfg.optimizers.push(e);
-                }
-            }
+            let cfg = BenchmarkConfig {
+                seeds: seeds(a.seeds)?,
+                optimizers: catalogue_entries(!a.no_surrogates),
+                ..Default::default()
+            };
             let rows = run_benchmarks(&cfg);
             let mo = if a.single_only {
                 Vec::new()
             } else if a.extended {
-                mo_benchmark::run_mo_benchmarks_extended(&cfg.seeds)
+                multi::run_mo_benchmarks_extended(&cfg.seeds)
             } else {
-                mo_benchmark::run_mo_benchmarks(&cfg.seeds)
+                multi::run_mo_benchmarks(&cfg.seeds)
             };
             if a.json {
                 let mut all: Vec<serde_json::Value> =
@@ -81,7 +68,7 @@ pub fn run(a: BenchmarkArgs) -> Result<ExitCode, String> {
                 print!("{}", cfg.format_table(&rows));
                 if !mo.is_empty() {
                     println!();
-                    print!("{}", mo_benchmark::format_table(&mo));
+                    print!("{}", multi::format_table(&mo));
                 }
             }
         }

@@ -9,6 +9,7 @@ use catcher::design::optimise::OptimiseStudy;
 use catcher::optim::Problem;
 
 #[derive(Args, Debug)]
+#[command(after_help = catcher::optim::catalogue::help(false))]
 pub struct OptimiseArgs {
     /// Optimisation study file (TOML), e.g. studies/optimal-damping.toml.
     study: PathBuf,

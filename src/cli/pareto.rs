@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use catcher::design::pareto::{front_json, ParetoStudy};
 
 #[derive(Args, Debug)]
+#[command(after_help = catcher::optim::catalogue::help(true))]
 pub struct ParetoArgs {
     /// Pareto study file (TOML), e.g. studies/drop-pareto.toml.
     study: PathBuf,

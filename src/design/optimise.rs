@@ -9,9 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::history::{load_json, prepare_output, save_json, write_csv, Checkpoint};
 use crate::objective::DesignProblem;
-use crate::optim::{
-    optimize_with, registry, Driver, History, Problem, Record, RunResult, RunSettings,
-};
+use crate::optim::catalogue::{OptimizerChoice, Table};
+use crate::optim::{optimize_with, Driver, History, Problem, Record, RunResult, RunSettings};
 use crate::surrogate::kriging::{Kriging, KrigingSettings};
 
 /// An optimisation study file.
@@ -25,8 +24,9 @@ pub struct OptimiseSpec {
     pub description: String,
     /// Objective file, relative to the study file.
     pub objective: String,
-    /// Optimiser name (see `optim::registry`).
-    pub optimizer: String,
+    /// The optimiser: a key of [`crate::optim::catalogue`] (`optimizer = "ego"`), or an
+    /// `[optimizer]` table with `method` and the method's settings.
+    pub optimizer: OptimizerChoice,
     /// Evaluation budget (designs; each design runs every scenario of the objective).
     pub budget: usize,
     /// Seed.
@@ -45,9 +45,10 @@ pub struct OptimiseSpec {
     /// report shows the spread of its answer and not one seed's luck. Empty (default): none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub seeds: Vec<u64>,
-    /// EGO options (only with `optimizer = "ego"`).
+    /// EGO's settings (only with EGO; the older place of `[optimizer]`'s settings): fields of
+    /// [`crate::optim::ego::EgoSettings`], and `kernel = "squared-exponential" | "matern52"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ego: Option<EgoOptions>,
+    pub ego: Option<Table>,
     /// Rerun the optimum (and the sweep's best) under other conditions, e.g. other drop
     /// phases, and tabulate them: is the optimum robust or an accident of one drop?
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -96,63 +97,25 @@ impl Robustness {
     }
 }
 
-/// The `[ego]` table of a study: [`crate::optim::ego::EgoSettings`] fields a study may set.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EgoOptions {
-    /// [`crate::optim::ego::EgoSettings::estimate_nugget`].
-    #[serde(default)]
-    pub estimate_nugget: bool,
-    /// [`crate::optim::ego::EgoSettings::exploit_last`].
-    #[serde(default)]
-    pub exploit_last: usize,
-    /// [`crate::optim::ego::EgoSettings::n_init`].
-    #[serde(default)]
-    pub n_init: Option<usize>,
-    /// [`crate::optim::ego::EgoSettings::trego`] (default on).
-    #[serde(default)]
-    pub trego: Option<bool>,
-    /// Kernel of the objective model: `"squared-exponential"` (default) or `"matern52"`.
-    #[serde(default)]
-    pub kernel: Option<String>,
-    /// [`crate::optim::ego::EgoSettings::composite`] (default on): model the parts of an
-    /// objective with `max_of` separately.
-    #[serde(default)]
-    pub composite: Option<bool>,
-}
-
 impl OptimiseSpec {
-    /// The optimiser the study names, with its options.
+    /// The optimiser the study names, with its settings.
     pub fn optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String> {
-        match (&self.ego, self.optimizer.as_str()) {
-            (Some(e), "ego") => {
-                let mut st = crate::optim::ego::EgoSettings {
-                    estimate_nugget: e.estimate_nugget,
-                    exploit_last: e.exploit_last,
-                    n_init: e.n_init,
-                    ..Default::default()
-                };
-                if let Some(t) = e.trego {
-                    st.trego = t;
-                }
-                if let Some(c) = e.composite {
-                    st.composite = c;
-                }
-                use crate::surrogate::kriging::Kernel;
-                match e.kernel.as_deref() {
-                    None | Some("squared-exponential") => {}
-                    Some("matern52") => st.kriging.kernel = Kernel::Matern52,
-                    Some(k) => {
-                        return Err(format!(
-                            "[ego] kernel = {k:?}: use \"squared-exponential\" or \"matern52\""
-                        ))
-                    }
-                }
-                Ok(Box::new(crate::optim::ego::Ego { settings: st }))
+        let key = self.optimizer.method(false)?.key;
+        let (table, extra) = match (&self.ego, key) {
+            (None, _) => ("[optimizer]", Table::new()),
+            (Some(t), "ego") => ("[ego]", t.clone()),
+            (Some(_), _) => {
+                return Err(format!("[ego] options given for optimizer = {:?}", key));
             }
-            (Some(_), o) => Err(format!("[ego] options given for optimizer = {o:?}")),
-            (None, o) => registry::single_objective(o),
-        }
+        };
+        self.optimizer.build_with(false, &extra).map_err(|e| format!("{table} {e}"))
+    }
+
+    /// Whether the optimiser models each part of a `max_of` objective on its own (EGO's
+    /// composite criterion, unless its settings turn it off).
+    pub fn models_objective_parts(&self) -> bool {
+        let extra = self.ego.clone().unwrap_or_default();
+        self.optimizer.method(false).is_ok_and(|m| (m.models_parts)(&self.optimizer.merged(&extra)))
     }
 }
 
@@ -254,8 +217,9 @@ impl OptimiseStudy {
             ));
         }
         let problem = DesignProblem::load(objective).map_err(|e| e.to_string())?;
-        spec.optimizer()
-            .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
+        spec.optimizer().map_err(|e| {
+            format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer.key())
+        })?;
         if spec.budget == 0 {
             return Err(format!("{}: budget = 0: must be at least 1", path.display()));
         }
@@ -517,8 +481,9 @@ mod tests {
             spec("seeds = [1, 2, 3]\n[ego]\nestimate_nugget = true\nexploit_last = 4\n").unwrap();
         assert_eq!(s.seeds, vec![1, 2, 3]);
         let e = s.ego.clone().unwrap();
-        assert!(e.estimate_nugget && e.exploit_last == 4 && e.n_init.is_none());
+        assert_eq!(e["exploit_last"].as_integer(), Some(4));
         assert_eq!(s.optimizer().unwrap().name(), "EGO");
+        assert!(s.models_objective_parts());
         // Round trip through the resume key's serialisation.
         let back: OptimiseSpec = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
         assert_eq!(back, s);
@@ -526,7 +491,22 @@ mod tests {
         let mut b = s.clone();
         b.optimizer = "brent".into();
         assert!(b.optimizer().err().unwrap().contains("[ego] options"));
-        assert!(spec("[ego]\nnugget = 1\n").is_err());
+        assert!(!b.models_objective_parts());
+        let e = spec("[ego]\nnugget = 1\n").unwrap().optimizer().err().unwrap();
+        assert!(e.contains("[ego] `nugget` = 1: unknown setting"), "{e}");
+        let off = spec("[ego]\ncomposite = false\nkernel = \"matern52\"\n").unwrap();
+        assert!(off.optimizer().is_ok() && !off.models_objective_parts());
+        // The settings of any method, in an [optimizer] table; the old spellings load.
+        let t =
+            "name = \"t\"\nobjective = \"o.toml\"\nbudget = 15\n[optimizer]\nmethod = \"SRBF\"\n";
+        let mut s2: OptimiseSpec = toml::from_str(&format!("{t}n_init = 4\n")).unwrap();
+        assert_eq!(s2.optimizer().unwrap().name(), "SRBF");
+        s2.optimizer = OptimizerChoice::Table {
+            method: "cma-es".into(),
+            settings: toml::from_str("sigma = 1").unwrap(),
+        };
+        let e = s2.optimizer().err().unwrap();
+        assert!(e.starts_with("[optimizer] `sigma` = 1: unknown setting"), "{e}");
         // Without the table nothing changes.
         let plain = spec("").unwrap();
         assert!(plain.seeds.is_empty() && plain.ego.is_none());

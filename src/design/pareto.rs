@@ -42,19 +42,10 @@ use serde::{Deserialize, Serialize};
 use super::history::{load_json, prepare_output, save_json, write_csv, Checkpoint};
 use crate::drop::{simulate, DropResult, RunOptions};
 use crate::objective::DesignProblem;
-use crate::optim::nsga2::Nsga2;
-use crate::optim::parego::ParEgo;
+use crate::optim::catalogue::{OptimizerChoice, Table};
 use crate::optim::pareto::{front, hypervolume};
-use crate::optim::random::RandomSearch;
 use crate::optim::{optimize_with, Driver, History, Optimizer, Problem, RunResult, RunSettings};
 use crate::surrogate::kriging::{Kriging, KrigingSettings, Trend};
-
-/// The multi-objective optimisers' names, with one line each.
-pub const OPTIMIZERS: [(&str, &str); 3] = [
-    ("parego", "ParEGO: Kriging on random Chebyshev scalarisations (batches in parallel)"),
-    ("nsga2", "NSGA-II: non-dominated sorting genetic algorithm (population = `population`)"),
-    ("random", "uniform random search (a baseline)"),
-];
 
 /// A Pareto study file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -70,9 +61,11 @@ pub struct ParetoSpec {
     pub notes: String,
     /// Objective file (with two or more objectives), relative to the study file.
     pub objective: String,
-    /// Optimiser: `parego` (default), `nsga2` or `random`.
+    /// Optimiser: a multi-objective key of [`crate::optim::catalogue`] (`parego`, the
+    /// default, `nsga2` or `random`), or an `[optimizer]` table with `method` and the
+    /// method's settings.
     #[serde(default = "parego")]
-    pub optimizer: String,
+    pub optimizer: OptimizerChoice,
     /// Evaluation budget (designs; each design runs every scenario of the objective).
     pub budget: usize,
     /// Seed of every random choice (optimiser, sensitivity trajectories).
@@ -81,7 +74,7 @@ pub struct ParetoSpec {
     /// Designs per iteration evaluated in parallel (ParEGO: one weight vector each).
     #[serde(default = "one_usize")]
     pub batch_size: usize,
-    /// NSGA-II population (default 20).
+    /// NSGA-II population (default 20; an `[optimizer]` table's `population` wins).
     #[serde(default = "twenty")]
     pub population: usize,
     /// Morris trajectories on the surrogate (default 200).
@@ -100,7 +93,7 @@ pub struct ParetoSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
-fn parego() -> String {
+fn parego() -> OptimizerChoice {
     "parego".into()
 }
 fn one() -> u64 {
@@ -122,19 +115,17 @@ fn yes() -> bool {
     true
 }
 
-/// A multi-objective optimiser by name.
-pub fn optimizer(name: &str, population: usize) -> Result<Box<dyn Optimizer>, String> {
-    Ok(match name {
-        "parego" => Box::new(ParEgo::default()),
-        "nsga2" => Box::new(Nsga2::with_population(population)),
-        "random" => Box::new(RandomSearch),
-        other => {
-            return Err(format!(
-                "unknown optimizer `{other}`; known: {}",
-                OPTIMIZERS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
-            ))
-        }
-    })
+/// The study's multi-objective optimiser: `choice` with its settings, NSGA-II's population
+/// from `population` unless the settings give one.
+pub fn optimizer(
+    choice: &OptimizerChoice,
+    population: usize,
+) -> Result<Box<dyn Optimizer>, String> {
+    let mut extra = Table::new();
+    if choice.method(true)?.key == "nsga2" {
+        extra.insert("population".into(), toml::Value::Integer(population as i64));
+    }
+    choice.build_with(true, &extra)
 }
 
 /// A loaded, validated Pareto study.
@@ -225,8 +216,9 @@ impl ParetoStudy {
             ));
         }
         let problem = DesignProblem::load(objective).map_err(|e| e.to_string())?;
-        optimizer(&spec.optimizer, spec.population)
-            .map_err(|e| format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer))?;
+        optimizer(&spec.optimizer, spec.population).map_err(|e| {
+            format!("{}: optimizer = {:?}: {e}", path.display(), spec.optimizer.key())
+        })?;
         let fail = |k: &str, v: &dyn std::fmt::Display, m: &str| {
             Err(format!("{}: {k} = {v}: {m}", path.display()))
         };
@@ -267,7 +259,7 @@ impl ParetoStudy {
             "{}\n{}\n{}\n{}\n{}\n{}\n{obj}",
             crate::objective::SIMULATOR_VERSION,
             s.objective,
-            s.optimizer,
+            s.optimizer.resume_text(),
             s.seed,
             s.batch_size,
             s.population

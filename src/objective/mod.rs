@@ -791,7 +791,7 @@ impl DesignProblem {
     }
 }
 
-impl Objective for DesignProblem {
+impl Problem for DesignProblem {
     fn name(&self) -> String {
         self.spec.name.clone()
     }
@@ -845,7 +845,7 @@ impl Objective for DesignProblem {
 /// The weighted-sum single-objective view of a [`DesignProblem`].
 pub struct Scalarized<'a>(pub &'a DesignProblem);
 
-impl Objective for Scalarized<'_> {
+impl Problem for Scalarized<'_> {
     fn name(&self) -> String {
         self.0.name()
     }
@@ -968,7 +968,7 @@ pub struct Evaluation {
 /// A design problem over a bounded box: what every optimiser minimises (re-exported as
 /// `optim::Problem`). Evaluate a design vector (in its own bounded space) to objective values,
 /// constraint values and raw outputs, or a failure with its message.
-pub trait Objective: Sync {
+pub trait Problem: Sync {
     /// Short name, for reports.
     fn name(&self) -> String;
     /// Lower and upper bound of each variable (`lower < upper`).

@@ -20,13 +20,15 @@
 //! * J. Kiefer (1953), "Sequential minimax search for a maximum", Proc. AMS 4(3), 502-506
 //!   (golden section).
 
+use serde::{Deserialize, Serialize};
+
 use super::{Driver, Optimizer, Stop};
 
 /// Settings of Brent's method.
 ///
 /// ```
 /// use catcher::optim::brent::Brent;
-/// use catcher::optim::problems::{Forrester, TestProblem};
+/// use catcher::benchmark::problems::{Forrester, TestProblem};
 /// use catcher::optim::{optimize, RunSettings};
 ///
 /// // Two rounds of restarts on sub-intervals find the global minimum of a bimodal function.
@@ -34,7 +36,7 @@ use super::{Driver, Optimizer, Stop};
 /// let run = optimize(&Forrester, &brent, RunSettings { budget: 300, ..Default::default() });
 /// assert!(run.best_record().unwrap().f() < Forrester.target());
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Brent {
     /// Absolute tolerance on the minimiser, as a fraction of the interval width
     /// (default 1e-5).
@@ -208,8 +210,8 @@ impl Optimizer for Brent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::problems::testkit::{best_on, check_common};
-    use crate::optim::problems::{Branin, Forrester, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{best_on, check_common};
+    use crate::benchmark::problems::{Branin, Forrester, Quadratic, TestProblem};
     use crate::optim::{optimize, Evaluation, Problem, RunSettings};
 
     struct OneD(fn(f64) -> Option<f64>, (f64, f64));

@@ -51,23 +51,24 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rand::Rng as _;
+use serde::{Deserialize, Serialize};
 
-use super::doe::{to_bounds, to_unit};
 use super::{Driver, Optimizer, Status, Stop};
+use crate::sampling::{to_bounds, to_unit};
 use crate::util::{rng, Rng};
 
 /// Settings of CMA-ES.
 ///
 /// ```
 /// use catcher::optim::cmaes::CmaEs;
-/// use catcher::optim::problems::Quadratic;
+/// use catcher::benchmark::problems::Quadratic;
 /// use catcher::optim::{optimize, RunSettings};
 ///
 /// let cma = CmaEs { sigma0: 0.2, ..Default::default() };
 /// let run = optimize(&Quadratic::default(), &cma, RunSettings { budget: 600, seed: 7, ..Default::default() });
 /// assert!(run.best_record().unwrap().f() < 1e-8);
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CmaEs {
     /// Initial step size in unit-box units (default 0.3).
     pub sigma0: f64,
@@ -99,7 +100,7 @@ pub struct CmaEs {
 
 /// Which step-size adaptation constants [`CmaEs`] uses (the covariance learning rates
 /// `c_1`, `c_mu`, `c_c` are the tutorial's either way).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Rates {
     /// Hansen's 2016 tutorial, Table 1: `c_sigma = (mueff + 2) / (n + mueff + 5)`, `h_sigma`
     /// on the length of `p_sigma`, `|p_sigma| / sqrt(1 - (1 - c_sigma)^(2g)) < (1.4 + 2 /
@@ -115,7 +116,7 @@ pub enum Rates {
 }
 
 /// Boundary handling of [`CmaEs`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Boundary {
     /// pycma's `BoundTransform` (`BoxConstraintsLinQuadTransformation`): every sample is
     /// mapped into the box by a periodic, piecewise linear-quadratic transform that is the
@@ -400,8 +401,8 @@ impl Optimizer for CmaEs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::problems::testkit::{best_on, check_common};
-    use crate::optim::problems::{Branin, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{batch_sizes, best_on, check_common};
+    use crate::benchmark::problems::{Branin, Quadratic, TestProblem};
 
     #[test]
     fn reaches_branin_and_quadratic() {
@@ -424,36 +425,8 @@ mod tests {
     #[test]
     fn generations_are_batches_and_ipop_doubles() {
         // 2-D: lambda = 4 + floor(3 ln 2) = 6; after a restart 12.
-        use std::sync::Mutex;
-        struct Sizes(Mutex<Vec<usize>>);
-        impl crate::optim::Problem for Sizes {
-            fn name(&self) -> String {
-                "sizes".into()
-            }
-            fn bounds(&self) -> Vec<(f64, f64)> {
-                vec![(-1.0, 1.0); 2]
-            }
-            fn evaluate(&self, x: &[f64]) -> Result<crate::optim::Evaluation, String> {
-                Ok(crate::optim::Evaluation {
-                    objectives: vec![x[0] * x[0] + x[1] * x[1]],
-                    ..Default::default()
-                })
-            }
-            fn evaluate_batch(
-                &self,
-                xs: &[Vec<f64>],
-            ) -> Vec<Result<crate::optim::Evaluation, String>> {
-                self.0.lock().unwrap().push(xs.len());
-                xs.iter().map(|x| self.evaluate(x)).collect()
-            }
-        }
-        let p = Sizes(Mutex::new(Vec::new()));
-        crate::optim::optimize(
-            &p,
-            &CmaEs::default(),
-            crate::optim::RunSettings { budget: 3000, ..Default::default() },
-        );
-        let sizes = p.0.lock().unwrap();
+        let sizes =
+            batch_sizes(&CmaEs::default(), &[(-1.0, 1.0); 2], |x| x[0] * x[0] + x[1] * x[1], 3000);
         assert_eq!(sizes[0], 6);
         assert!(sizes.contains(&12), "no IPOP restart within the budget");
         // Every generation is one batch; only the last may be cut short by the budget.

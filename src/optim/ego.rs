@@ -69,8 +69,8 @@
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::doe::{latin_hypercube, to_bounds, to_unit};
 use super::{Driver, History, Optimizer, Stop};
+use crate::sampling::{latin_hypercube, to_bounds, to_unit};
 use crate::surrogate::kriging::{Kernel, Kriging, KrigingSettings, Prediction};
 use crate::surrogate::SurrogateError;
 use crate::util::Rng;
@@ -1144,10 +1144,10 @@ pub fn surrogate_optimizers() -> Vec<(String, OptimizerFactory)> {
     ]
 }
 
-/// The test problems of `optim::problems`, for the surrogate optimisers' tests.
+/// The test problems of `benchmark::problems`, for the surrogate optimisers' tests.
 #[cfg(test)]
 pub(crate) mod test_problems {
-    pub use crate::optim::problems::{Branin, Gramacy};
+    pub use crate::benchmark::problems::{Branin, Gramacy};
 
     /// Evaluations until a feasible record reaches `target` (None if never).
     pub fn evals_to(h: &crate::optim::History, target: f64) -> Option<usize> {

@@ -5,6 +5,11 @@
 //! The problem knows nothing of optimisers and optimisers know nothing of rotors: an
 //! optimiser only calls [`Driver::evaluate`] / [`Driver::evaluate_batch`].
 //!
+//! Every method is one file here and one entry of the [`catalogue`] (its key, name,
+//! settings, benchmark runs); study files, the CLI and the benchmark ([`crate::benchmark`])
+//! find the methods there. The Pareto utilities ([`pareto`]) serve NSGA-II, ParEGO and the
+//! Pareto studies.
+//!
 //! ## Conventions
 //! * Every problem is a **minimisation** of `objectives` (an objective file that maximises
 //!   negates its value before it reaches here).
@@ -19,25 +24,20 @@
 //! * Bounds are always respected: the driver rejects (clamps, and records that it clamped)
 //!   a point outside the bounds, so an optimiser bug never evaluates outside them.
 
-pub mod benchmark;
 pub mod brent;
+pub mod catalogue;
 pub mod cmaes;
-pub mod doe;
 pub mod ego;
-pub mod mo_benchmark;
-pub mod mo_problems;
 pub mod nelder_mead;
 pub mod nsga2;
 pub mod parego;
 pub mod pareto;
-pub mod problems;
 pub mod pso;
 pub mod random;
 pub mod rbf_opt;
-pub mod registry;
 pub mod trust_region;
 
-pub use crate::objective::{Evaluation, Objective as Problem};
+pub use crate::objective::{Evaluation, Problem};
 
 use std::sync::Mutex;
 use std::time::Instant;

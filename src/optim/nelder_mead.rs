@@ -33,9 +33,10 @@ use std::sync::Mutex;
 
 use argmin::core::{CostFunction, Error, Executor, State};
 use rand::Rng as _;
+use serde::{Deserialize, Serialize};
 
-use super::doe::{to_bounds, to_unit};
 use super::{Driver, Optimizer, Status, Stop};
+use crate::sampling::{to_bounds, to_unit};
 use crate::util::rng;
 
 /// Fold a real number into `[0, 1]` by repeated reflection at 0 and 1 (a triangle wave of
@@ -56,13 +57,13 @@ pub fn fold_unit(y: f64) -> f64 {
 ///
 /// ```
 /// use catcher::optim::nelder_mead::NelderMead;
-/// use catcher::optim::problems::{Branin, TestProblem};
+/// use catcher::benchmark::problems::{Branin, TestProblem};
 /// use catcher::optim::{optimize, RunSettings};
 ///
 /// let run = optimize(&Branin, &NelderMead::default(), RunSettings { budget: 100, ..Default::default() });
 /// assert!(run.best_record().unwrap().f() < Branin.target());
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NelderMead {
     /// Edge length of the initial simplex in unit-box units (default 0.05, the analogue of scipy's 5 % perturbation).
     pub initial_step: f64,
@@ -186,8 +187,8 @@ impl Optimizer for NelderMead {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::problems::testkit::{best_on, check_common};
-    use crate::optim::problems::{Branin, Gramacy, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{best_on, check_common};
+    use crate::benchmark::problems::{Branin, Gramacy, Quadratic, TestProblem};
     use crate::optim::{optimize, RunSettings};
 
     #[test]

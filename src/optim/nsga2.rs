@@ -32,17 +32,18 @@
 use std::collections::HashSet;
 
 use rand::Rng as _;
+use serde::{Deserialize, Serialize};
 
-use super::doe::{latin_hypercube, to_bounds};
 use super::pareto::{constrained_non_dominated_sort, crowding_distance};
 use super::{Driver, Optimizer, Record, Stop};
+use crate::sampling::{latin_hypercube, to_bounds};
 use crate::util::{rng, Rng};
 
 /// Random stream of NSGA-II (so that it never shares a stream with another method).
 const STREAM: u64 = 0x4e53_4741;
 
 /// NSGA-II settings.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Nsga2 {
     /// Population size (and offspring per generation). Default 100.
     pub population: usize,
@@ -299,7 +300,7 @@ impl Optimizer for Nsga2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::mo_problems::{Bnh, KnownFront, Zdt};
+    use crate::benchmark::mo_problems::{Bnh, KnownFront, Zdt};
     use crate::optim::pareto::{front, front_objectives, hypervolume};
     use crate::optim::{optimize, RunSettings};
 

@@ -58,9 +58,9 @@ use rand::seq::SliceRandom;
 use rand::Rng as _;
 use rayon::prelude::*;
 
-use super::doe::{latin_hypercube, to_bounds, to_unit};
 use super::ego::{propose, EgoSettings};
 use super::{Driver, Optimizer, Record, Stop};
+use crate::sampling::{latin_hypercube, to_bounds, to_unit};
 use crate::util::{rng, Rng};
 
 /// Random stream of ParEGO.
@@ -652,7 +652,7 @@ impl Optimizer for ParEgo {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::mo_problems::{Bnh, KnownFront, Zdt};
+    use crate::benchmark::mo_problems::{Bnh, KnownFront, Zdt};
     use crate::optim::pareto::{front, front_objectives, hypervolume};
     use crate::optim::{optimize, RunSettings};
 

@@ -22,13 +22,14 @@ use argmin::core::{CostFunction, Error, Executor, SyncAlias};
 
 use argmin::solver::particleswarm::Particle;
 use rand::Rng as _;
+use serde::{Deserialize, Serialize};
 
-use super::doe::{to_bounds, to_unit};
 use super::{Driver, Optimizer, Status, Stop};
+use crate::sampling::{to_bounds, to_unit};
 use crate::util::rng;
 
 /// Settings of the particle swarm.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct ParticleSwarm {
     /// Swarm size; `None` gives `10 + 2 sqrt(d)` rounded (Clerc's SPSO 2006 rule).
     pub particles: Option<usize>,
@@ -138,8 +139,8 @@ impl Optimizer for ParticleSwarm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::problems::testkit::{best_on, check_common};
-    use crate::optim::problems::{Branin, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{batch_sizes, best_on, check_common};
+    use crate::benchmark::problems::{Branin, Quadratic, TestProblem};
 
     #[test]
     fn reaches_branin_and_quadratic() {
@@ -153,33 +154,8 @@ mod tests {
     #[test]
     fn swarm_is_evaluated_in_batches() {
         // The first batch is the whole swarm: 10 + 2 sqrt(2) -> 13 particles.
-        use std::sync::Mutex;
-        struct Sizes(Mutex<Vec<usize>>);
-        impl crate::optim::Problem for Sizes {
-            fn name(&self) -> String {
-                "sizes".into()
-            }
-            fn bounds(&self) -> Vec<(f64, f64)> {
-                vec![(0.0, 1.0); 2]
-            }
-            fn evaluate(&self, x: &[f64]) -> Result<crate::optim::Evaluation, String> {
-                Ok(crate::optim::Evaluation { objectives: vec![x[0] + x[1]], ..Default::default() })
-            }
-            fn evaluate_batch(
-                &self,
-                xs: &[Vec<f64>],
-            ) -> Vec<Result<crate::optim::Evaluation, String>> {
-                self.0.lock().unwrap().push(xs.len());
-                xs.iter().map(|x| self.evaluate(x)).collect()
-            }
-        }
-        let p = Sizes(Mutex::new(Vec::new()));
-        crate::optim::optimize(
-            &p,
-            &ParticleSwarm::default(),
-            crate::optim::RunSettings { budget: 39, ..Default::default() },
-        );
-        assert_eq!(*p.0.lock().unwrap(), vec![13, 13, 13]);
+        let sizes = batch_sizes(&ParticleSwarm::default(), &[(0.0, 1.0); 2], |x| x[0] + x[1], 39);
+        assert_eq!(sizes, vec![13, 13, 13]);
     }
 
     #[test]

@@ -14,8 +14,8 @@
 
 use rand::Rng as _;
 
-use super::doe::{latin_hypercube, to_bounds};
 use super::{Driver, Optimizer, Stop};
+use crate::sampling::{latin_hypercube, to_bounds};
 use crate::util::rng;
 
 /// The settings' initial points, evaluated first (a user's known designs).
@@ -37,18 +37,38 @@ impl Optimizer for RandomSearch {
     }
 
     fn run(&self, driver: &Driver) -> Result<(), Stop> {
-        let mut r = rng(driver.settings().seed, 0x5241);
-        let b = driver.settings().batch_size.max(1);
-        evaluate_initial_points(driver)?;
-        loop {
-            let xs: Vec<Vec<f64>> = (0..b)
-                .map(|_| {
-                    let u: Vec<f64> = (0..driver.dim()).map(|_| r.random::<f64>()).collect();
-                    to_bounds(&u, driver.bounds())
-                })
-                .collect();
-            driver.evaluate_batch(&xs)?;
-        }
+        uniform_points(driver, 0x5241, driver.settings().batch_size)
+    }
+}
+
+/// [`RandomSearch`] on its own random stream in batches of 10: the baseline of the
+/// multi-objective benchmark, which the peers call "random sampling".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RandomSampling;
+
+impl Optimizer for RandomSampling {
+    fn name(&self) -> String {
+        "random sampling".into()
+    }
+
+    fn run(&self, driver: &Driver) -> Result<(), Stop> {
+        uniform_points(driver, 0x5241_4e44, 10)
+    }
+}
+
+/// The settings' initial points, then uniform points of the random stream `stream` in
+/// batches of `batch` until the budget is used.
+fn uniform_points(driver: &Driver, stream: u64, batch: usize) -> Result<(), Stop> {
+    let mut r = rng(driver.settings().seed, stream);
+    evaluate_initial_points(driver)?;
+    loop {
+        let xs: Vec<Vec<f64>> = (0..batch.max(1))
+            .map(|_| {
+                let u: Vec<f64> = (0..driver.dim()).map(|_| r.random::<f64>()).collect();
+                to_bounds(&u, driver.bounds())
+            })
+            .collect();
+        driver.evaluate_batch(&xs)?;
     }
 }
 
@@ -80,8 +100,8 @@ impl Optimizer for LatinHypercubeSearch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::problems::testkit::{best_on, check_common};
-    use crate::optim::problems::{Branin, Quadratic};
+    use crate::benchmark::problems::testkit::{best_on, check_common};
+    use crate::benchmark::problems::{Branin, Quadratic};
 
     #[test]
     fn get_close_on_branin_and_quadratic() {

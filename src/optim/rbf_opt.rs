@@ -27,8 +27,8 @@
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::doe::{latin_hypercube, to_bounds, to_unit};
 use super::{Driver, Optimizer, Stop};
+use crate::sampling::{latin_hypercube, to_bounds, to_unit};
 use crate::surrogate::rbf::{Rbf, RbfKernel};
 
 /// Settings of [`StochasticRbf`].

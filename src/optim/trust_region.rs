@@ -34,8 +34,8 @@
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 
-use super::doe::{to_bounds, to_unit};
 use super::{Driver, Optimizer, Record, Stop};
+use crate::sampling::{to_bounds, to_unit};
 use crate::surrogate::quadratic::{qp_step, Quadratic, QuadraticForm};
 
 /// Settings of [`TrustRegion`].

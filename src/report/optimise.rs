@@ -337,9 +337,7 @@ pub fn write(
                     md,
                     "\nThe objective is the maximum of {} parts (`max_of` in the objective file){}. Along the feasible sweep the part that sets the objective is {}.",
                     names.len(),
-                    if study.spec.optimizer == "ego"
-                        && study.spec.ego.as_ref().and_then(|e| e.composite) != Some(false)
-                    {
+                    if study.spec.models_objective_parts() {
                         ", and EGO modelled each part with its own Kriging model, the criterion being the expected improvement of their maximum"
                     } else {
                         ""

@@ -45,12 +45,10 @@
 //! ```
 //!
 //! * [`spec`]: the study file, expansion of grids and samples, resolution of cases.
-//! * [`sobol`]: the Sobol sequence (Joe and Kuo direction numbers).
 //! * [`table`]: the CSV table (columns, reading, atomic writing).
 //! * [`runner`]: the parallel, resumable driver.
 
 pub mod runner;
-pub mod sobol;
 pub mod spec;
 pub mod table;
 

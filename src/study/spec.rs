@@ -36,9 +36,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::sobol::{sobol_points, SOBOL_MAX_DIM};
 use super::StudyError;
 use crate::machine::{Machine, Overrides};
+use crate::sampling::sobol::{sobol_points, SOBOL_MAX_DIM};
 
 /// How a range is spaced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
@@ -829,7 +829,7 @@ pub fn sample_cases(
     let d = ranges.len();
     let unit = match method {
         SampleMethod::Lhs => {
-            crate::optim::doe::latin_hypercube(count, d, &mut crate::util::rng(seed, 0))
+            crate::sampling::latin_hypercube(count, d, &mut crate::util::rng(seed, 0))
         }
         SampleMethod::Sobol => sobol_points(count, d).expect("dimension checked"),
     };

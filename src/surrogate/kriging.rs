@@ -46,7 +46,7 @@ use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 use serde::{Deserialize, Serialize};
 
 use super::{check_data, data_box, SurrogateError};
-use crate::optim::doe::latin_hypercube;
+use crate::sampling::latin_hypercube;
 
 /// Correlation kernel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -4,19 +4,19 @@
 
 use rand::Rng as _;
 
-use crate::optim::doe::latin_hypercube;
-use crate::study::sobol::{sobol_points, SOBOL_MAX_DIM};
+use crate::sampling::latin_hypercube;
+use crate::sampling::sobol::{sobol_points, SOBOL_MAX_DIM};
 
 /// How the unit-cube points of a sample set are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Sampling {
-    /// The Sobol sequence (Joe and Kuo's direction numbers, [`crate::study::sobol`]) from
+    /// The Sobol sequence (Joe and Kuo's direction numbers, [`crate::sampling::sobol`]) from
     /// its origin, each dimension XOR-ed with a random 32-bit word from the seed (a digital
     /// shift: it keeps the net property, so the first 2^k points still put one point in each
     /// interval of length 2^-k of every dimension) and moved to the centre of its 2^-32 cell.
     #[default]
     Sobol,
-    /// A random Latin hypercube ([`crate::optim::doe::latin_hypercube`]).
+    /// A random Latin hypercube ([`crate::sampling::latin_hypercube`]).
     Lhs,
     /// Independent uniform points.
     Random,

@@ -260,7 +260,7 @@ struct RobustAnalytic {
     statistic: Statistic,
 }
 
-impl crate::objective::Objective for RobustAnalytic {
+impl crate::objective::Problem for RobustAnalytic {
     fn name(&self) -> String {
         "robust-analytic".into()
     }

@@ -1,6 +1,8 @@
 //! The multi-objective benchmark: hypervolume ratios of catcher's optimisers on the test
 //! problems of [`super::mo_problems`], beside the numbers the peers measured
-//! (`/work/shared/peers.md`: pymoo NSGA-II, egobox ParEGO, random sampling).
+//! (`/work/shared/peers.md`: pymoo NSGA-II, egobox ParEGO, random sampling; typed in
+//! [`super::peers::MO_PEERS`]). The optimisers are the [`MoBench`](crate::optim::catalogue::MoBench) entries of the
+//! catalogue.
 //!
 //! The hypervolume ratio of a run after `n` evaluations is the hypervolume of the feasible
 //! non-dominated records among its first `n` evaluations (all evaluations so far, as the
@@ -18,37 +20,17 @@
 //! BNH, NSGA-II pop 100, at 500 and 2 000; ZDT1 with 6 variables at 100 and 200 for
 //! ParEGO (shared Kriging and with the minimal GP), NSGA-II pop 20 and random sampling.
 
-use rand::Rng as _;
+use std::sync::Mutex;
+
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::mo_problems::{Bnh, KnownFront, Zdt};
-use super::nsga2::Nsga2;
-use super::parego::ParEgo;
-use std::sync::Mutex;
-
-use super::pareto::{front_objectives, hypervolume, igd, non_dominated};
-use super::{optimize, Driver, Optimizer, RunSettings, Stop};
-
-/// Uniform random sampling of the box in batches of 10: the baseline.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct RandomSampling;
-
-impl Optimizer for RandomSampling {
-    fn name(&self) -> String {
-        "random sampling".into()
-    }
-    fn run(&self, driver: &Driver) -> Result<(), Stop> {
-        let mut rng = crate::util::rng(driver.settings().seed, 0x5241_4e44);
-        let b = driver.bounds().to_vec();
-        loop {
-            let xs: Vec<Vec<f64>> = (0..10)
-                .map(|_| b.iter().map(|(lo, hi)| lo + (hi - lo) * rng.random::<f64>()).collect())
-                .collect();
-            driver.evaluate_batch(&xs)?;
-        }
-    }
-}
+use super::peers::mo_peer;
+use crate::optim::catalogue::{MoSuite, CATALOGUE};
+use crate::optim::nsga2::Nsga2;
+use crate::optim::pareto::{front_objectives, hypervolume, igd, non_dominated};
+use crate::optim::{optimize, Driver, Optimizer, RunSettings, Stop};
 
 /// One row of the benchmark: one (problem, optimiser, budget).
 #[derive(Debug, Clone, Serialize)]
@@ -158,52 +140,41 @@ fn population_ratio(p: &dyn KnownFront, nsga: &Nsga2, budget: usize, seed: u64) 
     hypervolume(&nd, &p.reference_point()) / p.true_hypervolume()
 }
 
-fn cases(with_minimal_parego: bool) -> Vec<Case> {
-    let pymoo = "pymoo NSGA-II (pop 100)";
+/// Builds a test problem.
+type MakeProblem = fn() -> Box<dyn KnownFront>;
+
+/// The problems of a suite, each with the two budgets of the peers' table.
+fn suite(s: MoSuite) -> Vec<(MakeProblem, [usize; 2])> {
+    match s {
+        MoSuite::Cheap => vec![
+            (|| Box::new(Zdt::zdt1(30)), [1000, 10_000]),
+            (|| Box::new(Zdt::zdt2(30)), [1000, 10_000]),
+            (|| Box::new(Zdt::zdt3(30)), [1000, 10_000]),
+            (|| Box::new(Bnh), [500, 2000]),
+        ],
+        MoSuite::Expensive => vec![(|| Box::new(Zdt::zdt1(6)), [100, 200])],
+    }
+}
+
+/// Every [`MoBench`](crate::optim::catalogue::MoBench) of the catalogue on every problem of its suite, suite by suite.
+fn cases(extended: bool) -> Vec<Case> {
     let mut out = Vec::new();
-    for (p, lo, hi) in [
-        (Zdt::zdt1(30), 0.000, 0.969),
-        (Zdt::zdt2(30), 0.000, 0.910),
-        (Zdt::zdt3(30), 0.041, 0.976),
-    ] {
-        out.push(Case {
-            problem: Box::new(p),
-            optimizer: Box::new(Nsga2::default()),
-            budgets: vec![(1000, Some((pymoo, lo))), (10_000, Some((pymoo, hi)))],
-            population_peer: Some(Nsga2::default()),
-        });
-    }
-    out.push(Case {
-        problem: Box::new(Bnh),
-        optimizer: Box::new(Nsga2::default()),
-        budgets: vec![(500, Some((pymoo, 0.991))), (2000, Some((pymoo, 0.995)))],
-        population_peer: Some(Nsga2::default()),
-    });
-    let six = [
-        (
-            Box::new(ParEgo::default()) as Box<dyn Optimizer>,
-            ("egobox ParEGO", 0.953),
-            ("egobox ParEGO", 0.961),
-        ),
-        (
-            Box::new(Nsga2::with_population(20)),
-            ("NSGA-II pop 20", 0.000),
-            ("NSGA-II pop 20", 0.159),
-        ),
-        (Box::new(RandomSampling), ("random sampling", 0.000), ("random sampling", 0.000)),
-    ];
-    let mut six: Vec<_> = six.into_iter().collect();
-    if with_minimal_parego {
-        let egobox = (("egobox ParEGO", 0.953), ("egobox ParEGO", 0.961));
-        six.insert(1, (Box::new(ParEgo::minimal()) as Box<dyn Optimizer>, egobox.0, egobox.1));
-    }
-    for (opt, p100, p200) in six {
-        out.push(Case {
-            problem: Box::new(Zdt::zdt1(6)),
-            optimizer: opt,
-            budgets: vec![(100, Some(p100)), (200, Some(p200))],
-            population_peer: None,
-        });
+    for s in [MoSuite::Cheap, MoSuite::Expensive] {
+        for (problem, budgets) in suite(s) {
+            let runs = CATALOGUE.iter().flat_map(|m| m.mo_bench);
+            for b in runs.filter(|b| b.suite == s && (extended || !b.extended_only)) {
+                let name = problem().name();
+                out.push(Case {
+                    problem: problem(),
+                    optimizer: (b.make)(),
+                    budgets: budgets
+                        .iter()
+                        .map(|&n| (n, mo_peer(&name, b.peer, n).map(|v| (b.peer, v))))
+                        .collect(),
+                    population_peer: b.final_population.map(|f| f()),
+                });
+            }
+        }
     }
     out
 }
@@ -215,8 +186,8 @@ pub fn run_mo_benchmarks(seeds: &[u64]) -> Vec<MoRow> {
     run_cases(cases(false), seeds)
 }
 
-/// [`run_mo_benchmarks`] plus the rows of ParEGO with its minimal private GP
-/// ([`ParEgo::minimal`]) on ZDT1-6d: 16 rows, about 140 s on 2 cores for 5 seeds.
+/// [`run_mo_benchmarks`] plus the catalogue's extended runs (ParEGO with its minimal private
+/// GP, [`crate::optim::parego::ParEgo::minimal`]) on ZDT1-6d: 16 rows, about 140 s on 2 cores for 5 seeds.
 pub fn run_mo_benchmarks_extended(seeds: &[u64]) -> Vec<MoRow> {
     run_cases(cases(true), seeds)
 }
@@ -328,7 +299,7 @@ mod tests {
             peer: Some(("egobox ParEGO".into(), 0.953)),
         };
         let j = row.to_benchmark_json();
-        for k in crate::optim::benchmark::JSON_KEYS.iter().chain(&["budget", "median_hv_ratio"]) {
+        for k in crate::benchmark::single::JSON_KEYS.iter().chain(&["budget", "median_hv_ratio"]) {
             assert!(j.get(k).is_some(), "missing {k}");
         }
         assert!(j["reached"].is_null());

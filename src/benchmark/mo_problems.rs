@@ -20,7 +20,7 @@
 
 use std::f64::consts::PI;
 
-use super::{Evaluation, Problem};
+use crate::optim::{Evaluation, Problem};
 
 /// A test problem whose Pareto front is known.
 pub trait KnownFront: Problem {
@@ -121,7 +121,7 @@ impl KnownFront for Zdt {
                 vec![f1, self.f2_on_front(f1)]
             })
             .collect();
-        let nd = super::pareto::non_dominated(&curve);
+        let nd = crate::optim::pareto::non_dominated(&curve);
         let step = (nd.len() as f64 / n as f64).max(1.0);
         (0..n.min(nd.len())).map(|k| curve[nd[(k as f64 * step) as usize]].clone()).collect()
     }

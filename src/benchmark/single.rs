@@ -4,8 +4,9 @@
 //! `f* + 1e-3 max(1, |f*|)`, the best value after 50 and 100 evaluations, and the optimiser's
 //! own time per evaluation (wall time outside the objective).
 //!
-//! Both lists are open: [`derivative_free_optimizers`] and [`standard_problems`] return
-//! vectors the caller may extend (the surrogate methods append their own [`BenchEntry`]s).
+//! The optimisers, their budgets and peers are the [`Bench`] entries of the catalogue
+//! ([`catalogue_entries`]); both lists are open: [`catalogue_entries`] and
+//! [`standard_problems`] return vectors the caller may extend.
 //! The runs of a configuration are independent and run in parallel on rayon; each run is
 //! seeded, so every number except the overhead is independent of the thread count.
 //!
@@ -17,13 +18,10 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::brent::Brent;
-use super::cmaes::CmaEs;
-use super::nelder_mead::NelderMead;
+use super::peers::peers;
 use super::problems::{Branin, Forrester, Gramacy, Hartmann6, Rosenbrock2, TestProblem};
-use super::pso::ParticleSwarm;
-use super::random::{LatinHypercubeSearch, RandomSearch};
-use super::{optimize, Optimizer, RunResult, RunSettings};
+use crate::optim::catalogue::{Bench, CATALOGUE};
+use crate::optim::{optimize, Optimizer, RunResult, RunSettings};
 
 /// An optimiser of the benchmark: a name, a budget and a factory from the seed.
 pub struct BenchEntry {
@@ -35,7 +33,7 @@ pub struct BenchEntry {
     pub make: Box<dyn Fn(u64) -> Box<dyn Optimizer> + Sync + Send>,
     /// Run only on problems of this dimension (Brent: 1); `None` runs on all.
     pub only_dim: Option<usize>,
-    /// The peer method of [`peers`] to compare with, if any.
+    /// The peer method of [`peers`](super::peers::peers) to compare with, if any.
     pub peer: Option<String>,
 }
 
@@ -49,7 +47,8 @@ impl BenchEntry {
         BenchEntry { name: name.into(), budget, make: Box::new(make), only_dim: None, peer: None }
     }
 
-    /// Compare with the peer method named `peer` (a `method` of [`peers`]).
+    /// Compare with the peer method named `peer` (a `method` of
+    /// [`peers`](super::peers::peers)).
     pub fn with_peer(mut self, peer: &str) -> Self {
         self.peer = Some(peer.into());
         self
@@ -59,6 +58,19 @@ impl BenchEntry {
     pub fn only_dim(mut self, d: usize) -> Self {
         self.only_dim = Some(d);
         self
+    }
+}
+
+impl From<&Bench> for BenchEntry {
+    fn from(b: &Bench) -> Self {
+        let make = b.make;
+        BenchEntry {
+            name: b.label.into(),
+            budget: b.budget,
+            make: Box::new(make),
+            only_dim: b.only_dim,
+            peer: b.peer.map(Into::into),
+        }
     }
 }
 
@@ -74,7 +86,7 @@ pub struct BenchProblem {
 pub struct BenchmarkConfig {
     /// Seeds, one run per seed (default 1-5).
     pub seeds: Vec<u64>,
-    /// The optimisers (default [`derivative_free_optimizers`]).
+    /// The optimisers (default: the derivative-free ones of [`catalogue_entries`]).
     pub optimizers: Vec<BenchEntry>,
     /// The problems (default [`standard_problems`]).
     pub problems: Vec<BenchProblem>,
@@ -86,7 +98,7 @@ impl Default for BenchmarkConfig {
     fn default() -> Self {
         BenchmarkConfig {
             seeds: (1..=5).collect(),
-            optimizers: derivative_free_optimizers(),
+            optimizers: catalogue_entries(false),
             problems: standard_problems(),
             budget_override: None,
         }
@@ -151,20 +163,14 @@ pub struct BenchmarkRow {
     pub median_hv_ratio: Option<f64>,
 }
 
-/// The derivative-free optimisers of this module with their benchmark budgets and peers:
-/// 500 evaluations for Nelder-Mead, 2000 for the population methods and the random floor
-/// (the budget of the peer table's differential evolution and random search).
-pub fn derivative_free_optimizers() -> Vec<BenchEntry> {
-    vec![
-        BenchEntry::new("nelder-mead", 500, |_| Box::new(NelderMead::default()))
-            .with_peer("scipy Nelder-Mead"),
-        BenchEntry::new("cma-es", 2000, |_| Box::new(CmaEs::default())).with_peer("pycma CMA-ES"),
-        BenchEntry::new("particle-swarm", 2000, |_| Box::new(ParticleSwarm::default()))
-            .with_peer("scipy differential evolution"),
-        BenchEntry::new("brent", 100, |_| Box::new(Brent::default())).only_dim(1),
-        BenchEntry::new("random", 2000, |_| Box::new(RandomSearch)).with_peer("random search"),
-        BenchEntry::new("lhs", 2000, |_| Box::new(LatinHypercubeSearch)).with_peer("random search"),
-    ]
+/// Every benchmark configuration of the catalogue: the derivative-free methods' (500
+/// evaluations for Nelder-Mead, 2000 for the population methods and the random floor: the
+/// budget of the peer table's differential evolution and random search), then, with
+/// `surrogates`, the surrogate-based methods' (200).
+pub fn catalogue_entries(surrogates: bool) -> Vec<BenchEntry> {
+    let free = CATALOGUE.iter().filter(|m| !m.surrogate);
+    let surrogate = CATALOGUE.iter().filter(|m| m.surrogate && surrogates);
+    free.chain(surrogate).flat_map(|m| m.bench).map(BenchEntry::from).collect()
 }
 
 /// Branin, Hartmann-6, Gramacy, Rosenbrock-2 and the 1-D Forrester function (budgets
@@ -204,8 +210,8 @@ fn best_at(run: &RunResult, n: usize) -> f64 {
 /// parallel on rayon; every number but the overhead depends only on the configuration.
 ///
 /// ```
-/// use catcher::optim::benchmark::{run_benchmarks, BenchEntry, BenchProblem, BenchmarkConfig};
-/// use catcher::optim::problems::Branin;
+/// use catcher::benchmark::single::{run_benchmarks, BenchEntry, BenchProblem, BenchmarkConfig};
+/// use catcher::benchmark::problems::Branin;
 /// use catcher::optim::random::RandomSearch;
 ///
 /// let mut cfg = BenchmarkConfig {
@@ -279,71 +285,17 @@ pub fn run_benchmarks(cfg: &BenchmarkConfig) -> Vec<BenchmarkRow> {
         .collect()
 }
 
-/// A measured peer result from `shared/peers.md`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PeerResult {
-    /// Problem name, as [`Problem::name`](super::Problem::name) gives it.
-    pub problem: &'static str,
-    /// The peer method.
-    pub method: &'static str,
-    /// Median evaluations to the target (`None`: not reached by a majority).
-    pub median_evals: Option<f64>,
-    /// What the table says, verbatim in short.
-    pub note: &'static str,
-}
-
-/// The single-objective peer numbers of `shared/peers.md` (seeds 1-5, medians).
-pub fn peers() -> Vec<PeerResult> {
-    type PerProblem = [(Option<f64>, &'static str); 3];
-    let rows: [(&str, PerProblem); 9] = [
-        (
-            "egobox Egor",
-            [(Some(25.0), "25"), (None, "not reached (2/5)"), (Some(20.0), "20 (4/5)")],
-        ),
-        (
-            "egobox Egor + TREGO",
-            [(Some(15.0), "15"), (None, "not reached (1/5)"), (Some(17.0), "17")],
-        ),
-        ("scipy Nelder-Mead", [(Some(39.0), "39"), (Some(274.0), "274"), (Some(48.0), "48")]),
-        (
-            "scipy differential evolution",
-            [(Some(350.0), "350"), (None, "not reached in 2000 (2/5)"), (Some(485.0), "485")],
-        ),
-        (
-            "optuna TPE",
-            [(Some(291.0), "291 (4/5)"), (None, "not reached (0/5)"), (Some(1491.0), "1491 (4/5)")],
-        ),
-        ("pycma CMA-ES", [(Some(150.0), "150"), (Some(353.0), "353 (4/5)"), (None, "1 of 5")]),
-        ("nlopt BOBYQA", [(Some(20.0), "20"), (Some(58.0), "58"), (None, "-")]),
-        ("nlopt COBYLA", [(Some(30.0), "30"), (Some(49.0), "49"), (None, "stuck at 0.75")]),
-        (
-            "random search",
-            [(None, "not reached in 2000"), (None, "not reached"), (None, "not reached")],
-        ),
-    ];
-    let problems = ["branin", "hartmann6", "gramacy"];
-    rows.iter()
-        .flat_map(|(m, vals)| {
-            problems.iter().zip(vals).map(move |(p, (v, note))| PeerResult {
-                problem: p,
-                method: m,
-                median_evals: *v,
-                note,
-            })
-        })
-        .collect()
-}
-
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |v| format!("{v:.digits$}"))
 }
 
-/// A markdown table of `rows` with the corresponding peer beside each (the peer named by
-/// the optimiser's default [`BenchEntry::peer`]) and whether ours needs fewer evaluations.
+/// A markdown table of `rows` with the corresponding peer beside each (the peer of the
+/// catalogue's benchmark entry of that label) and whether ours needs fewer evaluations.
 pub fn format_table(rows: &[BenchmarkRow]) -> String {
-    let entries = derivative_free_optimizers();
-    let peer_of = |opt: &str| entries.iter().find(|e| e.name == opt).and_then(|e| e.peer.clone());
-    format_table_with(rows, &peer_of)
+    let peer_of = |opt: &str| {
+        CATALOGUE.iter().flat_map(|m| m.bench).find(|b| b.label == opt).and_then(|b| b.peer)
+    };
+    format_table_with(rows, &|o| peer_of(o).map(Into::into))
 }
 
 /// [`format_table`] with a caller-supplied map from optimiser name to peer method.
@@ -397,6 +349,9 @@ pub fn format_table_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::optim::brent::Brent;
+    use crate::optim::nelder_mead::NelderMead;
+    use crate::optim::random::RandomSearch;
 
     fn small_config() -> BenchmarkConfig {
         BenchmarkConfig {
@@ -470,11 +425,17 @@ mod tests {
     }
 
     #[test]
-    fn peers_and_table() {
-        let p = peers();
-        assert_eq!(p.len(), 27);
-        let nm = p.iter().find(|p| p.method == "scipy Nelder-Mead" && p.problem == "hartmann6");
-        assert_eq!(nm.unwrap().median_evals, Some(274.0));
+    fn catalogue_entries_and_table() {
+        // Derivative-free first, surrogates after; each label once.
+        let names: Vec<String> = catalogue_entries(true).into_iter().map(|e| e.name).collect();
+        let free: Vec<String> = catalogue_entries(false).into_iter().map(|e| e.name).collect();
+        assert_eq!(names[..free.len()], free[..]);
+        assert!(free.contains(&"nelder-mead".into()) && !free.contains(&"EGO".into()));
+        assert!(names.contains(&"EGO (q = 4)".into()));
+        let mut dedup = names.clone();
+        dedup.sort();
+        dedup.dedup();
+        assert_eq!(dedup.len(), names.len());
         let row = |opt: &str, med: Option<f64>| BenchmarkRow {
             problem: "branin".into(),
             optimizer: opt.into(),

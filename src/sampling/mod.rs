@@ -1,6 +1,12 @@
-//! Designs of experiments in the unit cube: Latin hypercube sampling.
+//! Point sets in the unit cube, below every module that samples a design space: the random
+//! Latin hypercube ([`latin_hypercube`], for the optimisers' initial designs, the surrogates'
+//! multi-start designs, parameter studies and sampled objectives) and the Sobol sequence
+//! ([`sobol`]).
 //!
-//! Points are in `[0, 1]^d`; map them to a problem's bounds with [`to_bounds`].
+//! Points are in `[0, 1]^d`; map them to a problem's bounds with [`to_bounds`] and back with
+//! [`to_unit`].
+
+pub mod sobol;
 
 use rand::seq::SliceRandom;
 use rand::Rng as _;

@@ -17,7 +17,7 @@
 
 use std::f64::consts::PI;
 
-use super::{Evaluation, Problem};
+use crate::optim::{Evaluation, Problem};
 
 /// A problem with a known global minimum, for measuring optimisers.
 pub trait TestProblem: Problem {
@@ -363,6 +363,35 @@ pub(crate) mod testkit {
                 ..Default::default()
             })
         }
+    }
+
+    /// The size of every batch `opt` asks for in a run of `budget` evaluations of `f` on
+    /// `bounds`.
+    pub fn batch_sizes(
+        opt: &dyn Optimizer,
+        bounds: &[(f64, f64)],
+        f: fn(&[f64]) -> f64,
+        budget: usize,
+    ) -> Vec<usize> {
+        struct Sizes<'a>(&'a [(f64, f64)], fn(&[f64]) -> f64, std::sync::Mutex<Vec<usize>>);
+        impl Problem for Sizes<'_> {
+            fn name(&self) -> String {
+                "sizes".into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                self.0.to_vec()
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+                single((self.1)(x))
+            }
+            fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+                self.2.lock().expect("sizes lock").push(xs.len());
+                xs.iter().map(|x| self.evaluate(x)).collect()
+            }
+        }
+        let p = Sizes(bounds, f, Default::default());
+        optimize(&p, opt, settings(budget, 1));
+        p.2.into_inner().expect("sizes lock")
     }
 
     fn settings(budget: usize, seed: u64) -> RunSettings {
