@@ -282,6 +282,33 @@ mod tests {
     use super::*;
 
     #[test]
+    fn cases_come_from_the_catalogue_suite_by_suite() {
+        let names = |ext: bool| -> Vec<(String, String, usize)> {
+            cases(ext)
+                .iter()
+                .map(|c| (c.problem.name(), c.optimizer.name(), c.budgets.len()))
+                .collect()
+        };
+        let base = names(false);
+        let nsga = "NSGA-II (pop 100)".to_string();
+        assert_eq!(base.len(), 7);
+        for (i, p) in ["ZDT1-30d", "ZDT2-30d", "ZDT3-30d", "BNH"].iter().enumerate() {
+            assert_eq!(base[i], (p.to_string(), nsga.clone(), 2));
+        }
+        let six: Vec<&str> = base[4..].iter().map(|c| c.1.as_str()).collect();
+        assert_eq!(six, ["ParEGO", "NSGA-II (pop 20)", "random sampling"]);
+        // Every budget of this table has its peer figure; NSGA-II against pymoo also
+        // measures its final population.
+        for c in cases(false) {
+            assert!(c.budgets.iter().all(|(_, p)| p.is_some()), "{}", c.problem.name());
+            assert_eq!(c.population_peer.is_some(), c.optimizer.name() == nsga);
+        }
+        let ext = names(true);
+        assert_eq!(ext.len(), 8);
+        assert_eq!(ext[5].1, "ParEGO (minimal GP)");
+    }
+
+    #[test]
     fn median_and_json_shape() {
         assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);

@@ -220,8 +220,8 @@ fn seeded_ego(seed: u64, batch: Option<usize>) -> Box<dyn Optimizer> {
     Box::new(Ego { settings: EgoSettings { seed: Some(seed), batch, ..Default::default() } })
 }
 
-/// Every method, in the order of the benchmark tables (derivative-free ones first in the
-/// single-objective table, then the surrogate-based ones).
+/// Every method, in the order of the benchmark tables (in the single-objective table the
+/// derivative-free methods come first, then the surrogate-based ones).
 pub const CATALOGUE: &[Method] = &[
     Method {
         key: "ego",
@@ -329,36 +329,6 @@ pub const CATALOGUE: &[Method] = &[
         mo_bench: &[],
     },
     Method {
-        key: "random",
-        aliases: &[],
-        name: "random",
-        summary: "uniform random search (the floor; for Pareto studies a baseline)",
-        objectives: Objectives::Both,
-        surrogate: false,
-        build: plain::<RandomSearch>,
-        models_parts: never,
-        bench: &[Bench::new("random", 2000, |_| Box::new(RandomSearch)).peer("random search")],
-        mo_bench: &[MoBench {
-            suite: MoSuite::Expensive,
-            make: || Box::new(RandomSampling),
-            peer: "random sampling",
-            final_population: None,
-            extended_only: false,
-        }],
-    },
-    Method {
-        key: "lhs",
-        aliases: &[],
-        name: "lhs",
-        summary: "Latin-hypercube search",
-        objectives: Objectives::Single,
-        surrogate: false,
-        build: plain::<LatinHypercubeSearch>,
-        models_parts: never,
-        bench: &[Bench::new("lhs", 2000, |_| Box::new(LatinHypercubeSearch)).peer("random search")],
-        mo_bench: &[],
-    },
-    Method {
         key: "parego",
         aliases: &["ParEGO"],
         name: "ParEGO",
@@ -411,6 +381,36 @@ pub const CATALOGUE: &[Method] = &[
                 extended_only: false,
             },
         ],
+    },
+    Method {
+        key: "random",
+        aliases: &[],
+        name: "random",
+        summary: "uniform random search (the floor; for Pareto studies a baseline)",
+        objectives: Objectives::Both,
+        surrogate: false,
+        build: plain::<RandomSearch>,
+        models_parts: never,
+        bench: &[Bench::new("random", 2000, |_| Box::new(RandomSearch)).peer("random search")],
+        mo_bench: &[MoBench {
+            suite: MoSuite::Expensive,
+            make: || Box::new(RandomSampling),
+            peer: "random sampling",
+            final_population: None,
+            extended_only: false,
+        }],
+    },
+    Method {
+        key: "lhs",
+        aliases: &[],
+        name: "lhs",
+        summary: "Latin-hypercube search",
+        objectives: Objectives::Single,
+        surrogate: false,
+        build: plain::<LatinHypercubeSearch>,
+        models_parts: never,
+        bench: &[Bench::new("lhs", 2000, |_| Box::new(LatinHypercubeSearch)).peer("random search")],
+        mo_bench: &[],
     },
 ];
 
