@@ -639,7 +639,8 @@ mod tests {
         assert_eq!(names.len(), n, "a name is used twice");
         for m in CATALOGUE {
             let o = (m.build)(&Table::new()).unwrap();
-            assert_eq!(o.name(), m.name, "{}", m.key);
+            // The display name (NSGA-II adds its population: "NSGA-II (pop 100)").
+            assert!(o.name().starts_with(m.name), "{}: {}", m.key, o.name());
             assert!(
                 find(m.key).is_some() && m.aliases.iter().all(|a| find(a).unwrap().key == m.key)
             );
