@@ -42,19 +42,10 @@ use serde::{Deserialize, Serialize};
 use super::pipeline::{prepare_design, resume_key, run_resumable, Resume};
 use crate::drop::{simulate, DropResult, RunOptions};
 use crate::objective::DesignProblem;
-use crate::optim::nsga2::Nsga2;
-use crate::optim::parego::ParEgo;
+use crate::optim::catalogue::{OptimizerChoice, Table};
 use crate::optim::pareto::{front, hypervolume};
-use crate::optim::random::RandomSearch;
 use crate::optim::{History, Optimizer, Problem, RunResult, RunSettings};
 use crate::surrogate::kriging::{Kriging, KrigingSettings, Trend};
-
-/// The multi-objective optimisers' names, with one line each.
-pub const OPTIMIZERS: [(&str, &str); 3] = [
-    ("parego", "ParEGO: Kriging on random Chebyshev scalarisations (batches in parallel)"),
-    ("nsga2", "NSGA-II: non-dominated sorting genetic algorithm (population = `population`)"),
-    ("random", "uniform random search (a baseline)"),
-];
 
 /// A Pareto study file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -70,9 +61,11 @@ pub struct ParetoSpec {
     pub notes: String,
     /// Objective file (with two or more objectives), relative to the study file.
     pub objective: String,
-    /// Optimiser: `parego` (default), `nsga2` or `random`.
+    /// Optimiser: a multi-objective key of [`crate::optim::catalogue`] (`parego`, the
+    /// default, `nsga2` or `random`), or an `[optimizer]` table with `method` and the
+    /// method's settings.
     #[serde(default = "parego")]
-    pub optimizer: String,
+    pub optimizer: OptimizerChoice,
     /// Evaluation budget (designs; each design runs every scenario of the objective).
     pub budget: usize,
     /// Seed of every random choice (optimiser, sensitivity trajectories).
@@ -81,7 +74,7 @@ pub struct ParetoSpec {
     /// Designs per iteration evaluated in parallel (ParEGO: one weight vector each).
     #[serde(default = "one_usize")]
     pub batch_size: usize,
-    /// NSGA-II population (default 20).
+    /// NSGA-II population (default 20; an `[optimizer]` table's `population` wins).
     #[serde(default = "twenty")]
     pub population: usize,
     /// Morris trajectories on the surrogate (default 200).
@@ -100,7 +93,7 @@ pub struct ParetoSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
-fn parego() -> String {
+fn parego() -> OptimizerChoice {
     "parego".into()
 }
 fn one() -> u64 {
@@ -122,19 +115,17 @@ fn yes() -> bool {
     true
 }
 
-/// A multi-objective optimiser by name.
-pub fn optimizer(name: &str, population: usize) -> Result<Box<dyn Optimizer>, String> {
-    Ok(match name {
-        "parego" => Box::new(ParEgo::default()),
-        "nsga2" => Box::new(Nsga2::with_population(population)),
-        "random" => Box::new(RandomSearch),
-        other => {
-            return Err(format!(
-                "unknown optimizer `{other}`; known: {}",
-                OPTIMIZERS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
-            ))
-        }
-    })
+/// The study's multi-objective optimiser: `choice` with its settings, NSGA-II's population
+/// from `population` unless the settings give one.
+pub fn optimizer(
+    choice: &OptimizerChoice,
+    population: usize,
+) -> Result<Box<dyn Optimizer>, String> {
+    let mut extra = Table::new();
+    if choice.method(true)?.key == "nsga2" {
+        extra.insert("population".into(), toml::Value::Integer(population as i64));
+    }
+    choice.build_with(true, &extra)
 }
 
 /// A loaded, validated Pareto study.
@@ -216,7 +207,7 @@ impl ParetoStudy {
         let (spec, problem) = super::read_study(path, |s: &ParetoSpec| &s.objective)?;
         super::check_run_settings(
             path,
-            (&spec.optimizer, optimizer(&spec.optimizer, spec.population)),
+            (spec.optimizer.key(), optimizer(&spec.optimizer, spec.population)),
             (spec.budget, 2),
             spec.batch_size,
             &spec.executor,
@@ -252,7 +243,8 @@ impl ParetoStudy {
         let obj = std::fs::read_to_string(&self.problem.path).unwrap_or_default();
         let (seed, batch, population) =
             (s.seed.to_string(), s.batch_size.to_string(), s.population.to_string());
-        resume_key(&[&s.objective, &s.optimizer, &seed, &batch, &population, &obj])
+        let method = s.optimizer.resume_text();
+        resume_key(&[&s.objective, &method, &seed, &batch, &population, &obj])
     }
 
     /// Run the study into `out` (created): writes `study.toml`, `history.json` (after every

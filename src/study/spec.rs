@@ -36,9 +36,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::sobol::{sobol_points, SOBOL_MAX_DIM};
 use super::StudyError;
 use crate::machine::{Machine, Overrides};
+use crate::sampling::sobol::{sobol_points, SOBOL_MAX_DIM};
 use crate::toml_io::FileError;
 
 /// How a range is spaced.
@@ -810,7 +810,7 @@ pub fn sample_cases(
     let d = ranges.len();
     let unit = match method {
         SampleMethod::Lhs => {
-            crate::optim::doe::latin_hypercube(count, d, &mut crate::util::rng(seed, 0))
+            crate::sampling::latin_hypercube(count, d, &mut crate::util::rng(seed, 0))
         }
         SampleMethod::Sobol => sobol_points(count, d).expect("dimension checked"),
     };

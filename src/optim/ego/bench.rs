@@ -1,57 +1,10 @@
-//! The surrogate-based optimisers of the benchmark table (`catcher benchmark optimisers`) as
-//! seeded factories, and the test problems of the surrogate optimisers' unit tests.
+//! The test problems of the surrogate optimisers' unit tests (the benchmark table's factories
+//! are catalogue entries: `optim::catalogue`).
 
-use super::{Ego, EgoSettings};
-use crate::optim::Optimizer;
-
-/// A named optimiser factory: seed to a boxed optimiser.
-pub type OptimizerFactory = Box<dyn Fn(u64) -> Box<dyn Optimizer> + Sync + Send>;
-
-/// The surrogate-based optimisers for the benchmark table, as `(name, seed -> optimiser)`:
-/// EGO, EGO with batches of 4 (kriging believer), the stochastic RBF method and the
-/// trust-region response-surface method, all with default settings.
-pub fn surrogate_optimizers() -> Vec<(String, OptimizerFactory)> {
-    use crate::optim::rbf_opt::{StochasticRbf, StochasticRbfSettings};
-    use crate::optim::trust_region::{TrustRegion, TrustRegionSettings};
-    vec![
-        (
-            "EGO".to_string(),
-            Box::new(|s| {
-                Box::new(Ego { settings: EgoSettings { seed: Some(s), ..Default::default() } })
-                    as Box<dyn Optimizer>
-            }) as OptimizerFactory,
-        ),
-        (
-            "EGO (q = 4)".to_string(),
-            Box::new(|s| {
-                Box::new(Ego {
-                    settings: EgoSettings { seed: Some(s), batch: Some(4), ..Default::default() },
-                }) as Box<dyn Optimizer>
-            }),
-        ),
-        (
-            "SRBF".to_string(),
-            Box::new(|s| {
-                Box::new(StochasticRbf {
-                    settings: StochasticRbfSettings { seed: Some(s), ..Default::default() },
-                }) as Box<dyn Optimizer>
-            }),
-        ),
-        (
-            "TR-RSM".to_string(),
-            Box::new(|s| {
-                Box::new(TrustRegion {
-                    settings: TrustRegionSettings { seed: Some(s), ..Default::default() },
-                }) as Box<dyn Optimizer>
-            }),
-        ),
-    ]
-}
-
-/// The test problems of `optim::problems`, for the surrogate optimisers' tests.
+/// The test problems of `benchmark::problems`, for the surrogate optimisers' tests.
 #[cfg(test)]
 pub(crate) mod test_problems {
-    pub use crate::optim::problems::{Branin, Gramacy};
+    pub use crate::benchmark::problems::{Branin, Gramacy};
 
     use crate::optim::{Evaluation, Problem};
 

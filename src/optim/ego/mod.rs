@@ -82,7 +82,6 @@ mod settings;
 pub use acquisition::{log_ei_of_max, log_expected_improvement};
 #[cfg(test)]
 pub(crate) use bench::test_problems;
-pub use bench::{surrogate_optimizers, OptimizerFactory};
 pub use driver::{fit_objective_model, Ego};
 pub use session::{history_data, propose, EgoSession, Observation, Proposal};
 pub use settings::{BatchStrategy, EgoSettings, FailureHandling, NUGGET_GRID};
