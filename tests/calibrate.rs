@@ -2,9 +2,9 @@
 //! sampling, the steady-unbalance start) and `--machine`.
 
 use catcher::drop::run::steady_unbalance;
-use catcher::drop::state::*;
 use catcher::drop::{simulate, RunOptions};
 use catcher::machine::{load_table_with_root, Machine, Overrides};
+use nalgebra::Complex;
 
 fn case(name: &str) -> String {
     format!("{}/studies/paper/case-{name}.toml", env!("CARGO_MANIFEST_DIR"))
@@ -108,21 +108,18 @@ fn output_peak_sampling_never_exceeds_the_continuous_peaks() {
     assert_eq!(a.radial_impulse_ns, b.radial_impulse_ns);
 }
 
-/// The steady-unbalance start: with contact out of reach and no gravity the flywheel stays on
-/// its orbit (its hub deflection keeps its steady size), while the default start lets it
-/// ring from zero.
-///
-/// Ignored: it fails today. The translation-only steady state leaves out the shaft's tilt,
-/// which the hub forces at d1, d2 excite: measured, the steady start's hub deflection runs
-/// 5.2e-6 .. 1.8e-5 m over the first 7 ms against a steady 3.8e-6 m. Including the tilts (a
-/// 6-complex-DOF synchronous solve with the gyroscopic terms) is the open part of the option.
+/// The steady-unbalance start: with contact out of reach and no gravity, every lateral rotor
+/// DOF (shaft, flywheel, motor; translation and tilt) stays on the steady synchronous orbit
+/// over 20 ms (13 revolutions): within 0.1 % of the largest amplitude of its kind (m or rad),
+/// the integrator's tolerance being 1e-6 relative. The default start rings from zero instead,
+/// off the orbit by about the orbit's own size.
 #[test]
-#[ignore = "the steady-unbalance start omits the shaft tilt; see the doc comment"]
 fn steady_unbalance_start_keeps_the_rotor_on_its_orbit() {
     let free = [
         ("rotor.gravity_m_per_s2", "0.0"),
         ("initial.lateral_velocity_x_m_per_s", "0.0"),
         ("initial.lateral_velocity_y_m_per_s", "0.0"),
+        ("initial.spin_angle_deg", "30.0"),
         ("catcher_bearing.radial_clearance_m", "2.0e-3"),
         ("magnetic_bearing.radial_clearance_m", "4.0e-3"),
     ];
@@ -130,24 +127,42 @@ fn steady_unbalance_start_keeps_the_rotor_on_its_orbit() {
     steady.push(("initial.state", "\"steady_unbalance\""));
     let ms = machine("III-3", &steady);
     let mr = machine("III-3", &free);
-    let z = steady_unbalance(&ms);
-    let amp = (z[1].0 - z[0].0).hypot(z[1].1 - z[0].1);
-    // Supercritical hub: the flywheel turns about its mass centre, deflection ~ e.
-    assert!(amp > 2.0e-6 && amp < 5.0e-6, "steady deflection {amp:e}");
-    let d = ms.rotor.flywheel.axial_position_m;
-    let defl = |y: &[f64]| (y[XF] - y[XR] - d * y[TYR]).hypot(y[YF] - y[YR] + d * y[TXR]);
-    let (mut s_lo, mut s_hi, mut r_lo, mut r_hi) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
-    for k in 1..=8 {
-        let t = 0.0009 * k as f64;
-        let ys = run(&ms, t, false).final_state;
-        let yr = run(&mr, t, false).final_state;
-        s_lo = s_lo.min(defl(&ys));
-        s_hi = s_hi.max(defl(&ys));
-        r_lo = r_lo.min(defl(&yr));
-        r_hi = r_hi.max(defl(&yr));
+    let orbit = steady_unbalance(&ms);
+    let amp = |k: usize| orbit.amplitude[k].norm();
+    // The hub forces are internal: the bodies' mass-weighted orbit balances the unbalance,
+    // -w^2 sum(M_b Z_b) = sum(M_b e_b w^2 e^{i (theta0 + phase_b)}) (the x components).
+    let r = &ms.rotor;
+    let th = 30f64.to_radians();
+    let a = &orbit.amplitude;
+    let mx = a[0] * r.shaft.mass_kg + a[4] * r.flywheel.mass_kg + a[8] * r.motor.mass_kg;
+    let unb = |b: &catcher::machine::spec::HubbedBodySpec| {
+        Complex::from_polar(
+            b.mass_kg * b.unbalance_eccentricity_m,
+            th + b.unbalance_phase_deg.to_radians(),
+        )
+    };
+    let want = -(unb(&r.flywheel) + unb(&r.motor));
+    assert!((mx - want).norm() < 1e-6 * want.norm(), "momentum: {mx} vs {want}");
+    // The shaft tilts too: the part the translation-only start left out.
+    assert!(amp(2).max(amp(3)) > 1e-7, "shaft tilt {:e}", amp(2).max(amp(3)));
+    let translation = [0, 1, 4, 5, 8, 9];
+    let tilt = [2, 3, 6, 7, 10, 11];
+    let scale = |ks: &[usize]| ks.iter().map(|&k| amp(k)).fold(0.0, f64::max);
+    let (st, sr) = (scale(&translation), scale(&tilt));
+    let (mut worst_steady, mut worst_rest) = (0.0f64, 0.0f64);
+    for k in 1..=4 {
+        let t = 0.005 * k as f64;
+        let (q, _) = orbit.at(t);
+        for (m, worst) in [(&ms, &mut worst_steady), (&mr, &mut worst_rest)] {
+            let y = run(m, t, false).final_state;
+            for (j, &i) in catcher::drop::initial::ROTOR_LATERAL.iter().enumerate() {
+                let s = if translation.contains(&j) { st } else { sr };
+                *worst = worst.max((y[i] - q[j]).abs() / s);
+            }
+        }
     }
-    assert!(s_lo > 0.8 * amp && s_hi < 1.2 * amp, "steady start: {s_lo:e}..{s_hi:e} vs {amp:e}");
-    assert!(r_lo < 0.6 * amp || r_hi > 1.4 * amp, "at-rest start rings: {r_lo:e}..{r_hi:e}");
+    assert!(worst_steady < 1e-3, "steady start off its orbit by {worst_steady:.2e}");
+    assert!(worst_rest > 0.3, "at-rest start rings: off the orbit by {worst_rest:.2e}");
 }
 
 /// `--machine`: the root of a case's chain is replaced, the case's own keys stay.

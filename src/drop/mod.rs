@@ -7,11 +7,13 @@
 //!   control, dense output.
 //! * [`stiff`]: the stiff race blocks of the Jacobian the IMEX method treats implicitly.
 //! * [`indices`]: the 15 performance indices.
+//! * [`initial`]: the state at t = 0 (at rest, or the steady unbalance orbit).
 //! * [`life`]: ball contact stress, fatigue damage and race temperature per drop.
 //! * [`run`]: a whole drop: loop, divergence checks, history, energy account.
 
 pub mod contact;
 pub mod indices;
+pub mod initial;
 pub mod integrator;
 pub mod life;
 pub mod model;

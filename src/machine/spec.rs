@@ -385,9 +385,9 @@ pub struct InitialSpec {
     pub spin_angle_deg: f64,
     /// The state at t = 0: `"at_rest"` (default: every body at the lateral velocity above, hubs
     /// undeflected, so the unbalance forces switch on at once) or `"steady_unbalance"` (the
-    /// levitated rotor's steady unbalance response at the initial spin added to it: flywheel
-    /// and motor on their deflected hubs, moving on their synchronous orbits; see
-    /// `drop::run::initial_state`).
+    /// levitated rotor's steady synchronous unbalance response at the initial spin added to it:
+    /// every lateral DOF of shaft, flywheel and motor, translation and tilt, on its orbit, the
+    /// MBs putting no synchronous force on the rotor; see `drop::initial`).
     #[serde(default = "d_initial_state")]
     pub state: String,
 }
