@@ -202,6 +202,7 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
     }
     let _ = writeln!(s, "\nLoss {:.4} at the start, {:.4} at the optimum. Holdout cases never enter the loss: they are simulated only at the start and at the optimum.\n", o.loss_initial, o.loss_final);
     let _ = writeln!(s, "![parity](parity.svg)\n\n![loss](loss.svg)\n");
+    trends_section(&mut s, &o.initial_outputs, &o.fitted_outputs);
     let g = &o.gn;
     let _ = writeln!(s, "## Identifiability (Gauss-Newton at the optimum)\n");
     let _ = writeln!(
@@ -275,6 +276,51 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
         let _ = writeln!(s, "\nPIs 13/14 (whirl rate at t_end, not fitted): the fitted machine has the paper's sign in {same} of {} cells.", signs.len());
     }
     s
+}
+
+/// The paper's trends (`report::paper::trends`) on the simulated cases at the start and at
+/// the optimum, beside the paper's own numbers. A trend needs every case it compares (Case IV
+/// for the side-load trends: list IV-1..IV-4 as holdout cases without measurements).
+pub fn trends_section(
+    s: &mut String,
+    initial: &BTreeMap<String, BTreeMap<String, f64>>,
+    fitted: &BTreeMap<String, BTreeMap<String, f64>>,
+) {
+    use crate::drop::PI_NAMES;
+    use crate::report::paper::trends;
+    let lookup = |outs: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, pi: usize| {
+        let name = if pi == 0 { "backward_whirl_rpm" } else { PI_NAMES.get(pi - 1)? };
+        outs.get(case).and_then(|m| m.get(name)).copied()
+    };
+    let (i, f) = (initial, fitted);
+    let start = trends(&|c: &str, pi: usize| lookup(i, c, pi), &|c: &str, _| lookup(i, c, 0));
+    let fitted = trends(&|c: &str, pi: usize| lookup(f, c, pi), &|c: &str, _| lookup(f, c, 0));
+    let yn = |b: Option<bool>| match b {
+        Some(true) => "holds",
+        Some(false) => "fails",
+        None => "n/a",
+    };
+    let _ = writeln!(s, "## The paper's trends\n\nEach trend the paper states, checked on the paper's own numbers (Tables 4-6), on the simulated cases at the start and on the calibrated machine (the checks of `catcher report paper`; n/a: a case it compares is not in this calibration).\n");
+    let _ = writeln!(s, "| | trend | paper's numbers | start | calibrated | calibrated numbers |\n|---|---|---|---|---|---|");
+    let mut due = 0;
+    let mut held = 0;
+    for (k, (a, b)) in start.iter().zip(&fitted).enumerate() {
+        if b.paper == Some(true) {
+            due += 1;
+            held += usize::from(b.ours == Some(true));
+        }
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            k + 1,
+            b.claim,
+            yn(b.paper),
+            yn(a.ours),
+            yn(b.ours),
+            b.detail.replace('|', "/")
+        );
+    }
+    let _ = writeln!(s, "\nOf the {due} trends that hold on the paper's own numbers, {held} hold on the calibrated machine.\n");
 }
 
 /// Write `screening.md` and `screening.csv`.

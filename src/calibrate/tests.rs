@@ -165,3 +165,39 @@ fn twin_experiment_recovers_the_truth_and_flags_the_idle_key() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The trends section: a machine that reproduces the paper's numbers holds every trend the
+/// paper's numbers hold, and a start without cases decides none.
+#[test]
+fn trends_section_on_the_papers_own_numbers_holds_the_papers_trends() {
+    use crate::drop::PI_NAMES;
+    use crate::report::paper::{paper_value, trends};
+    let mut fitted: BTreeMap<String, BTreeMap<String, f64>> = BTreeMap::new();
+    for c in ["I-1", "I-2", "I-3", "I-4", "I-5", "II-1", "II-2", "II-3"]
+        .into_iter()
+        .chain(["III-1", "III-2", "III-3", "III-4", "III-5", "III-6", "III-7"])
+        .chain(["IV-1", "IV-2", "IV-3", "IV-4"])
+    {
+        for (k, name) in PI_NAMES.iter().enumerate() {
+            if let Some(v) = paper_value(c, k + 1) {
+                fitted.entry(c.to_string()).or_default().insert(name.to_string(), v);
+            }
+        }
+    }
+    let none = |_: &str, _: usize| None;
+    let due = trends(&none, &none).iter().filter(|t| t.paper == Some(true)).count();
+    assert!(due >= 8, "the paper's numbers hold most of its trends ({due})");
+    let mut s = String::new();
+    report::trends_section(&mut s, &BTreeMap::new(), &fitted);
+    assert!(
+        s.contains(&format!(
+            "Of the {due} trends that hold on the paper's own numbers, {due} hold"
+        )),
+        "{s}"
+    );
+    // Every row: the start column (no cases) is n/a.
+    let rows: Vec<&str> =
+        s.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| |")).collect();
+    assert_eq!(rows.len(), trends(&none, &none).len());
+    assert!(rows.iter().all(|r| r.split(" | ").nth(3) == Some("n/a")), "{rows:?}");
+}
