@@ -15,8 +15,8 @@ use rand::Rng as _;
 
 use super::acquisition::Models;
 use super::{BatchStrategy, EgoSettings, FailureHandling, NUGGET_GRID};
-use crate::sampling::{latin_hypercube, to_bounds, to_unit};
 use crate::optim::{Evaluation, History, Record};
+use crate::sampling::{latin_hypercube, to_bounds, to_unit};
 use crate::surrogate::kriging::{Kriging, KrigingSettings};
 use crate::surrogate::SurrogateError;
 use crate::util::Rng;
