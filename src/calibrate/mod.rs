@@ -25,14 +25,13 @@ pub mod report;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::drop::OUTPUT_NAMES;
 use crate::machine::{apply_override, load_table_with_root, lookup, Machine};
-use crate::objective::cache::Cache;
+use crate::objective::cache::CountedCache;
 use crate::objective::spec::Scale;
 use crate::objective::{Evaluation, Problem, Variable};
 use crate::toml_io::FileError;
@@ -187,9 +186,7 @@ pub struct Calibration {
     pub measurements: Vec<Measurement>,
     /// The root machine file of the first case's base chain (for `calibrated-machine.toml`).
     pub root_machine: PathBuf,
-    cache: Cache,
-    simulations: AtomicUsize,
-    cache_hits: AtomicUsize,
+    cache: CountedCache,
     executor: Option<std::sync::Arc<dyn crate::executor::Executor>>,
 }
 
@@ -354,9 +351,7 @@ impl Calibration {
             cases,
             measurements,
             root_machine,
-            cache: Cache::memory(),
-            simulations: AtomicUsize::new(0),
-            cache_hits: AtomicUsize::new(0),
+            cache: CountedCache::memory(),
             executor: None,
         })
     }
@@ -373,18 +368,18 @@ impl Calibration {
 
     /// Use a cache file (created or appended) instead of the in-memory cache.
     pub fn with_cache_file(mut self, path: &Path) -> std::io::Result<Self> {
-        self.cache = Cache::open(path)?;
+        self.cache.open_file(path)?;
         Ok(self)
     }
 
     /// Drops simulated (not answered from the cache).
     pub fn simulations(&self) -> usize {
-        self.simulations.load(Ordering::SeqCst)
+        self.cache.simulations()
     }
 
     /// Drops answered from the cache.
     pub fn cache_hits(&self) -> usize {
-        self.cache_hits.load(Ordering::SeqCst)
+        self.cache.hits()
     }
 
     /// The fit cells (positive weight, fit cases), in file order.
@@ -425,16 +420,13 @@ impl Calibration {
         let m = self.machine(i, keys)?;
         let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
         let key = crate::objective::drop_cache_key(&m, t_end);
-        if let Some(v) = self.cache.get(&key) {
-            self.cache_hits.fetch_add(1, Ordering::SeqCst);
+        if let Some(v) = self.cache.lookup(&key) {
             return v;
         }
-        self.simulations.fetch_add(1, Ordering::SeqCst);
+        self.cache.count_simulations(1);
         let out = crate::objective::simulate_outputs(&m, t_end)
             .map_err(|e| format!("{}: {e}", self.cases[i].name));
-        if let Err(e) = self.cache.put(&key, &out) {
-            eprintln!("warning: cache not written: {e}");
-        }
+        self.cache.store(&key, &out);
         out
     }
 
@@ -462,8 +454,7 @@ impl Calibration {
             };
             let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
             let key = crate::objective::drop_cache_key(&m, t_end);
-            if let Some(v) = self.cache.get(&key) {
-                self.cache_hits.fetch_add(1, Ordering::SeqCst);
+            if let Some(v) = self.cache.lookup(&key) {
                 res[j] = Some(v);
                 continue;
             }
@@ -471,7 +462,7 @@ impl Calibration {
             slots.push((j, i, key));
         }
         if !requests.is_empty() {
-            self.simulations.fetch_add(requests.len(), Ordering::SeqCst);
+            self.cache.count_simulations(requests.len());
             let responses = run_collect(executor, &requests).map_err(|e| e.to_string())?;
             for ((j, i, key), r) in slots.into_iter().zip(responses) {
                 let name = &self.cases[i].name;
@@ -483,9 +474,7 @@ impl Calibration {
                     Status::Error { message } => (Err(format!("{name}: {message}")), false),
                 };
                 if cacheable {
-                    if let Err(e) = self.cache.put(&key, &out) {
-                        eprintln!("warning: cache not written: {e}");
-                    }
+                    self.cache.store(&key, &out);
                 }
                 res[j] = Some(out);
             }

@@ -19,6 +19,7 @@ use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
@@ -133,6 +134,65 @@ impl Cache {
         }
         self.map.lock().expect("cache lock").insert(key.to_string(), v.clone());
         Ok(())
+    }
+}
+
+/// A [`Cache`] with the two counters every user of it reports: drops simulated (not answered
+/// from the cache) and drops answered from the cache. The objective and the calibration
+/// both evaluate through one of these.
+pub struct CountedCache {
+    cache: Cache,
+    simulations: AtomicUsize,
+    hits: AtomicUsize,
+}
+
+impl CountedCache {
+    /// An in-memory cache (nothing written), both counters at zero.
+    pub fn memory() -> Self {
+        CountedCache {
+            cache: Cache::memory(),
+            simulations: AtomicUsize::new(0),
+            hits: AtomicUsize::new(0),
+        }
+    }
+
+    /// Replace the cache by the file at `path` (created or appended; see [`Cache::open`]);
+    /// the counters are kept.
+    pub fn open_file(&mut self, path: &Path) -> std::io::Result<()> {
+        self.cache = Cache::open(path)?;
+        Ok(())
+    }
+
+    /// The cached outcome of `key`, counted as a hit when there is one.
+    pub fn lookup(&self, key: &str) -> Option<Outcome> {
+        let v = self.cache.get(key);
+        if v.is_some() {
+            self.hits.fetch_add(1, Ordering::SeqCst);
+        }
+        v
+    }
+
+    /// Count `n` simulations the caller is about to run (cache misses).
+    pub fn count_simulations(&self, n: usize) {
+        self.simulations.fetch_add(n, Ordering::SeqCst);
+    }
+
+    /// Store an outcome; a cache that cannot be written is a warning, not a failed run (the
+    /// outcome is still returned to the caller, only the next run must simulate it again).
+    pub fn store(&self, key: &str, v: &Outcome) {
+        if let Err(e) = self.cache.put(key, v) {
+            eprintln!("warning: cache not written: {e}");
+        }
+    }
+
+    /// Drops simulated (not answered from the cache).
+    pub fn simulations(&self) -> usize {
+        self.simulations.load(Ordering::SeqCst)
+    }
+
+    /// Drops answered from the cache.
+    pub fn hits(&self) -> usize {
+        self.hits.load(Ordering::SeqCst)
     }
 }
 

@@ -22,13 +22,12 @@ pub mod spec;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-pub use cache::Cache;
+pub use cache::{Cache, CountedCache};
 pub use sampled::{SampledEvaluation, StatisticReport};
 pub use spec::{Aggregate, ObjectiveSpec, Scale, Sense};
 
@@ -134,9 +133,7 @@ pub struct DesignProblem {
     /// With an `[uncertainty]` table: the sample set (then also `scenarios`) and the
     /// statistics.
     sampled: Option<sampled::Sampled>,
-    cache: Cache,
-    simulations: AtomicUsize,
-    cache_hits: AtomicUsize,
+    cache: CountedCache,
     /// The output folder's lock, held as long as the problem writes there.
     lock: Option<std::sync::Arc<crate::lockfile::DirLock>>,
     /// Where batches of drops run when not here (see [`DesignProblem::with_executor`]).
@@ -408,9 +405,7 @@ impl DesignProblem {
             variables,
             scenarios,
             sampled,
-            cache: Cache::memory(),
-            simulations: AtomicUsize::new(0),
-            cache_hits: AtomicUsize::new(0),
+            cache: CountedCache::memory(),
             lock: None,
             executor: None,
         };
@@ -447,18 +442,18 @@ impl DesignProblem {
 
     /// Use a persistent cache file (e.g. `DIR/cache.jsonl`).
     pub fn with_cache_file(mut self, path: &Path) -> std::io::Result<Self> {
-        self.cache = Cache::open(path)?;
+        self.cache.open_file(path)?;
         Ok(self)
     }
 
     /// Simulations (or external runs) actually performed.
     pub fn simulations(&self) -> usize {
-        self.simulations.load(Ordering::SeqCst)
+        self.cache.simulations()
     }
 
     /// Evaluations answered by the cache.
     pub fn cache_hits(&self) -> usize {
-        self.cache_hits.load(Ordering::SeqCst)
+        self.cache.hits()
     }
 
     /// Number of scenarios.
@@ -561,15 +556,12 @@ impl DesignProblem {
                 let m = self.machine_for(x, scenario).map_err(|e| e.to_string())?;
                 let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
                 let key = drop_cache_key(&m, t_end);
-                if let Some(v) = self.cache.get(&key) {
-                    self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                if let Some(v) = self.cache.lookup(&key) {
                     return v;
                 }
-                self.simulations.fetch_add(1, Ordering::SeqCst);
+                self.cache.count_simulations(1);
                 let out = simulate_outputs(&m, t_end);
-                if let Err(e) = self.cache.put(&key, &out) {
-                    eprintln!("warning: cache not written: {e}");
-                }
+                self.cache.store(&key, &out);
                 out
             }
             Kind::External { command, timeout } => {
@@ -583,19 +575,16 @@ impl DesignProblem {
                     scenario.iter().map(|(k, v)| (k.clone(), (*v).into())).collect();
                 let input = serde_json::json!({"x": xs, "scenario": sc});
                 let key = self.external_key(command, *timeout, &input.to_string());
-                if let Some(v) = self.cache.get(&key) {
-                    self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                if let Some(v) = self.cache.lookup(&key) {
                     return v;
                 }
-                self.simulations.fetch_add(1, Ordering::SeqCst);
+                self.cache.count_simulations(1);
                 match external::run(command, &self.dir, &input, *timeout) {
                     // Not cached: the environment, not the design, failed.
                     Err(f) if f.transient => Err(f.message),
                     r => {
                         let out = r.map_err(|f| f.message);
-                        if let Err(e) = self.cache.put(&key, &out) {
-                            eprintln!("warning: cache not written: {e}");
-                        }
+                        self.cache.store(&key, &out);
                         out
                     }
                 }

@@ -4,7 +4,6 @@
 //! same whichever executor ran the drops.
 
 use std::collections::BTreeMap;
-use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 use super::{DesignProblem, Evaluation, Kind};
@@ -56,8 +55,7 @@ impl DesignProblem {
                 };
                 let t_end = self.spec.t_end.unwrap_or(m.simulation.end_time_s);
                 let key = super::drop_cache_key(&m, t_end);
-                if let Some(v) = self.cache.get(&key) {
-                    self.cache_hits.fetch_add(1, Ordering::SeqCst);
+                if let Some(v) = self.cache.lookup(&key) {
                     per[i][j] = Some(v);
                     continue;
                 }
@@ -66,7 +64,7 @@ impl DesignProblem {
             }
         }
         if !requests.is_empty() {
-            self.simulations.fetch_add(requests.len(), Ordering::SeqCst);
+            self.cache.count_simulations(requests.len());
             let responses = match run_collect(executor, &requests) {
                 Ok(r) => r,
                 Err(ExecutorError::Interrupted { jobs }) => {
@@ -94,9 +92,7 @@ impl DesignProblem {
                 let cacheable =
                     out.is_ok() || out.as_ref().is_err_and(|e| e.starts_with("simulation failed"));
                 if cacheable {
-                    if let Err(e) = self.cache.put(&key, &out) {
-                        eprintln!("warning: cache not written: {e}");
-                    }
+                    self.cache.store(&key, &out);
                 }
                 per[i][j] = Some(out);
             }
