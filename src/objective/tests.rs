@@ -1,5 +1,6 @@
 use super::*;
 use std::io::Write;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn tmpdir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("catcher-obj-{tag}-{}", std::process::id()));
@@ -17,7 +18,9 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
-fn objective(extra_var: &str, output: &str) -> String {
+/// The head every objective file of these tests starts with: the reference machine, a short
+/// drop and the radial support damping as the (log-scaled) variable.
+fn damping_head() -> String {
     format!(
         r#"name = "t"
 machine = "{}"
@@ -27,7 +30,14 @@ key = "support.radial_damping_n_s_per_m"
 lower = 500.0
 upper = 100000.0
 scale = "log"
-{extra_var}
+"#,
+        reference()
+    )
+}
+
+fn objective(extra_var: &str, output: &str) -> String {
+    format!(
+        r#"{}{extra_var}
 [[objectives]]
 output = "{output}"
 [[constraints]]
@@ -35,7 +45,7 @@ output = "min_air_gap_mm"
 op = ">="
 value = 0.1
 "#,
-        reference()
+        damping_head()
     )
 }
 
@@ -304,15 +314,7 @@ print(json.dumps({"outputs": {"f": max(p, q), "p": p, "q": q, "g": a}}))
 
 fn sampled_objective(uncertainty: &str, goal_stat: &str, con: &str) -> String {
     format!(
-        r#"name = "t"
-machine = "{}"
-t_end = 0.012
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
-[uncertainty]
+        r#"{}[uncertainty]
 {uncertainty}
 [[objectives]]
 output = "peak_radial_force_n"
@@ -321,7 +323,7 @@ output = "peak_radial_force_n"
 output = "min_air_gap_mm"
 {con}
 "#,
-        reference()
+        damping_head()
     )
 }
 
