@@ -102,12 +102,7 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
         println!("no performance indices: the run did not complete");
         if !r.history.is_empty() {
             // The time history up to the failure, for diagnosis (no plots, no indices).
-            let dir = a.out.clone().unwrap_or_else(|| super::default_out(&m.name));
-            std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-            let csv = dir.join("history.csv");
-            report::drop::write_history_csv(&r.history, &csv)
-                .map_err(|e| format!("{}: {e}", csv.display()))?;
-            std::fs::write(dir.join("machine.toml"), m.to_toml()).map_err(|e| e.to_string())?;
+            let (_, csv) = write_history(&a, &m, &r)?;
             println!("wrote {} (up to the failure)", csv.display());
         }
     } else {
@@ -118,12 +113,7 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             r.solver.simulated_seconds
         );
         print!("{}", report::drop::format_indices(&r));
-        let dir = a.out.clone().unwrap_or_else(|| super::default_out(&m.name));
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        let csv = dir.join("history.csv");
-        report::drop::write_history_csv(&r.history, &csv)
-            .map_err(|e| format!("{}: {e}", csv.display()))?;
-        std::fs::write(dir.join("machine.toml"), m.to_toml()).map_err(|e| e.to_string())?;
+        let (dir, csv) = write_history(&a, &m, &r)?;
         let files = report::drop::write_plots(&r, m.catcher_bearing.radial_clearance_m, &dir)
             .map_err(|e| format!("{}: {e}", dir.display()))?;
         println!("wrote {} and {} plots in {}", csv.display(), files.len(), dir.display());
@@ -135,4 +125,21 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
             ExitCode::from(1)
         }
     })
+}
+
+/// Write the time history (`history.csv`) and the resolved machine (`machine.toml`) into the
+/// output folder (`--out`, else `reports/<case name>/`), for a completed run and for a failed
+/// one alike; returns the folder and the CSV's path.
+fn write_history(
+    a: &DropArgs,
+    m: &catcher::machine::Machine,
+    r: &catcher::drop::DropResult,
+) -> Result<(PathBuf, PathBuf), String> {
+    let dir = a.out.clone().unwrap_or_else(|| super::default_out(&m.name));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let csv = dir.join("history.csv");
+    report::drop::write_history_csv(&r.history, &csv)
+        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    std::fs::write(dir.join("machine.toml"), m.to_toml()).map_err(|e| e.to_string())?;
+    Ok((dir, csv))
 }
