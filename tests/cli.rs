@@ -94,17 +94,7 @@ fn bearing_json_has_the_documented_keys() {
     assert_eq!(code, 0, "{err}");
     let v: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
     assert_eq!(v.len(), 2);
-    for k in [
-        "speed_rpm",
-        "preload_n",
-        "row_radial_stiffness_n_per_m",
-        "row_axial_stiffness_n_per_m",
-        "cb_radial_stiffness_n_per_m",
-        "cb_axial_stiffness_n_per_m",
-        "contact_angle_inner_deg",
-        "contact_angle_outer_deg",
-        "max_ball_load_n",
-    ] {
+    for k in catcher::bearing::table::JSON_KEYS {
         assert!(v[0][k].is_number(), "{k}");
     }
     // CB = both rows; stiffness falls with speed (Fig. 8).

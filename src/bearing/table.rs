@@ -18,6 +18,24 @@ pub const DEFAULT_SPEEDS_RPM: [f64; 9] =
 /// The default preloads of the table, N (the paper's cases II).
 pub const DEFAULT_PRELOADS_N: [f64; 3] = [88.96, 222.41, 355.86];
 
+/// The keys of every `catcher bearing --json` object, in [`BearingRow`]'s field order
+/// (scripts depend on them; a row serialises with exactly these).
+pub const JSON_KEYS: [&str; 13] = [
+    "speed_rpm",
+    "preload_n",
+    "row_radial_stiffness_n_per_m",
+    "row_axial_stiffness_n_per_m",
+    "cb_radial_stiffness_n_per_m",
+    "cb_axial_stiffness_n_per_m",
+    "contact_angle_inner_deg",
+    "contact_angle_outer_deg",
+    "max_ball_load_n",
+    "max_contact_pressure_inner_pa",
+    "max_contact_pressure_outer_pa",
+    "axial_deflection_m",
+    "centrifugal_force_n",
+];
+
 /// One line of the table: one speed and one preload.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BearingRow {
@@ -187,22 +205,11 @@ mod tests {
         let b = BallBearing::reference();
         let rows = bearing_table(&b, &[0.0, 40000.0], &[88.96]).unwrap();
         let v = serde_json::to_value(rows[0]).unwrap();
-        for key in [
-            "speed_rpm",
-            "preload_n",
-            "row_radial_stiffness_n_per_m",
-            "row_axial_stiffness_n_per_m",
-            "cb_radial_stiffness_n_per_m",
-            "cb_axial_stiffness_n_per_m",
-            "contact_angle_inner_deg",
-            "contact_angle_outer_deg",
-            "max_ball_load_n",
-            "max_contact_pressure_inner_pa",
-            "max_contact_pressure_outer_pa",
-            "axial_deflection_m",
-        ] {
-            assert!(v.get(key).is_some(), "missing key {key}");
-        }
+        let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        keys.sort();
+        let mut want = JSON_KEYS.to_vec();
+        want.sort();
+        assert_eq!(keys, want, "a row serialises with exactly the documented keys");
         let text = format_table(&rows);
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 3);
