@@ -115,21 +115,14 @@ count = 8
 "#,
     )
     .unwrap();
-    // Joe and Kuo's sobol.cc (and scipy's unscrambled Sobol), D = 3.
-    let expect = [
-        [0.0, 0.0, 0.0],
-        [0.5, 0.5, 0.5],
-        [0.75, 0.25, 0.25],
-        [0.25, 0.75, 0.75],
-        [0.375, 0.375, 0.625],
-        [0.875, 0.875, 0.125],
-        [0.625, 0.125, 0.875],
-        [0.125, 0.625, 0.375],
-    ];
-    for (c, e) in s.cases.iter().zip(expect) {
+    // The sampler's own points (pinned to Joe and Kuo's sobol.cc in sampling/sobol.rs), one
+    // coordinate per key in alphabetical order: the study applies them unchanged.
+    let expect = catcher::sampling::sobol::sobol_points(8, 3).unwrap();
+    assert_eq!(s.cases.len(), expect.len());
+    for (c, e) in s.cases.iter().zip(&expect) {
         // Machine keys (every key is checked at load), in alphabetical order.
         let keys = ["contact.dynamic_friction", "contact.static_friction", "initial.axial_gap_m"];
-        assert_eq!(keys.map(|k| value(c, k)), e, "{}", c.name);
+        assert_eq!(keys.map(|k| value(c, k)).as_slice(), e.as_slice(), "{}", c.name);
     }
     // Mapped to a range: lo + u (hi - lo).
     let m = sample(&d, "sobol", 1);
