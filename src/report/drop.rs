@@ -80,6 +80,19 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
         files.push(p);
         Ok(())
     };
+    // The two-series panels over time: x and y of a displacement (metres, drawn in mm), or
+    // the top and the bottom CB's value of one quantity.
+    let xy_mm =
+        |title: &str, unit: &str, fx: fn(&Sample) -> f64, fy: fn(&Sample) -> f64| {
+            Panel::new(title, "t (s)", unit)
+                .with(series(h, "x", move |s| fx(s) * mm, t))
+                .with(series(h, "y", move |s| fy(s) * mm, t))
+        };
+    let top_bottom = |title: &str, unit: &str, ft: fn(&Sample) -> f64, fb: fn(&Sample) -> f64| {
+        Panel::new(title, "t (s)", unit)
+            .with(series(h, "top", ft, t))
+            .with(series(h, "bottom", fb, t))
+    };
     // Figs. 10 / 21: orbits relative to the inner race, with the clearance circle.
     let orbit = |name: &str, fx: fn(&Sample) -> f64, fy: fn(&Sample) -> f64| {
         let step = h.len().div_ceil(8000).max(1);
@@ -113,12 +126,8 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
         "rotor-motion.svg",
         "Rotor at the CBs (Fig. 9)",
         vec![
-            Panel::new("top CB", "t (s)", "displacement (mm)")
-                .with(series(h, "x", |s| s.x_top_m * mm, t))
-                .with(series(h, "y", |s| s.y_top_m * mm, t)),
-            Panel::new("bottom CB", "t (s)", "displacement (mm)")
-                .with(series(h, "x", |s| s.x_bottom_m * mm, t))
-                .with(series(h, "y", |s| s.y_bottom_m * mm, t)),
+            xy_mm("top CB", "displacement (mm)", |s| s.x_top_m, |s| s.y_top_m),
+            xy_mm("bottom CB", "displacement (mm)", |s| s.x_bottom_m, |s| s.y_bottom_m),
         ],
         2,
     )?;
@@ -127,18 +136,10 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
         "races.svg",
         "Inner and outer races (Figs. 11-12)",
         vec![
-            Panel::new("top inner race", "t (s)", "mm")
-                .with(series(h, "x", |s| s.inner_x_top_m * mm, t))
-                .with(series(h, "y", |s| s.inner_y_top_m * mm, t)),
-            Panel::new("bottom inner race", "t (s)", "mm")
-                .with(series(h, "x", |s| s.inner_x_bottom_m * mm, t))
-                .with(series(h, "y", |s| s.inner_y_bottom_m * mm, t)),
-            Panel::new("top outer race", "t (s)", "mm")
-                .with(series(h, "x", |s| s.outer_x_top_m * mm, t))
-                .with(series(h, "y", |s| s.outer_y_top_m * mm, t)),
-            Panel::new("bottom outer race", "t (s)", "mm")
-                .with(series(h, "x", |s| s.outer_x_bottom_m * mm, t))
-                .with(series(h, "y", |s| s.outer_y_bottom_m * mm, t)),
+            xy_mm("top inner race", "mm", |s| s.inner_x_top_m, |s| s.inner_y_top_m),
+            xy_mm("bottom inner race", "mm", |s| s.inner_x_bottom_m, |s| s.inner_y_bottom_m),
+            xy_mm("top outer race", "mm", |s| s.outer_x_top_m, |s| s.outer_y_top_m),
+            xy_mm("bottom outer race", "mm", |s| s.outer_x_bottom_m, |s| s.outer_y_bottom_m),
         ],
         2,
     )?;
@@ -153,9 +154,12 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
                 |s| s.shaft_speed_rpm,
                 t,
             )),
-            Panel::new("inner race spin", "t (s)", "rpm")
-                .with(series(h, "top", |s| s.race_speed_top_rpm, t))
-                .with(series(h, "bottom", |s| s.race_speed_bottom_rpm, t)),
+            top_bottom(
+                "inner race spin",
+                "rpm",
+                |s| s.race_speed_top_rpm,
+                |s| s.race_speed_bottom_rpm,
+            ),
             Panel::new("whirl rate, top CB", "t (s)", "rpm").with(series(
                 h,
                 "",
@@ -176,15 +180,19 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
         "contact-forces.svg",
         "Contact forces (Fig. 14)",
         vec![
-            Panel::new("normal force", "t (s)", "N")
-                .with(series(h, "top", |s| s.normal_force_top_n, t))
-                .with(series(h, "bottom", |s| s.normal_force_bottom_n, t)),
-            Panel::new("friction force", "t (s)", "N")
-                .with(series(h, "top", |s| s.friction_force_top_n, t))
-                .with(series(h, "bottom", |s| s.friction_force_bottom_n, t)),
-            Panel::new("radial impulse (Fig. 15)", "t (s)", "N s")
-                .with(series(h, "top", |s| s.radial_impulse_top_ns, t))
-                .with(series(h, "bottom", |s| s.radial_impulse_bottom_ns, t)),
+            top_bottom("normal force", "N", |s| s.normal_force_top_n, |s| s.normal_force_bottom_n),
+            top_bottom(
+                "friction force",
+                "N",
+                |s| s.friction_force_top_n,
+                |s| s.friction_force_bottom_n,
+            ),
+            top_bottom(
+                "radial impulse (Fig. 15)",
+                "N s",
+                |s| s.radial_impulse_top_ns,
+                |s| s.radial_impulse_bottom_ns,
+            ),
             Panel::new("contact angle", "t (s)", "deg")
                 .with(series(h, "top", |s| s.alpha_top_deg, t).styled(Style::Points))
                 .with(series(h, "bottom", |s| s.alpha_bottom_deg, t).styled(Style::Points)),
