@@ -366,21 +366,7 @@ impl Calibration {
         self
     }
 
-    /// Use a cache file (created or appended) instead of the in-memory cache.
-    pub fn with_cache_file(mut self, path: &Path) -> std::io::Result<Self> {
-        self.cache.open_file(path)?;
-        Ok(self)
-    }
-
-    /// Drops simulated (not answered from the cache).
-    pub fn simulations(&self) -> usize {
-        self.cache.simulations()
-    }
-
-    /// Drops answered from the cache.
-    pub fn cache_hits(&self) -> usize {
-        self.cache.hits()
-    }
+    crate::objective::cache::counted_cache_accessors!();
 
     /// The fit cells (positive weight, fit cases), in file order.
     pub fn fit_cells(&self) -> Vec<&Measurement> {

@@ -196,6 +196,32 @@ impl CountedCache {
     }
 }
 
+/// The public cache accessors of a type that evaluates through a field `cache:
+/// CountedCache` (the design problem, the calibration): `with_cache_file`, `simulations`
+/// and `cache_hits`, written once here for both.
+macro_rules! counted_cache_accessors {
+    () => {
+        /// Use a cache file (created or appended, e.g. `DIR/cache.jsonl`) instead of the
+        /// in-memory cache.
+        pub fn with_cache_file(mut self, path: &std::path::Path) -> std::io::Result<Self> {
+            self.cache.open_file(path)?;
+            Ok(self)
+        }
+
+        /// Simulations (drops, or runs of an external program) actually performed, not
+        /// answered from the cache.
+        pub fn simulations(&self) -> usize {
+            self.cache.simulations()
+        }
+
+        /// Evaluations answered from the cache.
+        pub fn cache_hits(&self) -> usize {
+            self.cache.hits()
+        }
+    };
+}
+pub(crate) use counted_cache_accessors;
+
 #[cfg(test)]
 mod tests {
     use super::*;

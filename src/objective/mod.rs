@@ -440,21 +440,7 @@ impl DesignProblem {
         self
     }
 
-    /// Use a persistent cache file (e.g. `DIR/cache.jsonl`).
-    pub fn with_cache_file(mut self, path: &Path) -> std::io::Result<Self> {
-        self.cache.open_file(path)?;
-        Ok(self)
-    }
-
-    /// Simulations (or external runs) actually performed.
-    pub fn simulations(&self) -> usize {
-        self.cache.simulations()
-    }
-
-    /// Evaluations answered by the cache.
-    pub fn cache_hits(&self) -> usize {
-        self.cache.hits()
-    }
+    crate::objective::cache::counted_cache_accessors!();
 
     /// Number of scenarios.
     pub fn n_scenarios(&self) -> usize {
