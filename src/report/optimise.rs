@@ -1,11 +1,14 @@
 //! The report of an optimisation study: `README.md`, `convergence.svg`, `surrogate.svg`.
+//!
+//! [`write`] calls one function per figure and one per README section, in the order they
+//! appear in the report.
 
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
 
 use super::plot::{write_figure, Panel, Series, Style};
-use crate::design::optimise::{OptimiseOutcome, OptimiseStudy};
+use crate::design::optimise::{OptimiseOutcome, OptimiseStudy, Sweep};
 use crate::drop::PI_NAMES;
 use crate::optim::{Problem, Record};
 
@@ -19,9 +22,23 @@ fn disp(study: &OptimiseStudy, u: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The first design variable in display units (the x axis of the 1-D plots).
+fn disp0(study: &OptimiseStudy, u: &[f64]) -> f64 {
+    disp(study, u)[0]
+}
+
+/// Output `name` of a record, if it succeeded and has it.
+fn output(r: &Record, name: &str) -> Option<f64> {
+    r.result.as_ref().ok()?.outputs.get(name).copied()
+}
+
 fn objective_value(study: &OptimiseStudy, r: &Record) -> Option<f64> {
-    let g = &study.problem.spec.objectives[0];
-    r.result.as_ref().ok().and_then(|e| e.outputs.get(&g.output).copied())
+    output(r, &study.problem.spec.objectives[0].output)
+}
+
+/// `(f_b - f_ref) / |f_ref|`: how far `f_b` is from the reference (negative: better).
+fn relative_to(f_b: f64, f_ref: f64) -> f64 {
+    (f_b - f_ref) / f_ref.abs().max(1e-300)
 }
 
 /// The best feasible record of the sweep.
@@ -36,10 +53,30 @@ pub fn write(
     out: &Path,
     command: &str,
 ) -> io::Result<std::path::PathBuf> {
+    convergence_figure(study, o, out)?;
+    if study.problem.variables.len() == 1 {
+        surrogate_figure(study, o, out)?;
+    }
+    let mut md = String::new();
+    intro(&mut md, study, o, command);
+    optimum_section(&mut md, study, o);
+    how_good_section(&mut md, study, o);
+    if let Some(rb) = &o.robustness {
+        robustness_section(&mut md, study, o, rb);
+    }
+    super::population::section(&mut md, study, o, out)?;
+    files_section(&mut md);
+    let readme = out.join("README.md");
+    std::fs::write(&readme, md)?;
+    Ok(readme)
+}
+
+/// `convergence.svg`: the best feasible objective so far, every evaluation, and the dense
+/// sweep's best as a dashed line.
+fn convergence_figure(study: &OptimiseStudy, o: &OptimiseOutcome, out: &Path) -> io::Result<()> {
     let p = &study.problem;
     let obj = &p.spec.objectives[0].output;
     let h = &o.run.history;
-    // Convergence.
     let best: Vec<(f64, f64)> = h
         .best_so_far()
         .iter()
@@ -47,20 +84,16 @@ pub fn write(
         .filter(|(_, v)| v.is_finite())
         .map(|(i, v)| ((i + 1) as f64, *v))
         .collect();
-    let feas: Vec<(f64, f64)> = h
-        .records
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.feasible)
-        .map(|(i, r)| ((i + 1) as f64, r.f()))
-        .collect();
-    let infeas: Vec<(f64, f64)> = h
-        .records
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| !r.feasible && r.f().is_finite())
-        .map(|(i, r)| ((i + 1) as f64, r.f()))
-        .collect();
+    let by_eval = |keep: &dyn Fn(&Record) -> bool| -> Vec<(f64, f64)> {
+        h.records
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| keep(r))
+            .map(|(i, r)| ((i + 1) as f64, r.f()))
+            .collect()
+    };
+    let feas = by_eval(&|r| r.feasible);
+    let infeas = by_eval(&|r| !r.feasible && r.f().is_finite());
     let mut conv =
         Panel::new(format!("{} by {}", p.spec.name, o.run.optimizer), "evaluation", obj.as_str())
             .with(Series::line("best feasible so far", best).styled(Style::LinePoints))
@@ -75,135 +108,148 @@ pub fn write(
             .styled(Style::Dashed),
         );
     }
-    write_figure(&out.join("convergence.svg"), "Convergence", &[conv], 1)?;
-    // Surrogate over the variable (1-D).
-    if p.variables.len() == 1 {
-        let v = &p.variables[0];
-        let xlabel = if v.display_unit.is_empty() {
-            v.name.clone()
-        } else {
-            format!("{} ({})", v.name, v.display_unit)
-        };
-        let mut panel = Panel::new(
-            "Kriging model of the objective (mean +- 2 sd) and the evaluations",
-            xlabel,
-            obj.as_str(),
-        );
-        panel.x_log = v.scale == crate::objective::Scale::Log;
-        // The data's range: the +-2 sd band is clipped to it widened by its own size, so that
-        // the band between sparse points does not flatten the curves.
-        let data: Vec<f64> = h
+    write_figure(&out.join("convergence.svg"), "Convergence", &[conv], 1)
+}
+
+/// `surrogate.svg` (1-D studies): the Kriging model over the variable, then, if there are
+/// several scenarios, the objective per scenario, and, for a composite objective of a few
+/// parts, each part.
+fn surrogate_figure(study: &OptimiseStudy, o: &OptimiseOutcome, out: &Path) -> io::Result<()> {
+    let p = &study.problem;
+    let obj = &p.spec.objectives[0].output;
+    let model = model_panel(study, o);
+    let (x_label, x_log) = (model.x_label.clone(), model.x_log);
+    let mut panels = vec![model];
+    let blank = |title: &str| {
+        let mut panel = Panel::new(title, x_label.clone(), obj.as_str());
+        panel.x_log = x_log;
+        panel
+    };
+    if let (true, Some(sw)) = (p.n_scenarios() > 1, &o.sweep) {
+        panels.push(per_scenario_panel(
+            study,
+            sw,
+            blank("Objective per scenario along the sweep (the objective: their worst)"),
+        ));
+    }
+    if !o.part_models.is_empty() && o.part_models.len() <= 3 {
+        panels.push(parts_panel(
+            study,
+            o,
+            blank("Parts of the objective (max_of): Kriging means, sweep, evaluations"),
+        ));
+    }
+    write_figure(&out.join("surrogate.svg"), &format!("{}: {}", p.spec.name, obj), &panels, 1)
+}
+
+/// The Kriging model's mean and clipped +-2 sd band, the dense sweep and the evaluations.
+fn model_panel(study: &OptimiseStudy, o: &OptimiseOutcome) -> Panel {
+    let p = &study.problem;
+    let obj = &p.spec.objectives[0].output;
+    let h = &o.run.history;
+    let v = &p.variables[0];
+    let xlabel = if v.display_unit.is_empty() {
+        v.name.clone()
+    } else {
+        format!("{} ({})", v.name, v.display_unit)
+    };
+    let mut panel = Panel::new(
+        "Kriging model of the objective (mean +- 2 sd) and the evaluations",
+        xlabel,
+        obj.as_str(),
+    );
+    panel.x_log = v.scale == crate::objective::Scale::Log;
+    // The data's range: the +-2 sd band is clipped to it widened by its own size, so that
+    // the band between sparse points does not flatten the curves.
+    let data: Vec<f64> = h
+        .records
+        .iter()
+        .map(|r| r.f())
+        .chain(o.sweep.iter().flat_map(|s| s.records.iter().map(|r| r.f())))
+        .filter(|v| v.is_finite())
+        .collect();
+    let (dlo, dhi) =
+        data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let clip = |v: f64| v.clamp(dlo - 0.5 * (dhi - dlo), dhi + 0.5 * (dhi - dlo));
+    if let Some(m) = &o.model {
+        let n = 300;
+        let mut mean = Vec::new();
+        let mut lo = Vec::new();
+        let mut hi = Vec::new();
+        for i in 0..=n {
+            let u = i as f64 / n as f64;
+            let (mu, sd) = m.predict(&[u]);
+            let x = disp0(study, &[u]);
+            mean.push((x, mu));
+            lo.push((x, clip(mu - 2.0 * sd)));
+            hi.push((x, clip(mu + 2.0 * sd)));
+        }
+        panel = panel
+            .with(Series::line("Kriging mean", mean))
+            .with(Series::line("mean - 2 sd (clipped)", lo).styled(Style::Dashed))
+            .with(Series::line("mean + 2 sd (clipped)", hi).styled(Style::Dashed));
+    }
+    if let Some(s) = &o.sweep {
+        let pts: Vec<(f64, f64)> = s
             .records
             .iter()
-            .map(|r| r.f())
-            .chain(o.sweep.iter().flat_map(|s| s.records.iter().map(|r| r.f())))
-            .filter(|v| v.is_finite())
+            .filter(|r| r.result.is_ok())
+            .map(|r| (disp0(study, &r.x), r.f()))
             .collect();
-        let (dlo, dhi) = data
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-        let clip = |v: f64| v.clamp(dlo - 0.5 * (dhi - dlo), dhi + 0.5 * (dhi - dlo));
-        if let Some(m) = &o.model {
-            let n = 300;
-            let mut mean = Vec::new();
-            let mut lo = Vec::new();
-            let mut hi = Vec::new();
-            for i in 0..=n {
-                let u = i as f64 / n as f64;
-                let (mu, sd) = m.predict(&[u]);
-                let x = disp(study, &[u])[0];
-                mean.push((x, mu));
-                lo.push((x, clip(mu - 2.0 * sd)));
-                hi.push((x, clip(mu + 2.0 * sd)));
-            }
-            panel = panel
-                .with(Series::line("Kriging mean", mean))
-                .with(Series::line("mean - 2 sd (clipped)", lo).styled(Style::Dashed))
-                .with(Series::line("mean + 2 sd (clipped)", hi).styled(Style::Dashed));
-        }
-        if let Some(s) = &o.sweep {
-            let pts: Vec<(f64, f64)> = s
-                .records
-                .iter()
-                .filter(|r| r.result.is_ok())
-                .map(|r| (disp(study, &r.x)[0], r.f()))
-                .collect();
-            panel = panel.with(Series::line("dense sweep", pts).styled(Style::LinePoints));
-        }
-        let ev = |f: bool| -> Vec<(f64, f64)> {
-            h.records
-                .iter()
-                .filter(|r| r.feasible == f && r.f().is_finite())
-                .map(|r| (disp(study, &r.x)[0], r.f()))
-                .collect()
-        };
-        panel = panel
-            .with(Series::points("optimiser: feasible", ev(true)))
-            .with(Series::points("optimiser: infeasible", ev(false)));
-        let mut panels = vec![panel];
-        let value = |r: &Record, name: &str| -> Option<f64> {
-            r.result.as_ref().ok()?.outputs.get(name).copied()
-        };
-        // Several scenarios: the objective's output in each, along the sweep.
-        if let (true, Some(sw)) = (p.n_scenarios() > 1, &o.sweep) {
-            let mut per = Panel::new(
-                "Objective per scenario along the sweep (the objective: their worst)",
-                panels[0].x_label.clone(),
-                obj.as_str(),
-            );
-            per.x_log = panels[0].x_log;
-            let goal = &p.spec.objectives[0].output;
-            for i in 1..=p.n_scenarios() {
-                let name = format!("s{i}.{goal}");
-                let pts = sw
-                    .records
-                    .iter()
-                    .filter_map(|r| Some((disp(study, &r.x)[0], value(r, &name)?)))
-                    .collect();
-                per =
-                    per.with(Series::line(format!("scenario {i}"), pts).styled(Style::LinePoints));
-            }
-            panels.push(per);
-        }
-        // A composite objective of a few parts: each part's model, sweep and evaluations.
-        if !o.part_models.is_empty() && o.part_models.len() <= 3 {
-            let mut parts = Panel::new(
-                "Parts of the objective (max_of): Kriging means, sweep, evaluations",
-                panels[0].x_label.clone(),
-                obj.as_str(),
-            );
-            parts.x_log = panels[0].x_log;
-            for (name, m) in &o.part_models {
-                let curve = (0..=300)
-                    .map(|i| {
-                        let u = i as f64 / 300.0;
-                        (disp(study, &[u])[0], m.predict_mean(&[u]))
-                    })
-                    .collect();
-                parts = parts.with(Series::line(format!("{name}: Kriging mean"), curve));
-                if let Some(s) = &o.sweep {
-                    let pts = s
-                        .records
-                        .iter()
-                        .filter_map(|r| Some((disp(study, &r.x)[0], value(r, name)?)))
-                        .collect();
-                    parts = parts.with(
-                        Series::line(format!("{name}: sweep"), pts).styled(Style::LinePoints),
-                    );
-                }
-                let pts = h
-                    .records
-                    .iter()
-                    .filter_map(|r| Some((disp(study, &r.x)[0], value(r, name)?)))
-                    .collect();
-                parts = parts.with(Series::points(format!("{name}: evaluations"), pts));
-            }
-            panels.push(parts);
-        }
-        write_figure(&out.join("surrogate.svg"), &format!("{}: {}", p.spec.name, obj), &panels, 1)?;
+        panel = panel.with(Series::line("dense sweep", pts).styled(Style::LinePoints));
     }
-    // README.
-    let mut md = String::new();
+    let ev = |f: bool| -> Vec<(f64, f64)> {
+        h.records
+            .iter()
+            .filter(|r| r.feasible == f && r.f().is_finite())
+            .map(|r| (disp0(study, &r.x), r.f()))
+            .collect()
+    };
+    panel
+        .with(Series::points("optimiser: feasible", ev(true)))
+        .with(Series::points("optimiser: infeasible", ev(false)))
+}
+
+/// Output `name` against the variable for every record that has it.
+fn output_curve(study: &OptimiseStudy, records: &[Record], name: &str) -> Vec<(f64, f64)> {
+    records.iter().filter_map(|r| Some((disp0(study, &r.x), output(r, name)?))).collect()
+}
+
+/// Several scenarios: the objective's output in each, along the sweep.
+fn per_scenario_panel(study: &OptimiseStudy, sw: &Sweep, mut per: Panel) -> Panel {
+    let p = &study.problem;
+    let goal = &p.spec.objectives[0].output;
+    for i in 1..=p.n_scenarios() {
+        let pts = output_curve(study, &sw.records, &format!("s{i}.{goal}"));
+        per = per.with(Series::line(format!("scenario {i}"), pts).styled(Style::LinePoints));
+    }
+    per
+}
+
+/// A composite objective of a few parts: each part's model, sweep and evaluations.
+fn parts_panel(study: &OptimiseStudy, o: &OptimiseOutcome, mut parts: Panel) -> Panel {
+    for (name, m) in &o.part_models {
+        let curve = (0..=300)
+            .map(|i| {
+                let u = i as f64 / 300.0;
+                (disp0(study, &[u]), m.predict_mean(&[u]))
+            })
+            .collect();
+        parts = parts.with(Series::line(format!("{name}: Kriging mean"), curve));
+        if let Some(s) = &o.sweep {
+            let pts = output_curve(study, &s.records, name);
+            parts =
+                parts.with(Series::line(format!("{name}: sweep"), pts).styled(Style::LinePoints));
+        }
+        let pts = output_curve(study, &o.run.history.records, name);
+        parts = parts.with(Series::points(format!("{name}: evaluations"), pts));
+    }
+    parts
+}
+
+/// Title, description, settings and how to regenerate.
+fn intro(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome, command: &str) {
+    let p = &study.problem;
     let _ = writeln!(md, "# {}\n\n{}\n", study.spec.name, study.spec.description);
     let _ = writeln!(
         md,
@@ -215,317 +261,339 @@ pub fn write(
         study.spec.seed,
         study.spec.batch_size
     );
-    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds, o.simulations + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0) + o.seed_simulations + o.robustness.as_ref().map_or(0, |r| r.simulations) + o.population.as_ref().map_or(0, |r| r.simulations));
-    match o.run.best_record() {
-        Some(b) if b.feasible => {
-            let _ = writeln!(md, "## Optimum\n");
-            let _ = writeln!(md, "| variable | value | unit |\n|---|---|---|");
-            for (v, x) in p.variables.iter().zip(disp(study, &b.x)) {
-                let _ =
-                    writeln!(md, "| {} (`{}`) | {:.4} | {} |", v.name, v.key, x, v.display_unit);
-            }
-            let e = b.result.as_ref().expect("feasible is ok");
-            let _ = writeln!(
-                md,
-                "\nObjective `{obj}` = **{:.4}**; constraints:",
-                objective_value(study, b).unwrap_or(f64::NAN)
-            );
-            for (n, g) in p.constraint_names().iter().zip(&e.constraints) {
-                let _ = writeln!(
-                    md,
-                    "- `{n}`: {} (g = {g:.4})",
-                    if *g <= 0.0 { "holds" } else { "violated" }
-                );
-            }
-            let _ = writeln!(
-                md,
-                "\nThe 15 performance indices at the optimum{}:\n",
-                if p.n_scenarios() > 1 {
-                    " (aggregated over the scenarios as the objective file says; other outputs are scenario means)"
-                } else {
-                    ""
-                }
-            );
-            let _ = writeln!(md, "| PI | name | value |\n|---|---|---|");
-            for (i, n) in PI_NAMES.iter().enumerate() {
-                let _ = writeln!(
-                    md,
-                    "| {} | `{n}` | {:.4} |",
-                    i + 1,
-                    e.outputs.get(*n).copied().unwrap_or(f64::NAN)
-                );
-            }
-            if let Some(r) = e.outputs.get("energy_residual_percent") {
-                let _ = writeln!(md, "\nEnergy residual of that drop: {r:.2e} %.");
-            }
-        }
-        _ => {
-            let _ = writeln!(md, "## No feasible design found\n\nEvery evaluated design violates a constraint or failed; see `history.csv`.");
-        }
+    let simulations = o.simulations
+        + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0)
+        + o.seed_simulations
+        + o.robustness.as_ref().map_or(0, |r| r.simulations)
+        + o.population.as_ref().map_or(0, |r| r.simulations);
+    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {simulations} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds);
+}
+
+/// `## Optimum`: the design, the objective, the constraints and the 15 PIs.
+fn optimum_section(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome) {
+    let p = &study.problem;
+    let obj = &p.spec.objectives[0].output;
+    let Some(b) = o.run.best_record().filter(|b| b.feasible) else {
+        let _ = writeln!(md, "## No feasible design found\n\nEvery evaluated design violates a constraint or failed; see `history.csv`.");
+        return;
+    };
+    let _ = writeln!(md, "## Optimum\n");
+    let _ = writeln!(md, "| variable | value | unit |\n|---|---|---|");
+    for (v, x) in p.variables.iter().zip(disp(study, &b.x)) {
+        let _ = writeln!(md, "| {} (`{}`) | {:.4} | {} |", v.name, v.key, x, v.display_unit);
     }
-    let _ = writeln!(md, "\n## How good is that?\n");
-    let ob = o.run.best_record().filter(|b| b.feasible);
-    match (sweep_best(o), ob, &o.sweep) {
-        (Some(sb), Some(b), Some(s)) => {
-            let rel = (b.f() - sb.f()) / sb.f().abs().max(1e-300);
-            let _ = writeln!(md, "| | designs evaluated | simulations | best objective | at |\n|---|---|---|---|---|");
-            let vname = &p.variables[0];
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {:.4} | {} = {:.4} {} |",
-                o.run.optimizer,
-                o.run.history.records.len(),
-                o.simulations,
-                b.f(),
-                vname.name,
-                disp(study, &b.x)[0],
-                vname.display_unit
-            );
-            let _ = writeln!(
-                md,
-                "| dense sweep | {} | {} (new; the rest from the cache) | {:.4} | {} = {:.4} {} |",
-                s.records.len(),
-                s.simulations,
-                sb.f(),
-                vname.name,
-                disp(study, &sb.x)[0],
-                vname.display_unit
-            );
-            let _ = writeln!(md, "\nThe optimiser's best is {:+.2} % from the sweep's best (negative: better than every sweep point).", 100.0 * rel);
-            // How rough the objective is at the sweep's resolution: a target relative to the
-            // sweep's best means little if neighbouring sweep points already differ by more.
-            let jumps: Vec<f64> = s
-                .records
-                .windows(2)
-                .filter(|w| {
-                    w[0].feasible && w[1].feasible && w[0].result.is_ok() && w[1].result.is_ok()
-                })
-                .map(|w| ((w[1].f() - w[0].f()) / w[0].f().abs().max(1e-300)).abs())
-                .collect();
-            if !jumps.is_empty() {
-                let mut j = jumps.clone();
-                j.sort_by(f64::total_cmp);
-                let _ = writeln!(
-                    md,
-                    "Neighbouring feasible sweep points differ by {:.1} % (median) and up to {:.1} %{}",
-                    100.0 * j[j.len() / 2],
-                    100.0 * j[j.len() - 1],
-                    if j[j.len() / 2] > 0.02 {
-                        ": the objective is rough at the sweep's resolution, so the sweep's best is one sample of a narrow basin and a 2 % target asks the optimiser to land in that basin, not merely to converge."
-                    } else {
-                        "."
-                    }
-                );
-            }
-            if !o.part_models.is_empty() {
-                // Which part sets the objective along the sweep.
-                let names: Vec<&str> = o.part_models.iter().map(|(n, _)| n.as_str()).collect();
-                let mut active = vec![0usize; names.len()];
-                let mut n_ok = 0;
-                for r in s.records.iter().filter(|r| r.feasible) {
-                    let Ok(e) = &r.result else { continue };
-                    let vals: Vec<f64> = names
-                        .iter()
-                        .map(|n| e.outputs.get(*n).copied().unwrap_or(f64::NAN))
-                        .collect();
-                    if let Some(k) = (0..vals.len()).max_by(|a, b| vals[*a].total_cmp(&vals[*b])) {
-                        active[k] += 1;
-                        n_ok += 1;
-                    }
-                }
-                let _ = writeln!(
-                    md,
-                    "\nThe objective is the maximum of {} parts (`max_of` in the objective file){}. Along the feasible sweep the part that sets the objective is {}.",
-                    names.len(),
-                    if study.spec.models_objective_parts() {
-                        ", and EGO modelled each part with its own Kriging model, the criterion being the expected improvement of their maximum"
-                    } else {
-                        ""
-                    },
-                    names
-                        .iter()
-                        .zip(&active)
-                        .map(|(n, a)| format!("`{n}` at {a} of {n_ok} points"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-                if let Ok(e) = &sb.result {
-                    let vals: Vec<String> = names
-                        .iter()
-                        .map(|n| {
-                            format!("`{n}` {:.1}", e.outputs.get(*n).copied().unwrap_or(f64::NAN))
-                        })
-                        .collect();
-                    let _ = writeln!(md, "At the sweep's best: {}.", vals.join(", "));
-                }
-            }
-            let ok = rel <= 0.02
-                && o.run.history.records.len() * p.n_scenarios() <= 15 * p.n_scenarios();
-            let budget_words = if p.n_scenarios() > 1 {
-                format!(
-                    "15 designs ({} simulations: {} scenarios each)",
-                    15 * p.n_scenarios(),
-                    p.n_scenarios()
-                )
-            } else {
-                "15 simulations".to_string()
-            };
-            let _ = writeln!(
-                md,
-                "Target (within 2 % of the sweep's best in at most {budget_words}): **{}**.",
-                if ok { "holds" } else { "does not hold" }
-            );
-            if !o.seed_runs.is_empty() {
-                let _ = writeln!(
-                    md,
-                    "\n### Other seeds\n\nOne seed's result says little on a rough objective, so the same optimiser and budget were rerun with the seeds below, through the same cache:\n"
-                );
-                let _ = writeln!(
-                    md,
-                    "| seed | designs | best objective | at | from the sweep's best | target |\n|---|---|---|---|---|---|"
-                );
-                let mut held = 0;
-                let mut rels = Vec::new();
-                for r in &o.seed_runs {
-                    match &r.best {
-                        Some(b) => {
-                            let rel = (b.f() - sb.f()) / sb.f().abs().max(1e-300);
-                            let ok = rel <= 0.02 && r.designs <= 15;
-                            held += ok as usize;
-                            rels.push(rel);
-                            let _ = writeln!(
-                                md,
-                                "| {} | {} | {:.4} | {} = {:.4} {} | {:+.2} % | {} |",
-                                r.seed,
-                                r.designs,
-                                b.f(),
-                                vname.name,
-                                disp(study, &b.x)[0],
-                                vname.display_unit,
-                                100.0 * rel,
-                                if ok { "holds" } else { "does not hold" }
-                            );
-                        }
-                        None => {
-                            let _ = writeln!(
-                                md,
-                                "| {} | {} | no feasible design | | | does not hold |",
-                                r.seed, r.designs
-                            );
-                        }
-                    }
-                }
-                rels.sort_by(f64::total_cmp);
-                let med = if rels.is_empty() {
-                    "-".to_string()
-                } else {
-                    format!("{:+.2} %", 100.0 * rels[rels.len() / 2])
-                };
-                let _ = writeln!(
-                    md,
-                    "\nThe target holds for **{held} of {}** seeds (median {med}){}",
-                    o.seed_runs.len(),
-                    if held == o.seed_runs.len() {
-                        ": for every seed listed."
-                    } else {
-                        ": at this budget the seed still matters (a run that misses has stopped in another basin)."
-                    }
-                );
-            }
-        }
-        _ => {
-            let _ = writeln!(md, "No dense sweep, or no feasible point in it.");
-        }
+    let e = b.result.as_ref().expect("feasible is ok");
+    let _ = writeln!(
+        md,
+        "\nObjective `{obj}` = **{:.4}**; constraints:",
+        objective_value(study, b).unwrap_or(f64::NAN)
+    );
+    for (n, g) in p.constraint_names().iter().zip(&e.constraints) {
+        let _ =
+            writeln!(md, "- `{n}`: {} (g = {g:.4})", if *g <= 0.0 { "holds" } else { "violated" });
     }
-    if let Some(rb) = &o.robustness {
-        let _ = writeln!(md, "\n## Robustness: the same designs under other conditions\n");
+    let _ = writeln!(
+        md,
+        "\nThe 15 performance indices at the optimum{}:\n",
+        if p.n_scenarios() > 1 {
+            " (aggregated over the scenarios as the objective file says; other outputs are scenario means)"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(md, "| PI | name | value |\n|---|---|---|");
+    for (i, n) in PI_NAMES.iter().enumerate() {
         let _ = writeln!(
             md,
-            "The study's `[robustness]` table reruns the optimum{} under these {} conditions, the objective's own and others ({} new simulations):\n",
-            if rb.designs.len() > 1 { " and the sweep's best" } else { "" },
-            rb.labels.len(),
-            rb.simulations
+            "| {} | `{n}` | {:.4} |",
+            i + 1,
+            e.outputs.get(*n).copied().unwrap_or(f64::NAN)
         );
-        let goal = p.spec.objectives[0].output.clone();
-        let cons: Vec<&crate::objective::spec::ConstraintSpec> =
-            p.spec.constraints.iter().collect();
-        let mut head = String::from("| condition |");
-        let mut rule = String::from("|---|");
-        for (what, x, _) in &rb.designs {
-            let at = disp(study, &p.unit(x))
-                .iter()
-                .zip(&p.variables)
-                .map(|(v, var)| format!("{} {v:.4}", var.name))
-                .collect::<Vec<_>>()
-                .join(", ");
-            head.push_str(&format!(" {what} ({at}): `{goal}` |"));
-            rule.push_str("---|");
-            for c in &cons {
-                head.push_str(&format!(" `{}` ({} {}) |", c.output, c.op, c.value));
-                rule.push_str("---|");
-            }
+    }
+    if let Some(r) = e.outputs.get("energy_residual_percent") {
+        let _ = writeln!(md, "\nEnergy residual of that drop: {r:.2e} %.");
+    }
+}
+
+/// `## How good is that?`: the optimiser against the dense sweep, the objective's roughness,
+/// the active part of a composite objective, the 2 % target and the other seeds.
+fn how_good_section(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome) {
+    let p = &study.problem;
+    let _ = writeln!(md, "\n## How good is that?\n");
+    let ob = o.run.best_record().filter(|b| b.feasible);
+    let (Some(sb), Some(b), Some(s)) = (sweep_best(o), ob, &o.sweep) else {
+        let _ = writeln!(md, "No dense sweep, or no feasible point in it.");
+        return;
+    };
+    let rel = relative_to(b.f(), sb.f());
+    let _ = writeln!(
+        md,
+        "| | designs evaluated | simulations | best objective | at |\n|---|---|---|---|---|"
+    );
+    let vname = &p.variables[0];
+    let _ = writeln!(
+        md,
+        "| {} | {} | {} | {:.4} | {} = {:.4} {} |",
+        o.run.optimizer,
+        o.run.history.records.len(),
+        o.simulations,
+        b.f(),
+        vname.name,
+        disp0(study, &b.x),
+        vname.display_unit
+    );
+    let _ = writeln!(
+        md,
+        "| dense sweep | {} | {} (new; the rest from the cache) | {:.4} | {} = {:.4} {} |",
+        s.records.len(),
+        s.simulations,
+        sb.f(),
+        vname.name,
+        disp0(study, &sb.x),
+        vname.display_unit
+    );
+    let _ = writeln!(md, "\nThe optimiser's best is {:+.2} % from the sweep's best (negative: better than every sweep point).", 100.0 * rel);
+    roughness(md, s);
+    if !o.part_models.is_empty() {
+        active_parts(md, study, o, s, sb);
+    }
+    let ok = rel <= 0.02 && o.run.history.records.len() * p.n_scenarios() <= 15 * p.n_scenarios();
+    let budget_words = if p.n_scenarios() > 1 {
+        format!(
+            "15 designs ({} simulations: {} scenarios each)",
+            15 * p.n_scenarios(),
+            p.n_scenarios()
+        )
+    } else {
+        "15 simulations".to_string()
+    };
+    let _ = writeln!(
+        md,
+        "Target (within 2 % of the sweep's best in at most {budget_words}): **{}**.",
+        if ok { "holds" } else { "does not hold" }
+    );
+    if !o.seed_runs.is_empty() {
+        other_seeds(md, study, o, sb);
+    }
+}
+
+/// How rough the objective is at the sweep's resolution: a target relative to the sweep's
+/// best means little if neighbouring sweep points already differ by more.
+fn roughness(md: &mut String, s: &Sweep) {
+    let mut j: Vec<f64> = s
+        .records
+        .windows(2)
+        .filter(|w| w[0].feasible && w[1].feasible && w[0].result.is_ok() && w[1].result.is_ok())
+        .map(|w| relative_to(w[1].f(), w[0].f()).abs())
+        .collect();
+    if j.is_empty() {
+        return;
+    }
+    j.sort_by(f64::total_cmp);
+    let _ = writeln!(
+        md,
+        "Neighbouring feasible sweep points differ by {:.1} % (median) and up to {:.1} %{}",
+        100.0 * j[j.len() / 2],
+        100.0 * j[j.len() - 1],
+        if j[j.len() / 2] > 0.02 {
+            ": the objective is rough at the sweep's resolution, so the sweep's best is one sample of a narrow basin and a 2 % target asks the optimiser to land in that basin, not merely to converge."
+        } else {
+            "."
         }
-        let _ = writeln!(md, "{head}\n{rule}");
-        for (i, label) in rb.labels.iter().enumerate() {
-            let mut row = format!("| {label} |");
-            for d in 0..rb.designs.len() {
-                let cell = |n: &str| {
-                    rb.output(d, i, n).map_or("failed".to_string(), |v| format!("{v:.4}"))
-                };
-                row.push_str(&format!(" {} |", cell(&goal)));
-                for c in &cons {
-                    let v = rb.output(d, i, &c.output);
-                    let holds =
-                        v.is_some_and(|v| if c.op == ">=" { v >= c.value } else { v <= c.value });
-                    row.push_str(&format!(
-                        " {}{} |",
-                        cell(&c.output),
-                        if holds { "" } else { " (violated)" }
-                    ));
-                }
-            }
-            let _ = writeln!(md, "{row}");
-        }
-        for (d, (what, _, e)) in rb.designs.iter().enumerate() {
-            if let Err(err) = e {
-                let _ = writeln!(md, "\n{what}: {err}");
-                continue;
-            }
-            let vals: Vec<f64> =
-                (0..rb.labels.len()).filter_map(|i| rb.output(d, i, &goal)).collect();
-            let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let nominal = match d {
-                0 => o.run.best_record().map(|b| b.f()),
-                _ => sweep_best(o).map(|b| b.f()),
-            };
-            let held = (0..rb.labels.len())
-                .filter(|i| {
-                    cons.iter().all(|c| {
-                        rb.output(d, *i, &c.output).is_some_and(|v| {
-                            if c.op == ">=" {
-                                v >= c.value
-                            } else {
-                                v <= c.value
-                            }
-                        })
-                    })
-                })
-                .count();
-            let _ = writeln!(
-                md,
-                "\n{what}: `{goal}` from {lo:.1} to {hi:.1} over the {} conditions{}; the constraints hold in {held} of them.",
-                rb.labels.len(),
-                nominal.map_or(String::new(), |n| format!(
-                    " (worst {:+.1} % over the {n:.1} of the objective's own conditions)",
-                    100.0 * (hi - n) / n.abs().max(1e-300)
-                ))
-            );
+    );
+}
+
+/// A composite objective: which part sets the objective along the sweep, and the parts at
+/// the sweep's best.
+fn active_parts(
+    md: &mut String,
+    study: &OptimiseStudy,
+    o: &OptimiseOutcome,
+    s: &Sweep,
+    sb: &Record,
+) {
+    let names: Vec<&str> = o.part_models.iter().map(|(n, _)| n.as_str()).collect();
+    let mut active = vec![0usize; names.len()];
+    let mut n_ok = 0;
+    for r in s.records.iter().filter(|r| r.feasible) {
+        let Ok(e) = &r.result else { continue };
+        let vals: Vec<f64> =
+            names.iter().map(|n| e.outputs.get(*n).copied().unwrap_or(f64::NAN)).collect();
+        if let Some(k) = (0..vals.len()).max_by(|a, b| vals[*a].total_cmp(&vals[*b])) {
+            active[k] += 1;
+            n_ok += 1;
         }
     }
-    super::population::section(&mut md, study, o, out)?;
+    let _ = writeln!(
+        md,
+        "\nThe objective is the maximum of {} parts (`max_of` in the objective file){}. Along the feasible sweep the part that sets the objective is {}.",
+        names.len(),
+        if study.spec.models_objective_parts() {
+            ", and EGO modelled each part with its own Kriging model, the criterion being the expected improvement of their maximum"
+        } else {
+            ""
+        },
+        names
+            .iter()
+            .zip(&active)
+            .map(|(n, a)| format!("`{n}` at {a} of {n_ok} points"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if let Ok(e) = &sb.result {
+        let vals: Vec<String> = names
+            .iter()
+            .map(|n| format!("`{n}` {:.1}", e.outputs.get(*n).copied().unwrap_or(f64::NAN)))
+            .collect();
+        let _ = writeln!(md, "At the sweep's best: {}.", vals.join(", "));
+    }
+}
+
+/// `### Other seeds`: the same optimiser and budget with other seeds, against the sweep.
+fn other_seeds(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome, sb: &Record) {
+    let vname = &study.problem.variables[0];
+    let _ = writeln!(
+        md,
+        "\n### Other seeds\n\nOne seed's result says little on a rough objective, so the same optimiser and budget were rerun with the seeds below, through the same cache:\n"
+    );
+    let _ = writeln!(
+        md,
+        "| seed | designs | best objective | at | from the sweep's best | target |\n|---|---|---|---|---|---|"
+    );
+    let mut held = 0;
+    let mut rels = Vec::new();
+    for r in &o.seed_runs {
+        match &r.best {
+            Some(b) => {
+                let rel = relative_to(b.f(), sb.f());
+                let ok = rel <= 0.02 && r.designs <= 15;
+                held += ok as usize;
+                rels.push(rel);
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | {:.4} | {} = {:.4} {} | {:+.2} % | {} |",
+                    r.seed,
+                    r.designs,
+                    b.f(),
+                    vname.name,
+                    disp0(study, &b.x),
+                    vname.display_unit,
+                    100.0 * rel,
+                    if ok { "holds" } else { "does not hold" }
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | no feasible design | | | does not hold |",
+                    r.seed, r.designs
+                );
+            }
+        }
+    }
+    rels.sort_by(f64::total_cmp);
+    let med = if rels.is_empty() {
+        "-".to_string()
+    } else {
+        format!("{:+.2} %", 100.0 * rels[rels.len() / 2])
+    };
+    let _ = writeln!(
+        md,
+        "\nThe target holds for **{held} of {}** seeds (median {med}){}",
+        o.seed_runs.len(),
+        if held == o.seed_runs.len() {
+            ": for every seed listed."
+        } else {
+            ": at this budget the seed still matters (a run that misses has stopped in another basin)."
+        }
+    );
+}
+
+/// Whether constraint `c` holds for the value `v` (a failed run holds nothing).
+fn holds(c: &crate::objective::spec::ConstraintSpec, v: Option<f64>) -> bool {
+    v.is_some_and(|v| if c.op == ">=" { v >= c.value } else { v <= c.value })
+}
+
+/// `## Robustness`: the optimum (and the sweep's best) under the `[robustness]` conditions.
+fn robustness_section(
+    md: &mut String,
+    study: &OptimiseStudy,
+    o: &OptimiseOutcome,
+    rb: &crate::design::optimise::Robustness,
+) {
+    let p = &study.problem;
+    let _ = writeln!(md, "\n## Robustness: the same designs under other conditions\n");
+    let _ = writeln!(
+        md,
+        "The study's `[robustness]` table reruns the optimum{} under these {} conditions, the objective's own and others ({} new simulations):\n",
+        if rb.designs.len() > 1 { " and the sweep's best" } else { "" },
+        rb.labels.len(),
+        rb.simulations
+    );
+    let goal = p.spec.objectives[0].output.clone();
+    let cons: Vec<&crate::objective::spec::ConstraintSpec> = p.spec.constraints.iter().collect();
+    let mut head = String::from("| condition |");
+    let mut rule = String::from("|---|");
+    for (what, x, _) in &rb.designs {
+        let at = disp(study, &p.unit(x))
+            .iter()
+            .zip(&p.variables)
+            .map(|(v, var)| format!("{} {v:.4}", var.name))
+            .collect::<Vec<_>>()
+            .join(", ");
+        head.push_str(&format!(" {what} ({at}): `{goal}` |"));
+        rule.push_str("---|");
+        for c in &cons {
+            head.push_str(&format!(" `{}` ({} {}) |", c.output, c.op, c.value));
+            rule.push_str("---|");
+        }
+    }
+    let _ = writeln!(md, "{head}\n{rule}");
+    for (i, label) in rb.labels.iter().enumerate() {
+        let mut row = format!("| {label} |");
+        for d in 0..rb.designs.len() {
+            let cell =
+                |n: &str| rb.output(d, i, n).map_or("failed".to_string(), |v| format!("{v:.4}"));
+            row.push_str(&format!(" {} |", cell(&goal)));
+            for c in &cons {
+                let ok = holds(c, rb.output(d, i, &c.output));
+                row.push_str(&format!(
+                    " {}{} |",
+                    cell(&c.output),
+                    if ok { "" } else { " (violated)" }
+                ));
+            }
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    for (d, (what, _, e)) in rb.designs.iter().enumerate() {
+        if let Err(err) = e {
+            let _ = writeln!(md, "\n{what}: {err}");
+            continue;
+        }
+        let vals: Vec<f64> = (0..rb.labels.len()).filter_map(|i| rb.output(d, i, &goal)).collect();
+        let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let nominal = match d {
+            0 => o.run.best_record().map(|b| b.f()),
+            _ => sweep_best(o).map(|b| b.f()),
+        };
+        let held = (0..rb.labels.len())
+            .filter(|i| cons.iter().all(|c| holds(c, rb.output(d, *i, &c.output))))
+            .count();
+        let _ = writeln!(
+            md,
+            "\n{what}: `{goal}` from {lo:.1} to {hi:.1} over the {} conditions{}; the constraints hold in {held} of them.",
+            rb.labels.len(),
+            nominal.map_or(String::new(), |n| format!(
+                " (worst {:+.1} % over the {n:.1} of the objective's own conditions)",
+                100.0 * (hi - n) / n.abs().max(1e-300)
+            ))
+        );
+    }
+}
+
+/// `## Files`: what the folder holds.
+fn files_section(md: &mut String) {
     let _ = writeln!(md, "\n## Files\n\n- `convergence.svg`: best feasible objective vs evaluations.\n- `surrogate.svg`: the Kriging model's mean and +-2 sd over the design variable, the evaluations and the sweep (1-D studies).\n- `history.csv`: every evaluation (design in physical units, objectives, constraints g <= 0, outputs).\n- `sweep.csv`: the dense sweep.\n- `best.json`: the optimum as `catcher evaluate --json` prints it (each statistic with its error and interval).\n- `history.json`, `cache.jsonl`, `study.toml`: what resumes and reproduces the run.");
-    let readme = out.join("README.md");
-    std::fs::write(&readme, md)?;
-    Ok(readme)
 }

@@ -18,9 +18,10 @@ use serde::{Deserialize, Serialize};
 use super::plot::{write_figure, Panel, Series, Style};
 use crate::design::history::write_atomic;
 use crate::design::pareto::{normalise, spearman, ParetoOutcome, ParetoStudy, HV_REFERENCE};
+use crate::objective::DesignProblem;
 use crate::objective::Sense;
 use crate::optim::pareto::dominates;
-use crate::optim::{Problem, Record};
+use crate::optim::{History, Problem, Record};
 
 /// One call of `catcher pareto` into a folder (kept in `runs.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -69,6 +70,43 @@ fn strength(rho: f64) -> &'static str {
     }
 }
 
+/// What every part of the report reads: the study, its outcome and the sets derived from
+/// them once.
+struct Ctx<'a> {
+    study: &'a ParetoStudy,
+    o: &'a ParetoOutcome,
+    h: &'a History,
+    /// The objectives' output names.
+    objs: Vec<String>,
+    /// Indices of the feasible, successful records.
+    feasible: Vec<usize>,
+}
+
+impl Ctx<'_> {
+    fn p(&self) -> &DesignProblem {
+        &self.study.problem
+    }
+
+    /// Spearman's rho between variable `var` (unit coordinate) and output `name` over `set`.
+    fn corr(&self, set: &[usize], var: usize, name: &str) -> f64 {
+        let a: Vec<f64> = set.iter().map(|&i| self.h.records[i].x[var]).collect();
+        let b: Vec<f64> = set.iter().map(|&i| value(&self.h.records[i], name)).collect();
+        spearman(&a, &b)
+    }
+
+    /// The parallel-coordinates axes, numbered: `0 C_s, 1 preload, ...`.
+    fn axis_list(&self) -> Vec<String> {
+        self.p()
+            .variables
+            .iter()
+            .map(|v| v.name.clone())
+            .chain(self.objs.iter().cloned())
+            .enumerate()
+            .map(|(k, a)| format!("{k} {a}"))
+            .collect()
+    }
+}
+
 /// Write the report; returns the README's path.
 pub fn write(
     study: &ParetoStudy,
@@ -76,17 +114,40 @@ pub fn write(
     out: &Path,
     command: &str,
 ) -> io::Result<PathBuf> {
-    let p = &study.problem;
     let h = &o.run.history;
-    let objs: Vec<String> = p.spec.objectives.iter().map(|g| g.output.clone()).collect();
-    let m = objs.len();
-    let feasible: Vec<usize> = (0..h.records.len())
-        .filter(|&i| h.records[i].feasible && h.records[i].result.is_ok())
-        .collect();
-    let failures = h.records.iter().filter(|r| r.result.is_err()).count();
-    let knee = o.knee;
+    let c = Ctx {
+        study,
+        o,
+        h,
+        objs: study.problem.spec.objectives.iter().map(|g| g.output.clone()).collect(),
+        feasible: (0..h.records.len())
+            .filter(|&i| h.records[i].feasible && h.records[i].result.is_ok())
+            .collect(),
+    };
+    let runs = log_run(o, out)?;
+    hypervolume_files(&c, out)?;
+    projections_figure(&c, out)?;
+    parallel_figure(&c, out)?;
+    let knee_files = knee_plots(o, out)?;
+    sensitivity_csv(&c, out)?;
+    correlations_csv(&c, out)?;
 
-    // Timing log.
+    let mut s = String::new();
+    settings_section(&mut s, &c);
+    result_section(&mut s, &c);
+    trade_section(&mut s, &c);
+    sensitivity_section(&mut s, &c);
+    knee_section(&mut s, &c, &knee_files);
+    front_section(&mut s, &c);
+    files_section(&mut s, &c);
+    regenerate_section(&mut s, &c, &runs, command);
+    let path = out.join("README.md");
+    std::fs::write(&path, s)?;
+    Ok(path)
+}
+
+/// Append this call to `runs.json` (the timing log); returns every call so far.
+fn log_run(o: &ParetoOutcome, out: &Path) -> io::Result<Vec<RunLog>> {
     let runs_path = out.join("runs.json");
     let mut runs: Vec<RunLog> = std::fs::read_to_string(&runs_path)
         .ok()
@@ -94,49 +155,65 @@ pub fn write(
         .unwrap_or_default();
     runs.push(RunLog {
         designs_before: o.reused,
-        designs_after: h.records.len(),
+        designs_after: o.run.history.records.len(),
         simulations: o.simulations,
         wall_seconds: o.wall_seconds,
     });
     write_atomic(&runs_path, &serde_json::to_string_pretty(&runs).map_err(io::Error::other)?)?;
+    Ok(runs)
+}
 
-    // Hypervolume history.
-    {
-        let mut w =
-            csv::Writer::from_path(out.join("hypervolume.csv")).map_err(io::Error::other)?;
-        w.write_record(["eval", "hypervolume", "feasible"]).map_err(io::Error::other)?;
-        for (i, (v, r)) in o.hypervolume.iter().zip(&h.records).enumerate() {
-            w.write_record([(i + 1).to_string(), format!("{v}"), r.feasible.to_string()])
-                .map_err(io::Error::other)?;
-        }
-        w.flush()?;
-        let pts: Vec<(f64, f64)> =
-            o.hypervolume.iter().enumerate().map(|(i, v)| ((i + 1) as f64, *v)).collect();
-        let panel = Panel::new(
-            format!("{} by {}", p.spec.name, o.run.optimizer),
-            "evaluation (design)",
-            format!("hypervolume (normalised, reference {HV_REFERENCE})"),
-        )
-        .with(Series::line("feasible front", pts).styled(Style::LinePoints));
-        write_figure(
-            &out.join("hypervolume.svg"),
-            "Hypervolume of the feasible front",
-            &[panel],
-            1,
-        )?;
+/// Write a CSV file: a header and rows of strings.
+fn write_csv_rows(
+    path: &Path,
+    header: &[&str],
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> io::Result<()> {
+    let mut w = csv::Writer::from_path(path).map_err(io::Error::other)?;
+    w.write_record(header).map_err(io::Error::other)?;
+    for r in rows {
+        w.write_record(r).map_err(io::Error::other)?;
     }
+    w.flush()
+}
 
-    // Projections: every pair of objectives.
+/// `hypervolume.csv` and `hypervolume.svg`: the hypervolume after each evaluation.
+fn hypervolume_files(c: &Ctx, out: &Path) -> io::Result<()> {
+    let o = c.o;
+    write_csv_rows(
+        &out.join("hypervolume.csv"),
+        &["eval", "hypervolume", "feasible"],
+        o.hypervolume
+            .iter()
+            .zip(&c.h.records)
+            .enumerate()
+            .map(|(i, (v, r))| vec![(i + 1).to_string(), format!("{v}"), r.feasible.to_string()]),
+    )?;
+    let pts: Vec<(f64, f64)> =
+        o.hypervolume.iter().enumerate().map(|(i, v)| ((i + 1) as f64, *v)).collect();
+    let panel = Panel::new(
+        format!("{} by {}", c.p().spec.name, o.run.optimizer),
+        "evaluation (design)",
+        format!("hypervolume (normalised, reference {HV_REFERENCE})"),
+    )
+    .with(Series::line("feasible front", pts).styled(Style::LinePoints));
+    write_figure(&out.join("hypervolume.svg"), "Hypervolume of the feasible front", &[panel], 1)
+}
+
+/// `projections.svg`: every pair of objectives, front blue, knee red, dominated grey.
+fn projections_figure(c: &Ctx, out: &Path) -> io::Result<()> {
+    let (o, h, objs) = (c.o, c.h, &c.objs);
+    let m = objs.len();
     let mut panels = Vec::new();
     for a in 0..m {
         for b in a + 1..m {
             let pt = |i: &usize| (value(&h.records[*i], &objs[a]), value(&h.records[*i], &objs[b]));
             let dominated: Vec<(f64, f64)> =
-                feasible.iter().filter(|i| !o.front.contains(i)).map(pt).collect();
+                c.feasible.iter().filter(|i| !o.front.contains(i)).map(pt).collect();
             let fr: Vec<(f64, f64)> = o.front.iter().map(pt).collect();
             let mut series = Vec::new();
             place(&mut series, BLUE, Series::points("front (non-dominated in all objectives)", fr));
-            if let Some(k) = knee {
+            if let Some(k) = o.knee {
                 place(&mut series, RED, Series::points("knee", vec![pt(&k)]));
             }
             place(&mut series, GREY, Series::points("dominated feasible", dominated));
@@ -153,18 +230,19 @@ pub fn write(
     let cols = if panels.len() >= 3 { 3 } else { panels.len().max(1) };
     write_figure(
         &out.join("projections.svg"),
-        &format!("{}: 2-D projections of the front", study.spec.name),
+        &format!("{}: 2-D projections of the front", c.study.spec.name),
         &panels,
         cols,
-    )?;
+    )
+}
 
-    // Parallel coordinates: variables (unit coordinate, in each variable's scale) then
-    // objectives normalised over the feasible designs.
-    let axes: Vec<String> =
-        p.variables.iter().map(|v| v.name.clone()).chain(objs.iter().cloned()).collect();
+/// `parallel.svg`: variables (unit coordinate, in each variable's scale) then objectives
+/// normalised over the feasible designs.
+fn parallel_figure(c: &Ctx, out: &Path) -> io::Result<()> {
+    let (p, o, h) = (c.p(), c.o, c.h);
     let line = |i: usize| -> Vec<(f64, f64)> {
         let r = &h.records[i];
-        let f: Vec<f64> = objs.iter().map(|n| value(r, n)).collect();
+        let f: Vec<f64> = c.objs.iter().map(|n| value(r, n)).collect();
         let sign: Vec<f64> = p
             .spec
             .objectives
@@ -180,88 +258,88 @@ pub fn write(
             .collect()
     };
     let mut series = Vec::new();
-    for &i in feasible.iter().filter(|i| !o.front.contains(i)) {
+    for &i in c.feasible.iter().filter(|i| !o.front.contains(i)) {
         place(&mut series, GREY, Series::line("", line(i)));
     }
     for &i in &o.front {
         place(&mut series, BLUE, Series::line("", line(i)));
     }
-    if let Some(k) = knee {
+    if let Some(k) = o.knee {
         place(&mut series, RED, Series::line("knee", line(k)).styled(Style::LinePoints));
     }
-    let axis_list = axes.iter().enumerate().map(|(k, a)| format!("{k} {a}")).collect::<Vec<_>>();
     let par = Panel {
         series,
         ..Panel::new(
             "front blue, dominated grey, knee red",
-            format!("axis: {}", axis_list.join(", ")),
+            format!("axis: {}", c.axis_list().join(", ")),
             "normalised (0 = lower bound / best)",
         )
     };
     write_figure(
         &out.join("parallel.svg"),
-        &format!("{}: parallel coordinates", study.spec.name),
+        &format!("{}: parallel coordinates", c.study.spec.name),
         &[par],
         1,
-    )?;
+    )
+}
 
-    // Knee drop plots.
-    let mut knee_files = Vec::new();
-    if let Some(kd) = &o.knee_drop {
-        let dir = out.join("knee");
-        std::fs::create_dir_all(&dir)?;
-        knee_files = super::drop::write_plots(&kd.result, kd.clearance_m, &dir)?;
-        std::fs::write(dir.join("indices.txt"), super::drop::format_indices(&kd.result))?;
-    }
+/// The knee design's drop plots and indices under `knee/`; returns the plot files.
+fn knee_plots(o: &ParetoOutcome, out: &Path) -> io::Result<Vec<PathBuf>> {
+    let Some(kd) = &o.knee_drop else { return Ok(Vec::new()) };
+    let dir = out.join("knee");
+    std::fs::create_dir_all(&dir)?;
+    let files = super::drop::write_plots(&kd.result, kd.clearance_m, &dir)?;
+    std::fs::write(dir.join("indices.txt"), super::drop::format_indices(&kd.result))?;
+    Ok(files)
+}
 
-    // Sensitivity and correlations.
-    {
-        let mut w =
-            csv::Writer::from_path(out.join("sensitivity.csv")).map_err(io::Error::other)?;
-        w.write_record(["output", "variable", "mu_star", "mu", "sigma", "holdout_r2"])
-            .map_err(io::Error::other)?;
-        for s in &o.sensitivity {
-            for (v, e) in p.variables.iter().zip(&s.effects) {
-                w.write_record([
-                    s.output.clone(),
+/// `sensitivity.csv`: the Morris effects of every variable on every output.
+fn sensitivity_csv(c: &Ctx, out: &Path) -> io::Result<()> {
+    let rows = c.o.sensitivity.iter().flat_map(|s| {
+        c.p().variables.iter().zip(&s.effects).map(move |(v, e)| {
+            vec![
+                s.output.clone(),
+                v.key.clone(),
+                format!("{}", e.mu_star),
+                format!("{}", e.mu),
+                format!("{}", e.sigma),
+                format!("{}", s.holdout_r2),
+            ]
+        })
+    });
+    write_csv_rows(
+        &out.join("sensitivity.csv"),
+        &["output", "variable", "mu_star", "mu", "sigma", "holdout_r2"],
+        rows,
+    )
+}
+
+/// `correlations.csv`: Spearman's rho of every variable with every objective, over the
+/// front and over all feasible designs.
+fn correlations_csv(c: &Ctx, out: &Path) -> io::Result<()> {
+    let mut rows = Vec::new();
+    for (set_name, set) in [("front", &c.o.front), ("feasible", &c.feasible)] {
+        for (k, v) in c.p().variables.iter().enumerate() {
+            for n in &c.objs {
+                rows.push(vec![
+                    set_name.to_string(),
                     v.key.clone(),
-                    format!("{}", e.mu_star),
-                    format!("{}", e.mu),
-                    format!("{}", e.sigma),
-                    format!("{}", s.holdout_r2),
-                ])
-                .map_err(io::Error::other)?;
+                    n.clone(),
+                    format!("{}", c.corr(set, k, n)),
+                ]);
             }
         }
-        w.flush()?;
     }
-    let corr = |set: &[usize], var: usize, name: &str| -> f64 {
-        let a: Vec<f64> = set.iter().map(|&i| h.records[i].x[var]).collect();
-        let b: Vec<f64> = set.iter().map(|&i| value(&h.records[i], name)).collect();
-        spearman(&a, &b)
-    };
-    {
-        let mut w =
-            csv::Writer::from_path(out.join("correlations.csv")).map_err(io::Error::other)?;
-        w.write_record(["set", "variable", "objective", "spearman"]).map_err(io::Error::other)?;
-        for (set_name, set) in [("front", &o.front), ("feasible", &feasible)] {
-            for (k, v) in p.variables.iter().enumerate() {
-                for n in &objs {
-                    w.write_record([
-                        set_name.to_string(),
-                        v.key.clone(),
-                        n.clone(),
-                        format!("{}", corr(set, k, n)),
-                    ])
-                    .map_err(io::Error::other)?;
-                }
-            }
-        }
-        w.flush()?;
-    }
+    write_csv_rows(
+        &out.join("correlations.csv"),
+        &["set", "variable", "objective", "spearman"],
+        rows,
+    )
+}
 
-    // README.
-    let mut s = String::new();
+/// Title, description and `## Settings`.
+fn settings_section(s: &mut String, c: &Ctx) {
+    let (study, p, o) = (c.study, c.p(), c.o);
     let _ = writeln!(s, "# Pareto trade study: {}\n", study.spec.name);
     let _ = writeln!(s, "{}\n", study.spec.description);
     let _ = writeln!(
@@ -319,7 +397,13 @@ pub fn write(
         );
     }
     let _ = writeln!(s);
+}
 
+/// `## Result`: counts, hypervolume, which constraints bind, the normalisation.
+fn result_section(s: &mut String, c: &Ctx) {
+    let (p, o, h, objs, feasible) = (c.p(), c.o, c.h, &c.objs, &c.feasible);
+    let m = objs.len();
+    let failures = h.records.iter().filter(|r| r.result.is_err()).count();
     let _ = writeln!(s, "## Result\n");
     let hv = o.hypervolume.last().copied().unwrap_or(0.0);
     let _ = writeln!(
@@ -382,8 +466,13 @@ pub fn write(
             if hv > 0.0 { 100.0 * hv_half / hv } else { f64::NAN }
         );
     }
+}
 
-    // The trade in words.
+/// `## The trade, knob by knob`: each variable's effect in words, then the conflicts between
+/// objectives on the front.
+fn trade_section(s: &mut String, c: &Ctx) {
+    let (p, o, h, objs, feasible) = (c.p(), c.o, c.h, &c.objs, &c.feasible);
+    let m = objs.len();
     let _ = writeln!(s, "## The trade, knob by knob\n");
     let _ = writeln!(
         s,
@@ -396,8 +485,8 @@ pub fn write(
         let mut parts = Vec::new();
         let (mut buys, mut costs) = (Vec::new(), Vec::new());
         for (j, n) in objs.iter().enumerate() {
-            let rf = corr(&o.front, k, n);
-            let ra = corr(&feasible, k, n);
+            let rf = c.corr(&o.front, k, n);
+            let ra = c.corr(feasible, k, n);
             let dir = if ra.is_nan() {
                 "has no measurable effect on".to_string()
             } else if ra.abs() < 0.2 {
@@ -473,8 +562,11 @@ pub fn write(
         }
     }
     let _ = writeln!(s);
+}
 
-    // Sensitivity.
+/// `## Which parameters matter`: the Morris screening table.
+fn sensitivity_section(s: &mut String, c: &Ctx) {
+    let (study, p, o) = (c.study, c.p(), c.o);
     let _ = writeln!(s, "## Which parameters matter (Morris screening on Kriging)\n");
     let _ = writeln!(
         s,
@@ -516,8 +608,13 @@ pub fn write(
         let _ = writeln!(s, " {rank} |");
     }
     let _ = writeln!(s);
+}
 
-    // Knee.
+/// `## Knee design`: the rule, the design, its values against the front's extremes and its
+/// drop plots.
+fn knee_section(s: &mut String, c: &Ctx, knee_files: &[PathBuf]) {
+    let (p, o, h, objs) = (c.p(), c.o, c.h, &c.objs);
+    let knee = o.knee;
     let _ = writeln!(s, "## Knee design\n");
     let _ = writeln!(
         s,
@@ -539,14 +636,14 @@ pub fn write(
                     v.display_unit
                 );
             }
-            for n in &objs {
+            for n in objs {
                 let _ = writeln!(s, "| {n} | {} |", fmt(value(r, n)));
             }
             for c in &p.spec.constraints {
                 let _ =
                     writeln!(s, "| {} (worst scenario) | {} |", c.output, fmt(value(r, &c.output)));
             }
-            if let Some(front) = knee_vs_extremes(o, h, &objs, k) {
+            if let Some(front) = knee_vs_extremes(o, h, objs, k) {
                 let _ = writeln!(s, "\n{front}");
             }
             if let Some(kd) = &o.knee_drop {
@@ -573,14 +670,19 @@ pub fn write(
         }
     }
     let _ = writeln!(s);
+}
 
-    // The front.
+/// `## The front`: every front design, sorted by the first objective.
+fn front_section(s: &mut String, c: &Ctx) {
+    let (p, o, h, objs) = (c.p(), c.o, c.h, &c.objs);
+    let knee = o.knee;
+    let m = objs.len();
     let _ = writeln!(s, "## The front ({} designs, by {})\n", o.front.len(), objs[0]);
     let _ = write!(s, "| eval |");
     for v in &p.variables {
         let _ = write!(s, " {} ({}) |", v.name, v.display_unit);
     }
-    for n in &objs {
+    for n in objs {
         let _ = write!(s, " {n} |");
     }
     for c in &p.spec.constraints {
@@ -599,7 +701,7 @@ pub fn write(
         for (v, x) in p.variables.iter().zip(p.physical(&r.x)) {
             let _ = write!(s, " {} |", fmt(x * v.display_factor));
         }
-        for n in &objs {
+        for n in objs {
             let _ = write!(s, " {} |", fmt(value(r, n)));
         }
         for c in &p.spec.constraints {
@@ -608,8 +710,11 @@ pub fn write(
         let _ = writeln!(s);
     }
     let _ = writeln!(s);
+}
 
-    // Files and regeneration.
+/// `## Files`: what the folder holds.
+fn files_section(s: &mut String, c: &Ctx) {
+    let m = c.objs.len();
     let _ = writeln!(s, "## Files\n");
     let _ = writeln!(
         s,
@@ -624,8 +729,13 @@ pub fn write(
          their scale, objectives normalised as for the hypervolume).\n\
          - `sensitivity.csv`, `correlations.csv`: the numbers behind the summary.\n\
          - `knee/`: the knee design's drop plots.\n",
-        axis_list.join(", ")
+        c.axis_list().join(", ")
     );
+}
+
+/// `## Regenerate`: the command, what a rerun does and the calls into this folder.
+fn regenerate_section(s: &mut String, c: &Ctx, runs: &[RunLog], command: &str) {
+    let (p, h) = (c.p(), c.h);
     let _ = writeln!(s, "## Regenerate\n");
     let _ = writeln!(
         s,
@@ -640,7 +750,7 @@ pub fn write(
         s,
         "| designs before | designs after | simulations | wall time (s) |\n|---|---|---|---|"
     );
-    for r in &runs {
+    for r in runs {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {:.1} |",
@@ -655,9 +765,6 @@ pub fn write(
          this machine's cores in parallel).",
         h.records.len() * p.n_scenarios()
     );
-    let path = out.join("README.md");
-    std::fs::write(&path, s)?;
-    Ok(path)
 }
 
 fn fmt2(v: f64) -> String {
