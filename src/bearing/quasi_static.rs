@@ -82,6 +82,33 @@ pub struct BallState {
     pub loaded: bool,
 }
 
+/// A ball's contacts at one trial centre: a [`BallState`] with the contact normals in place
+/// of the angles (the angles cost two `atan2` and are only wanted at convergence).
+#[derive(Debug, Clone, Copy)]
+struct BallContacts {
+    centre: Vector2<f64>,
+    normal_inner: Vector2<f64>,
+    normal_outer: Vector2<f64>,
+    load_inner_n: f64,
+    load_outer_n: f64,
+    loaded: bool,
+}
+
+impl BallContacts {
+    /// The ball's state (contact angles `atan2(n_z, n_r)`).
+    fn state(&self) -> BallState {
+        let (ni, no) = (self.normal_inner, self.normal_outer);
+        BallState {
+            centre_m: [self.centre.x, self.centre.y],
+            contact_angle_inner_rad: ni.y.atan2(ni.x),
+            contact_angle_outer_rad: no.y.atan2(no.x),
+            load_inner_n: self.load_inner_n,
+            load_outer_n: self.load_outer_n,
+            loaded: self.loaded,
+        }
+    }
+}
+
 /// A ball after its equilibrium solve: the state plus what the race assembly needs.
 #[derive(Debug, Clone, Copy)]
 struct BallEval {
@@ -205,13 +232,15 @@ impl RowModel {
     }
 
     /// Forces on the ball, residual of Eq. 21, and contact Jacobians at ball centre `bc`.
+    /// The ball's state comes as a [`BallContacts`]: its contact angles (two `atan2`) are
+    /// only needed once the ball has converged.
     #[inline]
     fn ball_residual(
         &self,
         ic: Vector2<f64>,
         bc: Vector2<f64>,
         fc: f64,
-    ) -> (Vector2<f64>, Vector2<f64>, Matrix2<f64>, Matrix2<f64>, BallState) {
+    ) -> (Vector2<f64>, Vector2<f64>, Matrix2<f64>, Matrix2<f64>, BallContacts) {
         let di = ic - bc;
         let li = di.norm();
         let ni = di / li;
@@ -223,10 +252,10 @@ impl RowModel {
         let (qo, go) = contact(self.outer.stiffness, dlt_o, lo, no);
         let fi = ni * qi;
         let res = fi - no * qo + Vector2::new(fc, 0.0);
-        let st = BallState {
-            centre_m: [bc.x, bc.y],
-            contact_angle_inner_rad: ni.y.atan2(ni.x),
-            contact_angle_outer_rad: no.y.atan2(no.x),
+        let st = BallContacts {
+            centre: bc,
+            normal_inner: ni,
+            normal_outer: no,
             load_inner_n: qi,
             load_outer_n: qo,
             loaded: qi > 0.0 && qo > 0.0,
@@ -288,7 +317,11 @@ impl RowModel {
             let inv = amat.try_inverse();
             if rn <= 1e-12 * scale && st.loaded {
                 if let Some(inv) = inv {
-                    return Ok(BallEval { state: st, force: fi, stiffness: gi - gi * inv * gi });
+                    return Ok(BallEval {
+                        state: st.state(),
+                        force: fi,
+                        stiffness: gi - gi * inv * gi,
+                    });
                 }
             }
             let Some(inv) = inv.filter(|_| amat.determinant() > 0.0) else {
@@ -316,7 +349,11 @@ impl RowModel {
             if !accepted {
                 // Converged to round-off: no step improves the residual.
                 if rn <= 1e-8 * scale && st.loaded {
-                    return Ok(BallEval { state: st, force: fi, stiffness: gi - gi * inv * gi });
+                    return Ok(BallEval {
+                        state: st.state(),
+                        force: fi,
+                        stiffness: gi - gi * inv * gi,
+                    });
                 }
                 if restarted {
                     return Err((rn, it));
