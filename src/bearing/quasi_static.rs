@@ -82,9 +82,11 @@ pub struct BallState {
     pub loaded: bool,
 }
 
-/// A ball's contacts at one trial centre: a [`BallState`] with the contact normals in place
-/// of the angles (the angles cost two `atan2` and are only wanted at convergence).
-#[derive(Debug, Clone, Copy)]
+/// A ball's contacts: a [`BallState`] with the directions of the contact normals (any
+/// positive length) in place of the angles. The angles cost two `atan2` and are only wanted
+/// of a converged solve, so the Newton iterations carry these and [`Self::state`] makes the
+/// angles at the end.
+#[derive(Debug, Clone, Copy, Default)]
 struct BallContacts {
     centre: Vector2<f64>,
     normal_inner: Vector2<f64>,
@@ -92,6 +94,20 @@ struct BallContacts {
     load_inner_n: f64,
     load_outer_n: f64,
     loaded: bool,
+}
+
+impl From<&BallState> for BallContacts {
+    /// The warm start of a ball (its centre and whether it is loaded: all the ball solve
+    /// reads of it).
+    fn from(b: &BallState) -> Self {
+        BallContacts {
+            centre: Vector2::new(b.centre_m[0], b.centre_m[1]),
+            load_inner_n: b.load_inner_n,
+            load_outer_n: b.load_outer_n,
+            loaded: b.loaded,
+            ..Default::default()
+        }
+    }
 }
 
 impl BallContacts {
@@ -112,7 +128,7 @@ impl BallContacts {
 /// A ball after its equilibrium solve: the state plus what the race assembly needs.
 #[derive(Debug, Clone, Copy)]
 struct BallEval {
-    state: BallState,
+    state: BallContacts,
     /// Force carried by the inner race contact, Q_i n_i (r, z), N.
     force: Vector2<f64>,
     /// Condensed 2x2 stiffness of the ball on the inner race, N/m.
@@ -233,8 +249,9 @@ impl RowModel {
 
     /// Forces on the ball, residual of Eq. 21, and contact Jacobians at ball centre `bc`.
     /// The ball's state comes as a [`BallContacts`]: its contact angles (two `atan2`) are
-    /// only needed once the ball has converged.
-    #[inline]
+    /// only needed once the ball has converged. Always inlined: out of line its five
+    /// returned vectors and matrices go through memory (+8 % instructions of a node solve).
+    #[inline(always)]
     fn ball_residual(
         &self,
         ic: Vector2<f64>,
@@ -270,17 +287,18 @@ impl RowModel {
         &self,
         ic: Vector2<f64>,
         fc: f64,
-        warm: &BallState,
+        warm: &BallContacts,
     ) -> Result<BallEval, (f64, usize)> {
         let dist = ic.norm();
         let a = self.groove_centre_distance();
         let no_load = |bc: Vector2<f64>, qo: f64| {
             let ni = (ic - bc) / (ic - bc).norm();
             BallEval {
-                state: BallState {
-                    centre_m: [bc.x, bc.y],
-                    contact_angle_inner_rad: ni.y.atan2(ni.x),
-                    contact_angle_outer_rad: if qo > 0.0 { 0.0 } else { bc.y.atan2(bc.x) },
+                state: BallContacts {
+                    centre: bc,
+                    normal_inner: ni,
+                    // Held out by F_c alone: contact angle 0 (atan2(0, 1) = 0).
+                    normal_outer: if qo > 0.0 { Vector2::new(1.0, 0.0) } else { bc },
                     load_inner_n: 0.0,
                     load_outer_n: qo,
                     loaded: false,
@@ -304,8 +322,7 @@ impl RowModel {
             let n = ic / dist;
             n * (self.c_o + self.outer_share * (dist - a).max(0.0))
         };
-        let mut bc =
-            if warm.loaded { Vector2::new(warm.centre_m[0], warm.centre_m[1]) } else { straight() };
+        let mut bc = if warm.loaded { warm.centre } else { straight() };
         let mut restarted = !warm.loaded;
         let mut last_res = f64::INFINITY;
         for it in 0..BALL_MAX_ITER {
@@ -317,11 +334,7 @@ impl RowModel {
             let inv = amat.try_inverse();
             if rn <= 1e-12 * scale && st.loaded {
                 if let Some(inv) = inv {
-                    return Ok(BallEval {
-                        state: st.state(),
-                        force: fi,
-                        stiffness: gi - gi * inv * gi,
-                    });
+                    return Ok(BallEval { state: st, force: fi, stiffness: gi - gi * inv * gi });
                 }
             }
             let Some(inv) = inv.filter(|_| amat.determinant() > 0.0) else {
@@ -349,11 +362,7 @@ impl RowModel {
             if !accepted {
                 // Converged to round-off: no step improves the residual.
                 if rn <= 1e-8 * scale && st.loaded {
-                    return Ok(BallEval {
-                        state: st.state(),
-                        force: fi,
-                        stiffness: gi - gi * inv * gi,
-                    });
+                    return Ok(BallEval { state: st, force: fi, stiffness: gi - gi * inv * gi });
                 }
                 if restarted {
                     return Err((rn, it));
@@ -391,6 +400,21 @@ impl RowModel {
                 self.ball_count
             )));
         }
+        let mut contacts: Vec<BallContacts> = balls.iter().map(BallContacts::from).collect();
+        let out = self.evaluate_contacts(x, speed_rad_s, &mut contacts)?;
+        for (b, c) in balls.iter_mut().zip(&contacts) {
+            *b = c.state();
+        }
+        Ok(out)
+    }
+
+    /// [`Self::evaluate`] on the balls' contacts (no contact angles: the Newton iterations).
+    fn evaluate_contacts(
+        &self,
+        x: &Vector5<f64>,
+        speed_rad_s: f64,
+        balls: &mut [BallContacts],
+    ) -> Result<(Vector5<f64>, Matrix5<f64>), BearingError> {
         if !(x.iter().all(|v| v.is_finite()) && speed_rad_s.is_finite()) {
             return Err(BearingError::InvalidInput(format!(
                 "non-finite displacement {x:?} or speed {speed_rad_s}"
@@ -451,11 +475,14 @@ impl RowModel {
         }
         let harris_start = || -> Result<_, BearingError> {
             let (_, dz, _) = self.harris_axial(load[2])?;
-            Ok((Vector5::new(0.0, 0.0, dz, 0.0, 0.0), vec![BallState::default(); self.ball_count]))
+            Ok((
+                Vector5::new(0.0, 0.0, dz, 0.0, 0.0),
+                vec![BallContacts::default(); self.ball_count],
+            ))
         };
         let (x, balls) = match guess {
             Some(g) if g.balls.len() == self.ball_count => {
-                (Vector5::from(g.displacement), g.balls.clone())
+                (Vector5::from(g.displacement), g.balls.iter().map(BallContacts::from).collect())
             }
             _ => harris_start()?,
         };
@@ -474,7 +501,10 @@ impl RowModel {
             let next = (s + ds).min(1.0);
             let step_load =
                 [next * load[0], next * load[1], load[2], next * load[3], next * load[4]];
-            let start = (Vector5::from(cur.displacement), cur.balls.clone());
+            let start = (
+                Vector5::from(cur.displacement),
+                cur.balls.iter().map(BallContacts::from).collect(),
+            );
             match self.newton(step_load, speed_rad_s, start.0, start.1) {
                 Ok(sol) => {
                     iterations += sol.iterations;
@@ -496,7 +526,7 @@ impl RowModel {
         load: [f64; 5],
         speed_rad_s: f64,
         mut x: Vector5<f64>,
-        mut balls: Vec<BallState>,
+        mut balls: Vec<BallContacts>,
     ) -> Result<RowSolution, BearingError> {
         let target = Vector5::from(load);
         let tol = 1e-11 * self.scaled_norm(&target).max(1.0);
@@ -506,7 +536,7 @@ impl RowModel {
             residual,
             iterations,
         };
-        let (mut f, mut k) = self.evaluate(&x, speed_rad_s, &mut balls)?;
+        let (mut f, mut k) = self.evaluate_contacts(&x, speed_rad_s, &mut balls)?;
         let mut trial_balls = balls.clone();
         for it in 0..RACE_MAX_ITER {
             let r = target - f;
@@ -526,7 +556,7 @@ impl RowModel {
             for _ in 0..40 {
                 let xt = x + step * lam;
                 trial_balls.copy_from_slice(&balls);
-                if let Ok((ft, kt)) = self.evaluate(&xt, speed_rad_s, &mut trial_balls) {
+                if let Ok((ft, kt)) = self.evaluate_contacts(&xt, speed_rad_s, &mut trial_balls) {
                     let rt = self.scaled_norm(&(target - ft));
                     if rt <= (1.0 - 1e-4 * lam) * rn {
                         x = xt;
@@ -555,9 +585,10 @@ impl RowModel {
         x: Vector5<f64>,
         f: Vector5<f64>,
         k: Matrix5<f64>,
-        balls: Vec<BallState>,
+        balls: Vec<BallContacts>,
         iterations: usize,
     ) -> RowSolution {
+        let balls: Vec<BallState> = balls.iter().map(BallContacts::state).collect();
         let qi = balls.iter().map(|b| b.load_inner_n).fold(0.0, f64::max);
         let qo = balls.iter().map(|b| b.load_outer_n).fold(0.0, f64::max);
         RowSolution {
@@ -591,12 +622,12 @@ impl RowModel {
             )));
         }
         let (mut z, ball) = match guess {
-            Some(g) => (g.axial_displacement_m, g.ball),
-            None => (self.harris_axial(axial_load_n)?.1, BallState::default()),
+            Some(g) => (g.axial_displacement_m, BallContacts::from(&g.ball)),
+            None => (self.harris_axial(axial_load_n)?.1, BallContacts::default()),
         };
         let fc = self.centrifugal_force(speed_rad_s);
         let zf = self.ball_count as f64;
-        let eval = |z: f64, warm: &BallState| {
+        let eval = |z: f64, warm: &BallContacts| {
             self.solve_ball(self.i0 + Vector2::new(0.0, z), fc, warm).map_err(|(r, i)| {
                 BearingError::BallNoConvergence {
                     ball: 0,
@@ -616,7 +647,7 @@ impl RowModel {
                 return Ok(AxialSolution {
                     speed_rad_s,
                     axial_displacement_m: z,
-                    ball: ev.state,
+                    ball: ev.state.state(),
                     row_radial_stiffness_n_per_m: 0.5 * zf * kb[(0, 0)],
                     row_axial_stiffness_n_per_m: zf * kb[(1, 1)],
                     max_pressure_inner_pa: self.inner.max_pressure(ev.state.load_inner_n),
