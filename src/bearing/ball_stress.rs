@@ -37,6 +37,7 @@
 //! load for a fixed contact), which makes the interpolation exact where the load is linear.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use serde::Serialize;
 
@@ -239,6 +240,53 @@ impl RowPeak {
 /// Node values: ball load, p_inner^3, p_outer^3.
 type NodeValue = [f64; 3];
 
+/// The hasher of the table's maps, whose keys are a few small grid indices made by the run
+/// itself (so no need for the standard library's flood-resistant SipHash, which was a fifth
+/// of a 1 s drop's life model): each integer is folded in by a rotate, xor and multiply by a
+/// 64-bit odd constant (the scheme of Firefox's and rustc's "FxHash").
+#[derive(Debug, Clone, Copy, Default)]
+struct GridHasher(u64);
+
+impl GridHasher {
+    #[inline]
+    fn add(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+impl Hasher for GridHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.add(u64::from(*b));
+        }
+    }
+
+    #[inline]
+    fn write_u8(&mut self, x: u8) {
+        self.add(u64::from(x));
+    }
+
+    #[inline]
+    fn write_i32(&mut self, x: i32) {
+        self.add(u64::from(x as u32));
+    }
+
+    #[inline]
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A map keyed by grid indices.
+type GridMap<K, V> = HashMap<K, V, BuildHasherDefault<GridHasher>>;
+
+/// A node's grid indices (radial, axial, speed^2).
+type NodeKey = (i32, i32, i32);
+
+/// A cell's key: its low corner's node and whether it is flat in the axial direction.
+type CellKey = (i32, i32, i32, bool);
+
 /// Grid step of the radial axis in `asinh(F_r / P)`.
 const RADIAL_STEP: f64 = 0.25;
 /// Axial nodes per doubling of the axial load.
@@ -255,9 +303,12 @@ pub struct StressTable {
     model: RowModel,
     preload_n: f64,
     speed_sq_step: f64,
-    nodes: HashMap<(i32, i32, i32), NodeValue>,
+    nodes: GridMap<NodeKey, NodeValue>,
     /// The last solved node's solution, the warm start of the next.
-    warm: HashMap<(i32, i32, i32), RowSolution>,
+    warm: GridMap<NodeKey, RowSolution>,
+    /// Every cell built whose lower axial bound is its node (all but a rounding case): a
+    /// cell that drops out of [`Self::recent`] comes back by one lookup, not eight.
+    cells: GridMap<CellKey, Cell>,
     failures: usize,
     solve_seconds: f64,
     /// The corner values of the last few cells used (consecutive samples mostly stay in a
@@ -288,8 +339,9 @@ impl StressTable {
             model,
             preload_n: b.preload_n,
             speed_sq_step: w * w / SPEED_STEPS,
-            nodes: HashMap::new(),
-            warm: HashMap::new(),
+            nodes: GridMap::default(),
+            warm: GridMap::default(),
+            cells: GridMap::default(),
             failures: 0,
             solve_seconds: 0.0,
             recent: [Cell { bounds: [f64::NAN; 6], corners: [[0.0; 3]; 8] }; RECENT_CELLS],
@@ -325,7 +377,7 @@ impl StressTable {
     }
 
     /// Solve a node (warm-started from a solved neighbour), or NaN if the row cannot.
-    fn node(&mut self, key: (i32, i32, i32)) -> NodeValue {
+    fn node(&mut self, key: NodeKey) -> NodeValue {
         if let Some(v) = self.nodes.get(&key) {
             return *v;
         }
@@ -360,6 +412,45 @@ impl StressTable {
         v
     }
 
+    /// The cell that holds `(fr, fa, s)` (radial and axial load, N, speed^2 in steps), from
+    /// [`Self::cells`] or built from its nodes (solving those not solved yet).
+    fn cell_at(&mut self, fr: f64, fa: f64, s: f64) -> Cell {
+        let p = self.preload_n;
+        let i = ((fr / p).asinh() / RADIAL_STEP).floor() as i32;
+        let kv = (fa / p).log2() * AXIAL_PER_OCTAVE;
+        // Snap to a node within rounding (the preload itself is node 0).
+        let k = if (kv - kv.round()).abs() < 1e-9 { kv.round() as i32 } else { kv.floor() as i32 };
+        let l = s.floor() as i32;
+        let (a0, mut a1) = (self.axial_at(k), self.axial_at(k + 1));
+        // On an axial node (a row under the preload alone, the common case), a cell flat in
+        // the axial direction: half the nodes.
+        let flat = fa == a0;
+        if flat {
+            a1 = a0;
+        }
+        // Below its axial node by rounding, the cell starts at `fa` itself: such a cell
+        // depends on the point and is not kept.
+        let key = (i, k, l, flat);
+        let canonical = a0 <= fa;
+        if canonical {
+            if let Some(c) = self.cells.get(&key) {
+                return *c;
+            }
+        }
+        let mut corners = [[0.0; 3]; 8];
+        for n in 0..8 {
+            let (di, dk, dl) = ((n & 1) as i32, ((n >> 1) & 1) as i32, (n >> 2) as i32);
+            corners[n] =
+                if flat && dk == 1 { corners[n - 2] } else { self.node((i + di, k + dk, l + dl)) };
+        }
+        let (r0, r1) = (self.radial_at(i), self.radial_at(i + 1));
+        let c = Cell { bounds: [r0, r1, a0.min(fa), a1, l as f64, l as f64 + 1.0], corners };
+        if canonical {
+            self.cells.insert(key, c);
+        }
+        c
+    }
+
     /// The row's worst ball load and stresses at radial load `radial_n`, axial load
     /// `axial_n` (the row's own, preload included) and inner race speed `speed_rad_s`.
     pub fn at(&mut self, radial_n: f64, axial_n: f64, speed_rad_s: f64) -> RowPeak {
@@ -375,7 +466,7 @@ impl StressTable {
         }
         let s = speed_rad_s * speed_rad_s / self.speed_sq_step;
         // A recent cell that holds the point: no transcendental functions, no hashing.
-        let hit = self.recent.iter().find(|c| {
+        let hit = self.recent.iter().position(|c| {
             c.bounds[0] <= fr
                 && fr < c.bounds[1]
                 && c.bounds[2] <= fa
@@ -383,49 +474,23 @@ impl StressTable {
                 && c.bounds[4] <= s
                 && s < c.bounds[5]
         });
-        let cell = match hit {
-            Some(c) => *c,
+        let slot = match hit {
+            Some(j) => j,
             None => {
-                let i = ((fr / p).asinh() / RADIAL_STEP).floor() as i32;
-                let kv = (fa / p).log2() * AXIAL_PER_OCTAVE;
-                // Snap to a node within rounding (the preload itself is node 0).
-                let k = if (kv - kv.round()).abs() < 1e-9 {
-                    kv.round() as i32
-                } else {
-                    kv.floor() as i32
-                };
-                let l = s.floor() as i32;
-                let (r0, r1) = (self.radial_at(i), self.radial_at(i + 1));
-                let (a0, mut a1) = (self.axial_at(k), self.axial_at(k + 1));
-                // On an axial node (a row under the preload alone, the common case), a cell
-                // flat in the axial direction: half the nodes.
-                let flat = fa == a0;
-                if flat {
-                    a1 = a0;
-                }
-                let mut corners = [[0.0; 3]; 8];
-                for n in 0..8 {
-                    let (di, dk, dl) = ((n & 1) as i32, ((n >> 1) & 1) as i32, (n >> 2) as i32);
-                    corners[n] = if flat && dk == 1 {
-                        corners[n - 2]
-                    } else {
-                        self.node((i + di, k + dk, l + dl))
-                    };
-                }
-                let c =
-                    Cell { bounds: [r0, r1, a0.min(fa), a1, l as f64, l as f64 + 1.0], corners };
-                self.recent[self.next_recent] = c;
-                self.next_recent = (self.next_recent + 1) % RECENT_CELLS;
-                c
+                let c = self.cell_at(fr, fa, s);
+                let j = self.next_recent;
+                self.recent[j] = c;
+                self.next_recent = (j + 1) % RECENT_CELLS;
+                j
             }
         };
+        let cell = &self.recent[slot];
         let b = &cell.bounds;
         let tr = ((fr - b[0]) / (b[1] - b[0])).clamp(0.0, 1.0);
         let ta = if b[3] > b[2] { ((fa - b[2]) / (b[3] - b[2])).clamp(0.0, 1.0) } else { 0.0 };
         let ts = (s - b[4]).clamp(0.0, 1.0);
-        let corners = cell.corners;
         let mut acc = [0.0; 3];
-        for (n, c) in corners.iter().enumerate() {
+        for (n, c) in cell.corners.iter().enumerate() {
             let w = if n & 1 == 1 { tr } else { 1.0 - tr }
                 * if (n >> 1) & 1 == 1 { ta } else { 1.0 - ta }
                 * if n >> 2 == 1 { ts } else { 1.0 - ts };
