@@ -641,6 +641,30 @@ mod tests {
     }
 
     #[test]
+    fn a_cell_that_left_the_recent_ring_comes_back_with_the_same_bits_and_no_solve() {
+        let b = BallBearing::reference();
+        let mut t = StressTable::new(&b, 30_000.0 * PI / 30.0).unwrap();
+        let w = 1000.0;
+        let first = t.at(55.0, b.preload_n, w);
+        // More distinct cells than the ring holds (one radial cell each): the first one is
+        // evicted (the ring is replaced round robin, hits do not refresh it).
+        let p = b.preload_n;
+        for j in 3..3 + 2 * RECENT_CELLS {
+            t.at(p * ((j as f64 + 0.5) * RADIAL_STEP).sinh(), p, w);
+        }
+        let solved = t.solved_nodes();
+        let again = t.at(55.0, b.preload_n, w);
+        assert_eq!(again, first);
+        assert_eq!(t.solved_nodes(), solved, "the cell's nodes were solved again");
+        // The map's cells are the ring's: an off-node axial load too.
+        let off = t.at(400.0, 1.3 * b.preload_n, w);
+        for j in 1..=2 * RECENT_CELLS {
+            t.at(400.0, 1.3 * b.preload_n, ((j as f64 + 0.5) * t.speed_sq_step).sqrt());
+        }
+        assert_eq!(t.at(400.0, 1.3 * b.preload_n, w), off);
+    }
+
+    #[test]
     fn rows_share_loads_as_the_drop_model_does() {
         assert_eq!(split_rows(2, 100.0, 50.0, 0.0), vec![(25.0, 100.0), (25.0, 100.0)]);
         assert_eq!(split_rows(2, 100.0, 0.0, 60.0), vec![(0.0, 130.0), (0.0, 70.0)]);
