@@ -16,7 +16,7 @@ use super::hertz::cbrt_pos;
 use super::BallBearing;
 
 /// Palmgren's drag model of one catcher bearing, with its constants precomputed so that the
-/// torques are cheap to evaluate (no allocation; one `powf` for the viscous part).
+/// torques are cheap to evaluate (no allocation; one `powf`, or one cube root, for the viscous part).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PalmgrenDrag {
     /// f1 d_m, m.
@@ -30,6 +30,9 @@ pub struct PalmgrenDrag {
     /// Speed (rpm) below which nu_0 n <= 2000.
     threshold_rpm: f64,
     rows: f64,
+    /// `n^(2/3)` as the cube root of `n^2` ([`cbrt_pos`]) instead of libm `pow`
+    /// (`simulation.power_laws = "fast_drag"` or `"fast"`; [`PalmgrenDrag::with_fast_power`]).
+    fast_power: bool,
 }
 
 /// rad/s to rpm.
@@ -58,7 +61,14 @@ impl PalmgrenDrag {
             viscous_low_n_m: rows * 160e-7 * f0 * dm_mm.powi(3) * 1e-3,
             threshold_rpm: 2000.0 / nu,
             rows,
+            fast_power: false,
         }
+    }
+
+    /// The same model with `n^(2/3)` evaluated as the cube root of `n^2` when `fast` (equal
+    /// to a few roundings, `2.0 / 3.0` being itself rounded; a third of the cost of `pow`).
+    pub fn with_fast_power(self, fast: bool) -> Self {
+        Self { fast_power: fast, ..self }
     }
 
     /// Load torque of the CB, `T_dl = f1 F_beta d_m` (Eq. 14), N m, for the axial load
@@ -75,21 +85,8 @@ impl PalmgrenDrag {
     pub fn viscous_torque(&self, speed_rad_s: f64) -> f64 {
         let n = speed_rad_s.abs() * RAD_S_TO_RPM;
         if n > self.threshold_rpm {
-            self.viscous_coeff * n.powf(2.0 / 3.0)
-        } else {
-            self.viscous_low_n_m
-        }
-    }
-
-    /// [`PalmgrenDrag::viscous_torque`] with `n^(2/3)` as the cube root of `n^2`
-    /// ([`cbrt_pos`]) instead of libm `pow` (`simulation.power_laws = "fast_drag"` or
-    /// `"fast"`): equal to a few roundings (`2.0 / 3.0` is itself rounded), a third of the
-    /// cost.
-    #[inline]
-    pub fn viscous_torque_fast(&self, speed_rad_s: f64) -> f64 {
-        let n = speed_rad_s.abs() * RAD_S_TO_RPM;
-        if n > self.threshold_rpm {
-            self.viscous_coeff * cbrt_pos(n * n)
+            let n_two_thirds = if self.fast_power { cbrt_pos(n * n) } else { n.powf(2.0 / 3.0) };
+            self.viscous_coeff * n_two_thirds
         } else {
             self.viscous_low_n_m
         }
@@ -104,12 +101,6 @@ impl PalmgrenDrag {
     #[inline]
     pub fn torque(&self, f_ax: f64, f_r: f64, speed_rad_s: f64) -> f64 {
         self.load_torque(f_ax, f_r) + self.viscous_torque(speed_rad_s)
-    }
-
-    /// [`PalmgrenDrag::torque`] with [`PalmgrenDrag::viscous_torque_fast`].
-    #[inline]
-    pub fn torque_fast(&self, f_ax: f64, f_r: f64, speed_rad_s: f64) -> f64 {
-        self.load_torque(f_ax, f_r) + self.viscous_torque_fast(speed_rad_s)
     }
 }
 
@@ -131,13 +122,12 @@ mod tests {
     #[test]
     fn fast_viscous_torque_equals_pow_to_rounding() {
         let d = PalmgrenDrag::new(&BallBearing::reference());
+        let f = d.with_fast_power(true);
         for rpm in [10.0, 41.0, 100.0, 3686.0, 40_000.0, 46_000.0] {
             let w = rpm / RAD_S_TO_RPM;
-            let (a, b) = (d.viscous_torque(w), d.viscous_torque_fast(-w));
+            let (a, b) = (d.viscous_torque(w), f.viscous_torque(-w));
             assert!((b / a - 1.0).abs() < 2e-15, "{rpm} rpm: {a} vs {b}");
-            assert!(
-                (d.torque_fast(88.964, 500.0, w) / d.torque(88.964, 500.0, w) - 1.0).abs() < 2e-15
-            );
+            assert!((f.torque(88.964, 500.0, w) / d.torque(88.964, 500.0, w) - 1.0).abs() < 2e-15);
         }
     }
 

@@ -126,8 +126,6 @@ pub struct Model {
     face_r: f64,
     drag: PalmgrenDrag,
     drag_on: bool,
-    /// Palmgren's `n^(2/3)` by a cube root (`simulation.power_laws` not `"reference"`).
-    drag_fast: bool,
     drag_rev: f64,
     /// Speed-dependent CB stiffness.
     pub stiffness: Box<dyn CbStiffness>,
@@ -284,9 +282,10 @@ impl Model {
             face_hc: ct.face_damping_s_per_m,
             delta_drop: m.initial.axial_gap_m,
             face_r: m.face_friction_radius(),
-            drag: PalmgrenDrag::new(&m.ball_bearing()),
+            // Palmgren's `n^(2/3)` by a cube root unless `simulation.power_laws = "reference"`.
+            drag: PalmgrenDrag::new(&m.ball_bearing())
+                .with_fast_power(m.simulation.power_laws != "reference"),
             drag_on: ct.drag,
-            drag_fast: m.simulation.power_laws != "reference",
             drag_rev: ct.drag_reversal_rad_per_s,
             stiffness,
             clearance: cb.radial_clearance_m,
@@ -357,12 +356,7 @@ impl Model {
         let tza = c.mu_d * self.face_r * fcz * (dwz / self.drag_rev).tanh();
 
         // --- Drag (Eqs. 14-16), against each race's rotation.
-        let (td1, td2) = if self.drag_on && self.drag_fast {
-            (
-                self.drag.torque_fast(self.preload, g1.fn_, w1) * (w1 / self.drag_rev).tanh(),
-                self.drag.torque_fast(self.preload + fcz, g2.fn_, w2) * (w2 / self.drag_rev).tanh(),
-            )
-        } else if self.drag_on {
+        let (td1, td2) = if self.drag_on {
             (
                 self.drag.torque(self.preload, g1.fn_, w1) * (w1 / self.drag_rev).tanh(),
                 self.drag.torque(self.preload + fcz, g2.fn_, w2) * (w2 / self.drag_rev).tanh(),
