@@ -185,6 +185,28 @@ pub enum StepOutcome {
     ReachedStop,
 }
 
+/// One component's dense output polynomial over a step, in the nested form of Hairer's
+/// continuous extension: `y0 + th (ydiff + (1 - th) (bspl + th (r3 + (1 - th) r4)))`
+/// ([`Stepper::dense_row`]). Formed once, it is read at several times of the step for the
+/// arithmetic of one.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DenseRow {
+    y0: f64,
+    ydiff: f64,
+    bspl: f64,
+    r3: f64,
+    r4: f64,
+}
+
+impl DenseRow {
+    /// The value at `th` ([`Stepper::theta`]).
+    #[inline]
+    pub fn at(&self, th: f64) -> f64 {
+        let th1 = 1.0 - th;
+        self.y0 + th * (self.ydiff + th1 * (self.bspl + th * (self.r3 + th1 * self.r4)))
+    }
+}
+
 /// The stepper: holds the current state, the last step's stages (its dense output) and the
 /// controller.
 pub struct Stepper<const N: usize> {
@@ -568,9 +590,22 @@ impl<const N: usize> Stepper<N> {
         if self.h_last == 0.0 {
             return self.y[i];
         }
+        self.dense_row(i).at(self.theta(t))
+    }
+
+    /// The position of `t` in the last accepted step, `(t - t_prev) / h` (0 at its start, 1
+    /// at its end), the argument of [`DenseRow::at`]. Only after a step was taken.
+    #[inline]
+    pub fn theta(&self, t: f64) -> f64 {
+        (t - self.t_prev) / self.h_last
+    }
+
+    /// Component `i`'s dense output polynomial over the last accepted step, for reading it
+    /// at several times (the same numbers as [`Self::dense`] there). Only after a step was
+    /// taken.
+    #[inline]
+    pub fn dense_row(&self, i: usize) -> DenseRow {
         let h = self.h_last;
-        let th = (t - self.t_prev) / h;
-        let th1 = 1.0 - th;
         let k = &self.k;
         let y0 = self.y_prev[i];
         let ydiff = self.y[i] - y0;
@@ -587,13 +622,18 @@ impl<const N: usize> Stepper<N> {
             }
             Method::Dop853 | Method::Ark4 => 0.0,
         };
-        y0 + th * (ydiff + th1 * (bspl + th * (r3 + th1 * r4)))
+        DenseRow { y0, ydiff, bspl, r3, r4 }
     }
 
     /// Dense output of the whole state at `t` inside the last accepted step.
     pub fn dense_all(&self, t: f64, out: &mut [f64; N]) {
+        if self.h_last == 0.0 {
+            *out = self.y;
+            return;
+        }
+        let th = self.theta(t);
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.dense(i, t);
+            *o = self.dense_row(i).at(th);
         }
     }
 }
@@ -661,6 +701,34 @@ mod tests {
         // A step size floor above the first step: no step, the failure says where and why.
         let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], Settings { h_min: 0.01, ..s });
         assert_eq!(st.step(&mut Osc, 1.0), Err(StepFailure::StepCollapse { t: 0.0, h: 1e-3 }));
+    }
+
+    /// The polynomials read several times in a step (the contact peaks' search) give the
+    /// numbers of the one-off reads bit for bit, and the step's start exactly.
+    #[test]
+    fn dense_rows_give_the_dense_output_bit_for_bit() {
+        for method in [Method::Dp5, Method::Dop853] {
+            let s = settings(method, 1e-6, [1e-6; 2], 0.5, 0.1);
+            let mut st = Stepper::new(&mut Smooth, 0.0, [1.0, 1.0], s);
+            let mut all = [0.0; 2];
+            while st.t < 3.0 {
+                let y_start = st.y;
+                st.step(&mut Smooth, 3.0).unwrap();
+                let rows = [st.dense_row(0), st.dense_row(1)];
+                for (row, y0) in rows.iter().zip(y_start) {
+                    assert_eq!(row.at(0.0).to_bits(), y0.to_bits());
+                }
+                for j in 0..=7 {
+                    let t = st.t_prev() + (st.t - st.t_prev()) * j as f64 / 7.0;
+                    st.dense_all(t, &mut all);
+                    for (i, row) in rows.iter().enumerate() {
+                        let one = st.dense(i, t);
+                        assert_eq!(row.at(st.theta(t)).to_bits(), one.to_bits(), "{method:?} {t}");
+                        assert_eq!(all[i].to_bits(), one.to_bits(), "{method:?} {t}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -32,7 +32,7 @@ pub mod totals;
 pub mod whirl;
 
 use super::indices::Indices;
-use super::integrator::Stepper;
+use super::integrator::{DenseRow, Stepper};
 use super::model::Forces;
 use super::state::N;
 
@@ -87,6 +87,20 @@ impl<'a> Step<'a> {
     #[inline]
     pub fn dense(&self, i: usize, t: f64) -> f64 {
         self.stepper.dense(i, t)
+    }
+
+    /// The dense output polynomials of the components `idx` over the step, to be read at
+    /// several times by [`DenseRow::at`] with [`Self::theta`] (the numbers of [`Self::dense`]
+    /// for the arithmetic of one read).
+    #[inline]
+    pub fn dense_rows<const M: usize>(&self, idx: [usize; M]) -> [DenseRow; M] {
+        idx.map(|i| self.stepper.dense_row(i))
+    }
+
+    /// The position of `t` in the step for [`DenseRow::at`]: 0 at `t_prev`, 1 at `t`.
+    #[inline]
+    pub fn theta(&self, t: f64) -> f64 {
+        self.stepper.theta(t)
     }
 
     /// The whole state on the dense output at `t` in the step.

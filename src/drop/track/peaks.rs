@@ -11,9 +11,14 @@
 use super::{RunEnd, Step, StepContact, Tracker};
 use crate::drop::contact::hertz;
 use crate::drop::indices::Indices;
+use crate::drop::integrator::DenseRow;
 use crate::drop::model::Model;
 use crate::drop::state::*;
 use crate::machine::Machine;
+
+/// The state components the peak curves read ([`ContactPeaks::curves`]): the rotor's
+/// lateral position and tilt, the inner races, the face and its rate.
+const PROBED: [usize; 12] = [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2, v(ZR), v(ZI2)];
 
 /// The running contact peaks and MB excursion of a run (module docs).
 pub struct ContactPeaks<'a> {
@@ -91,10 +96,12 @@ impl<'a> ContactPeaks<'a> {
         (a * a + b * b).max(p * p + q * q)
     }
 
-    /// The peak curves on the dense output at `t` (only the components they read).
-    fn probe(&mut self, s: &Step, t: f64) -> [f64; 3] {
-        for i in [XR, YR, ZR, TXR, TYR, XI1, YI1, XI2, YI2, ZI2, v(ZR), v(ZI2)] {
-            self.scratch[i] = s.dense(i, t);
+    /// The peak curves on the dense output at `t` of the step whose polynomials of the
+    /// [`PROBED`] components are `rows` (only the components the curves read).
+    fn probe(&mut self, s: &Step, rows: &[DenseRow; PROBED.len()], t: f64) -> [f64; 3] {
+        let th = s.theta(t);
+        for (&i, row) in PROBED.iter().zip(rows) {
+            self.scratch[i] = row.at(th);
         }
         self.curves(&self.scratch)
     }
@@ -112,13 +119,14 @@ impl<'a> ContactPeaks<'a> {
         if s_cb[0].max(s_cb[1]) > 0.0 || peak_z > 0.0 || s.dy[Q_IMP1] + s.dy[Q_IMP2] > 0.0 {
             let (ta, tb) = (s.t_prev, s.t);
             let dt = (tb - ta) / 4.0;
+            let rows = s.dense_rows(PROBED);
             let mut smp = [[0.0f64; 5]; 3];
             for (k, row) in smp.iter_mut().enumerate() {
                 row[0] = self.last_end[k];
                 row[4] = end[k];
             }
             for j in 1..4 {
-                let v = self.probe(s, ta + dt * j as f64);
+                let v = self.probe(s, &rows, ta + dt * j as f64);
                 self.max_exc2 = self.max_exc2.max(self.excursion2(&self.scratch));
                 for (row, x) in smp.iter_mut().zip(v) {
                     row[j] = x;
@@ -143,7 +151,7 @@ impl<'a> ContactPeaks<'a> {
                     let off = (0.5 * (f0 - f2) / den).clamp(-1.0, 1.0);
                     let top = f1 - 0.125 * (f0 - f2) * (f0 - f2) / den;
                     if top > thresholds[k] && top > best[k] {
-                        let w = self.probe(s, ta + dt * (jc as f64 + off));
+                        let w = self.probe(s, &rows, ta + dt * (jc as f64 + off));
                         best[k] = best[k].max(w[k]);
                     }
                 }
