@@ -165,6 +165,20 @@ pub struct Forces {
     pub kb: [f64; 3],
 }
 
+/// `tanh(x)` without the libm call where it is 1 to the last bit: beyond |x| = 22 (where
+/// `1 - tanh x < 1.6e-19`, far below half an ulp of 1, 5.6e-17) a libm returns exactly +-1
+/// (glibc tests that bound itself). The drag and face torques' reversal factors sit there while
+/// a race spins (|w| > 22 `w_r`), so this only skips the call: bit-identical to
+/// [`f64::tanh`] (tested).
+#[inline]
+fn tanh_saturating(x: f64) -> f64 {
+    if x.abs() >= 22.0 {
+        1.0f64.copysign(x)
+    } else {
+        x.tanh()
+    }
+}
+
 #[inline]
 fn hub_of(b: &crate::machine::spec::HubbedBodySpec) -> Hub {
     let h = &b.hub;
@@ -353,13 +367,14 @@ impl Model {
         let w1 = y[v(SI1)];
         let w2 = y[v(SI2)];
         let dwz = w - w2;
-        let tza = c.mu_d * self.face_r * fcz * (dwz / self.drag_rev).tanh();
+        let tza = c.mu_d * self.face_r * fcz * tanh_saturating(dwz / self.drag_rev);
 
         // --- Drag (Eqs. 14-16), against each race's rotation.
         let (td1, td2) = if self.drag_on {
             (
-                self.drag.torque(self.preload, g1.fn_, w1) * (w1 / self.drag_rev).tanh(),
-                self.drag.torque(self.preload + fcz, g2.fn_, w2) * (w2 / self.drag_rev).tanh(),
+                self.drag.torque(self.preload, g1.fn_, w1) * tanh_saturating(w1 / self.drag_rev),
+                self.drag.torque(self.preload + fcz, g2.fn_, w2)
+                    * tanh_saturating(w2 / self.drag_rev),
             )
         } else {
             (0.0, 0.0)
@@ -698,5 +713,22 @@ impl EnergyTerms {
             + self.damper_dissipated
             + self.heat
             - self.parametric
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tanh_saturating;
+
+    #[test]
+    fn saturated_tanh_is_libm_tanh_bit_for_bit() {
+        let mut x = 1e-3;
+        while x < 1e6 {
+            for v in [x, -x, 22.0, -22.0, 21.999_999_999, 19.1, f64::MAX, f64::INFINITY] {
+                assert_eq!(tanh_saturating(v).to_bits(), v.tanh().to_bits(), "tanh({v})");
+            }
+            x *= 1.01;
+        }
+        assert!(tanh_saturating(f64::NAN).is_nan());
     }
 }
