@@ -47,7 +47,11 @@ pub struct Cycle {
 }
 
 /// Online three-point rainflow counter (ASTM E1049-85, 5.4.4; module docs).
-#[derive(Debug, Clone, Default)]
+///
+/// `Default` is [`Rainflow::new`]: the history's starting point is kept, so the first
+/// reversal pair counts as a half cycle (a derived `Default` once left `start_kept` false and
+/// counted it as a full one).
+#[derive(Debug, Clone)]
 pub struct Rainflow {
     /// Reversals not yet counted; `stack[0]` is the starting point while `start_kept`.
     stack: Vec<f64>,
@@ -59,10 +63,16 @@ pub struct Rainflow {
     cycles: Vec<Cycle>,
 }
 
+impl Default for Rainflow {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Rainflow {
     /// An empty counter.
     pub fn new() -> Self {
-        Self { start_kept: true, ..Default::default() }
+        Self { stack: Vec::new(), start_kept: true, last: None, dir: 0, cycles: Vec::new() }
     }
 
     /// Feeds the next value of the history (NaN values are skipped).
@@ -240,6 +250,20 @@ mod tests {
         assert!((sl.damage(&[c(5.5e9)]) * 1e7 - 1.0).abs() < 1e-12);
         assert!((sl.damage(&[c(2.75e9)]) / sl.damage(&[c(5.5e9)]) - 0.5f64.powi(9)).abs() < 1e-15);
         assert_eq!(sl.damage(&[c(1.4e9)]), 0.0);
+    }
+
+    #[test]
+    fn a_default_counter_keeps_the_start_as_new_does() {
+        // The first reversal pair of a history is a half cycle (ASTM E1049-85, 5.4.4); the
+        // life model builds its counters by `Default`, which must mean the same.
+        let h = [0.0, 4.0, 1.0, 3.0];
+        let mut d = Rainflow::default();
+        for &x in &h {
+            d.push(x);
+        }
+        let got = table(&d.finish());
+        assert_eq!(got, table(&rainflow(&h)));
+        assert_eq!(got, vec![(2.0, 0.5), (3.0, 0.5), (4.0, 0.5)]);
     }
 
     #[test]

@@ -441,20 +441,21 @@ pub struct SimulationSpec {
     #[serde(default = "d_peak_sampling")]
     pub peak_sampling: String,
     /// How the right-hand side evaluates its fractional powers (a speed option, measured in
-    /// `reports/integrator/README.md`): `"reference"` (default: the Hertz law `s^(10/9)` as
-    /// `s` times two cube roots, Palmgren's `n^(2/3)` by libm `pow`), `"fast_drag"`
-    /// (`n^(2/3)` as the cube root of `n^2`) or `"fast"` (that, and `s^(1/9)` by one ninth
-    /// root). Equal to rounding; the chaotic-sensitive peaks move by the rounding. Left out
-    /// of the written TOML (and so of cache keys) at its default.
+    /// `reports/integrator/README.md`): `"reference"` (the Hertz law `s^(10/9)` as `s` times
+    /// two cube roots, Palmgren's `n^(2/3)` by libm `pow`), `"fast_drag"` (default since
+    /// simulator r6: `n^(2/3)` as the cube root of `n^2`, 8 % fewer RHS instructions, every PI
+    /// of I-2 and I-5 within 0.01 % of `"reference"`) or `"fast"` (that, and `s^(1/9)` by one
+    /// ninth root). Equal to rounding; the chaotic-sensitive peaks move by the rounding. Left
+    /// out of the written TOML (and so of cache keys) at its default.
     #[serde(default = "d_power_laws", skip_serializing_if = "is_default_power_laws")]
     pub power_laws: String,
 }
 
 fn d_power_laws() -> String {
-    "reference".into()
+    "fast_drag".into()
 }
 fn is_default_power_laws(s: &str) -> bool {
-    s == "reference"
+    s == "fast_drag"
 }
 
 fn d_peak_sampling() -> String {
