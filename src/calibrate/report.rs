@@ -1,6 +1,9 @@
 //! The calibration's output folder: `README.md`, `fit.csv`, `parity.svg`, `loss.svg`,
 //! `calibrated-machine.toml`, `calibration.json`; and the screening's `screening.md` /
 //! `screening.csv`.
+//!
+//! [`write`] and [`write_screen`] call one function per file and one per markdown section, in
+//! the order they appear.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -51,17 +54,36 @@ fn fmt(v: f64) -> String {
     format_number(v, &CALIBRATION_STYLE)
 }
 
-fn get(o: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, out: &str) -> f64 {
+fn get(o: &Outputs, case: &str, out: &str) -> f64 {
     o.get(case).and_then(|m| m.get(out)).copied().unwrap_or(f64::NAN)
 }
 
+/// Measured-or-simulated outputs by case, then by output name.
+type Outputs = BTreeMap<String, BTreeMap<String, f64>>;
+
 /// Write the folder; returns the path of `calibrated-machine.toml`.
+///
+/// One function per file and, for `README.md`, one per section, in the order they appear.
 pub fn write(cal: &Calibration, o: &Outcome, dir: &Path, command: &str) -> Result<PathBuf, String> {
     let io = |e: std::io::Error| format!("{}: {e}", dir.display());
     std::fs::create_dir_all(dir).map_err(io)?;
     let machine = dir.join("calibrated-machine.toml");
     std::fs::write(&machine, calibrated_machine_toml(cal, o, dir)).map_err(io)?;
-    // fit.csv
+    std::fs::write(dir.join("fit.csv"), fit_csv(cal, o)).map_err(io)?;
+    parity_figure(cal, o, dir).map_err(io)?;
+    loss_figure(cal, o, dir).map_err(io)?;
+    let json = cal.summary_json(o, &machine);
+    std::fs::write(
+        dir.join("calibration.json"),
+        serde_json::to_string_pretty(&json).unwrap_or_default(),
+    )
+    .map_err(io)?;
+    std::fs::write(dir.join("README.md"), readme(cal, o, command)).map_err(io)?;
+    Ok(machine)
+}
+
+/// `fit.csv`: every measurement with its simulated value at the start and at the optimum.
+fn fit_csv(cal: &Calibration, o: &Outcome) -> String {
     let mut csv = String::from("case,output,measured,weight,holdout,initial,fitted\n");
     for m in &cal.measurements {
         let _ = writeln!(
@@ -76,9 +98,13 @@ pub fn write(cal: &Calibration, o: &Outcome, dir: &Path, command: &str) -> Resul
             get(&o.fitted_outputs, &m.case, &m.output)
         );
     }
-    std::fs::write(dir.join("fit.csv"), csv).map_err(io)?;
-    // Parity plot (log10 axes) and loss history.
-    let pts = |outs: &BTreeMap<String, BTreeMap<String, f64>>, holdout: bool| -> Vec<(f64, f64)> {
+    csv
+}
+
+/// `parity.svg`: simulated against measured on log10 axes, with the ±30 % bands, fit and
+/// holdout cells before and after.
+fn parity_figure(cal: &Calibration, o: &Outcome, dir: &Path) -> std::io::Result<()> {
+    let pts = |outs: &Outputs, holdout: bool| -> Vec<(f64, f64)> {
         cal.measurements
             .iter()
             .filter(|m| m.holdout == holdout && m.weight > 0.0)
@@ -104,7 +130,11 @@ pub fn write(cal: &Calibration, o: &Outcome, dir: &Path, command: &str) -> Resul
         .with(Series::points("fit, after", pts(&o.fitted_outputs, false)))
         .with(Series::points("holdout, before", pts(&o.initial_outputs, true)))
         .with(Series::points("holdout, after", pts(&o.fitted_outputs, true)));
-    write_figure(&dir.join("parity.svg"), &cal.spec.name, &[parity], 1).map_err(io)?;
+    write_figure(&dir.join("parity.svg"), &cal.spec.name, &[parity], 1)
+}
+
+/// `loss.svg`: every evaluation's loss and the best so far (log10).
+fn loss_figure(cal: &Calibration, o: &Outcome, dir: &Path) -> std::io::Result<()> {
     let mut best = f64::INFINITY;
     let mut hist = Vec::new();
     let mut best_h = Vec::new();
@@ -120,19 +150,23 @@ pub fn write(cal: &Calibration, o: &Outcome, dir: &Path, command: &str) -> Resul
     let loss = Panel::new("loss history", "evaluation", "log10 loss")
         .with(Series::points("evaluation", hist))
         .with(Series::line("best so far", best_h));
-    write_figure(&dir.join("loss.svg"), &cal.spec.name, &[loss], 1).map_err(io)?;
-    let json = cal.summary_json(o, &machine);
-    std::fs::write(
-        dir.join("calibration.json"),
-        serde_json::to_string_pretty(&json).unwrap_or_default(),
-    )
-    .map_err(io)?;
-    std::fs::write(dir.join("README.md"), readme(cal, o, command)).map_err(io)?;
-    Ok(machine)
+    write_figure(&dir.join("loss.svg"), &cal.spec.name, &[loss], 1)
 }
 
+/// `README.md`: one function per section, in order.
 fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
     let mut s = String::new();
+    intro(&mut s, cal, o, command);
+    parameters_section(&mut s, cal, o);
+    how_well_section(&mut s, cal, o);
+    trends_section(&mut s, &o.initial_outputs, &o.fitted_outputs);
+    identifiability_section(&mut s, cal, o);
+    measurements_section(&mut s, cal, o);
+    s
+}
+
+/// Title, description, the command that regenerates the folder and what the run did.
+fn intro(s: &mut String, cal: &Calibration, o: &Outcome, command: &str) {
     let _ = writeln!(s, "# Calibration: {}\n\n{}\n", cal.spec.name, cal.spec.description);
     let _ = writeln!(s, "## Regenerate\n\n```sh\n{command}\n```\n");
     let _ = writeln!(
@@ -153,6 +187,10 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
         o.wall_seconds,
         o.optimise_seconds
     );
+}
+
+/// `## Fitted parameters`: bounds, start, optimum, standard error and verdict per key.
+fn parameters_section(s: &mut String, cal: &Calibration, o: &Outcome) {
     let pr = cal.parameter_results(o);
     let _ = writeln!(s, "## Fitted parameters\n\n| key | bounds | scale | initial | fitted | std error | verdict |\n|---|---|---|---:|---:|---:|---|");
     for (j, v) in cal.variables.iter().enumerate() {
@@ -170,6 +208,11 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
             o.gn.verdicts.get(j).map(String::as_str).unwrap_or("")
         );
     }
+}
+
+/// `## How well`: fit and holdout cells within 30 % and their median |ln ratio|, before and
+/// after; the loss; the two figures.
+fn how_well_section(s: &mut String, cal: &Calibration, o: &Outcome) {
     let (fi, ff) = (cal.stats(&o.initial_outputs, false), cal.stats(&o.fitted_outputs, false));
     let (hi, hf) = (cal.stats(&o.initial_outputs, true), cal.stats(&o.fitted_outputs, true));
     let _ = writeln!(s, "\n## How well\n\n| cells | count | within 30 %, before | after | median abs ln ratio, before | after |\n|---|---:|---:|---:|---:|---:|");
@@ -189,7 +232,11 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
     }
     let _ = writeln!(s, "\nLoss {:.4} at the start, {:.4} at the optimum. Holdout cases never enter the loss: they are simulated only at the start and at the optimum.\n", o.loss_initial, o.loss_final);
     let _ = writeln!(s, "![parity](parity.svg)\n\n![loss](loss.svg)\n");
-    trends_section(&mut s, &o.initial_outputs, &o.fitted_outputs);
+}
+
+/// `## Identifiability`: the Gauss-Newton notes, the singular values and vectors of the scaled
+/// Jacobian, the correlation matrix.
+fn identifiability_section(s: &mut String, cal: &Calibration, o: &Outcome) {
     let g = &o.gn;
     let _ = writeln!(s, "## Identifiability (Gauss-Newton at the optimum)\n");
     let _ = writeln!(
@@ -225,6 +272,11 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
             .collect();
         let _ = writeln!(s, "| {} | {} |", names[a], v.join(" | "));
     }
+}
+
+/// `## Every measurement`: each cell's ratio before and after, and the sign check of the
+/// weight-0 whirl-rate cells (PIs 13/14).
+fn measurements_section(s: &mut String, cal: &Calibration, o: &Outcome) {
     let _ = writeln!(s, "\n## Every measurement\n\nRatios are simulated / measured; `*` outside 30 %. Weight-0 rows are reported only (the paper's PIs 13/14, the whirl rate at t_end, flip sign between neighbouring cases, so a log loss cannot use them; they are listed with their signs compared).\n");
     let _ = writeln!(s, "| case | set | output | weight | measured | initial | ratio | fitted | ratio |\n|---|---|---|---:|---:|---:|---:|---:|---:|");
     for m in &cal.measurements {
@@ -262,7 +314,6 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
             .count();
         let _ = writeln!(s, "\nPIs 13/14 (whirl rate at t_end, not fitted): the fitted machine has the paper's sign in {same} of {} cells.", signs.len());
     }
-    s
 }
 
 /// The paper's trends (`report::paper::trends`) on the simulated cases at the start and at
@@ -275,7 +326,7 @@ pub fn trends_section(
 ) {
     use crate::drop::PI_NAMES;
     use crate::report::paper::trends;
-    let lookup = |outs: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, pi: usize| {
+    let lookup = |outs: &Outputs, case: &str, pi: usize| {
         let name = if pi == 0 { "backward_whirl_rpm" } else { PI_NAMES.get(pi - 1)? };
         outs.get(case).and_then(|m| m.get(name)).copied()
     };
@@ -326,8 +377,15 @@ pub fn write_screen(
         v.dedup();
         v
     };
-    let mut csv =
-        format!("key,lower,upper,loss_base,loss_lower,loss_upper,{}\n", outputs.join(","));
+    std::fs::write(dir.join("screening.md"), screening_md(cal, rows, command, seconds))
+        .map_err(io)?;
+    std::fs::write(dir.join("screening.csv"), screening_csv(rows, &outputs)).map_err(io)?;
+    Ok(())
+}
+
+/// `screening.md`: what was done, then one row per key, the keys that move the loss most
+/// first, each with the four outputs it moves most.
+fn screening_md(cal: &Calibration, rows: &[ScreenRow], command: &str, seconds: f64) -> String {
     let mut md = format!(
         "# Screening: {}\n\nOne at a time around the starting point: each key at its lower and its upper value, every other key as in the cases; the fit loss and, per output, the largest |ln(y(upper) / y(lower))| over the fit cases. {} keys, {:.0} s on a shared 2-core machine.\n\n```sh\n{command}\n```\n\n",
         cal.spec.name,
@@ -358,6 +416,13 @@ pub fn write_screen(
             t.join(", ")
         );
     }
+    md
+}
+
+/// `screening.csv`: one row per key in the file's order, one column per fitted output.
+fn screening_csv(rows: &[ScreenRow], outputs: &[String]) -> String {
+    let mut csv =
+        format!("key,lower,upper,loss_base,loss_lower,loss_upper,{}\n", outputs.join(","));
     for r in rows {
         let v: Vec<String> = outputs
             .iter()
@@ -375,7 +440,5 @@ pub fn write_screen(
             v.join(",")
         );
     }
-    std::fs::write(dir.join("screening.md"), md).map_err(io)?;
-    std::fs::write(dir.join("screening.csv"), csv).map_err(io)?;
-    Ok(())
+    csv
 }

@@ -152,6 +152,24 @@ fn twin_experiment_recovers_the_truth_and_flags_the_idle_key() {
     for f in ["README.md", "fit.csv", "parity.svg", "loss.svg", "calibration.json"] {
         assert!(out.join(f).exists(), "{f}");
     }
+    // The README's sections, each once and in this order.
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    let at: Vec<usize> = [
+        "# Calibration: twin\n",
+        "\n## Regenerate\n",
+        "\n## Fitted parameters\n",
+        "\n## How well\n",
+        "\n## The paper's trends\n",
+        "\n## Identifiability (Gauss-Newton at the optimum)\n",
+        "\n## Every measurement\n",
+    ]
+    .iter()
+    .map(|h| {
+        assert_eq!(readme.matches(h).count(), 1, "{h:?} in\n{readme}");
+        readme.find(h).unwrap()
+    })
+    .collect();
+    assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
     let mach = Machine::load(&m, &crate::machine::Overrides::none()).unwrap();
     assert!((mach.catcher_bearing.lubricant.drag_viscous_factor / o.fitted[0] - 1.0).abs() < 1e-12);
     let j = cal.summary_json(&o, &m);
