@@ -122,42 +122,39 @@ pub struct Counters {
     pub rhs_evaluations: u64,
 }
 
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
+// The Dormand-Prince 5(4) tableau (Dormand & Prince 1980; Hairer, Norsett & Wanner, Solving
+// ODEs I, sect. II.5, Table 5.2), one row per stage; `E` the 5th minus 4th order weights, `D` the dense
+// output coefficients (Hairer's DOPRI5). Entries that are zero in the tableau are 0.0 here
+// and never read, so every row keeps the stage numbering of `k`.
+/// The nodes c2..c5 (c6 = c7 = 1).
+const C: [f64; 4] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0];
+const A2: [f64; 1] = [1.0 / 5.0];
+const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
+const A6: [f64; 5] =
+    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+/// The 5th-order weights (FSAL: the 7th stage's row).
+const A7: [f64; 6] =
+    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0];
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
 
 /// Why a step attempt failed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -433,30 +430,38 @@ impl<const N: usize> Stepper<N> {
         let k0 = &self.dy;
         let [_, k1, k2, k3, k4, k5, k6, ..] = &mut self.k;
         for i in 0..N {
-            tmp[i] = y[i] + h * A21 * k0[i];
+            tmp[i] = y[i] + h * A2[0] * k0[i];
         }
-        sys.rhs(t + C2 * h, &tmp, k1);
+        sys.rhs(t + C[0] * h, &tmp, k1);
         for i in 0..N {
-            tmp[i] = y[i] + h * (A31 * k0[i] + A32 * k1[i]);
+            tmp[i] = y[i] + h * (A3[0] * k0[i] + A3[1] * k1[i]);
         }
-        sys.rhs(t + C3 * h, &tmp, k2);
+        sys.rhs(t + C[1] * h, &tmp, k2);
         for i in 0..N {
-            tmp[i] = y[i] + h * (A41 * k0[i] + A42 * k1[i] + A43 * k2[i]);
+            tmp[i] = y[i] + h * (A4[0] * k0[i] + A4[1] * k1[i] + A4[2] * k2[i]);
         }
-        sys.rhs(t + C4 * h, &tmp, k3);
+        sys.rhs(t + C[2] * h, &tmp, k3);
         for i in 0..N {
-            tmp[i] = y[i] + h * (A51 * k0[i] + A52 * k1[i] + A53 * k2[i] + A54 * k3[i]);
+            tmp[i] = y[i] + h * (A5[0] * k0[i] + A5[1] * k1[i] + A5[2] * k2[i] + A5[3] * k3[i]);
         }
-        sys.rhs(t + C5 * h, &tmp, k4);
+        sys.rhs(t + C[3] * h, &tmp, k4);
         for i in 0..N {
-            tmp[i] =
-                y[i] + h * (A61 * k0[i] + A62 * k1[i] + A63 * k2[i] + A64 * k3[i] + A65 * k4[i]);
+            tmp[i] = y[i]
+                + h * (A6[0] * k0[i]
+                    + A6[1] * k1[i]
+                    + A6[2] * k2[i]
+                    + A6[3] * k3[i]
+                    + A6[4] * k4[i]);
         }
         sys.rhs(t + h, &tmp, k5);
         let mut finite = true;
         for i in 0..N {
-            ynew[i] =
-                y[i] + h * (A71 * k0[i] + A73 * k2[i] + A74 * k3[i] + A75 * k4[i] + A76 * k5[i]);
+            ynew[i] = y[i]
+                + h * (A7[0] * k0[i]
+                    + A7[2] * k2[i]
+                    + A7[3] * k3[i]
+                    + A7[4] * k4[i]
+                    + A7[5] * k5[i]);
             finite &= ynew[i].is_finite();
         }
         sys.rhs(t + h, ynew, k6);
@@ -464,8 +469,13 @@ impl<const N: usize> Stepper<N> {
         // Error estimate over the controlled components.
         let mut sum = 0.0;
         for &i in &self.ctl[..self.n_ctl] {
-            let e =
-                h * (E1 * k0[i] + E3 * k2[i] + E4 * k3[i] + E5 * k4[i] + E6 * k5[i] + E7 * k6[i]);
+            let e = h
+                * (E[0] * k0[i]
+                    + E[2] * k2[i]
+                    + E[3] * k3[i]
+                    + E[4] * k4[i]
+                    + E[5] * k5[i]
+                    + E[6] * k6[i]);
             let sc = s.atol[i] + s.rtol * y[i].abs().max(ynew[i].abs());
             sum += (e / sc) * (e / sc);
         }
@@ -578,12 +588,12 @@ impl<const N: usize> Stepper<N> {
         let r3 = ydiff - h * self.dy[i] - bspl;
         let r4 = match self.settings.method {
             Method::Dp5 => {
-                h * (D1 * k[0][i]
-                    + D3 * k[2][i]
-                    + D4 * k[3][i]
-                    + D5 * k[4][i]
-                    + D6 * k[5][i]
-                    + D7 * k[6][i])
+                h * (D[0] * k[0][i]
+                    + D[2] * k[2][i]
+                    + D[3] * k[3][i]
+                    + D[4] * k[4][i]
+                    + D[5] * k[5][i]
+                    + D[6] * k[6][i])
             }
             Method::Dop853 | Method::Ark4 => 0.0,
         };
