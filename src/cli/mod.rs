@@ -113,6 +113,49 @@ pub fn default_out(name: &str) -> PathBuf {
     PathBuf::from("reports").join(name)
 }
 
+/// The options `catcher optimise` and `catcher pareto` share: the output folder and where
+/// the drops run (their `display_order`s keep each command's `--help` in its own order).
+#[derive(clap::Args, Debug)]
+pub struct DesignRunArgs {
+    /// Output folder (default reports/<study name>/); rerunning into the same folder resumes.
+    #[arg(long, display_order = 1)]
+    out: Option<PathBuf>,
+    /// Where the drops run: local (this machine) or slurm (each optimiser batch of q designs
+    /// times the scenarios as one array job; the file's [executor] table, else its
+    /// defaults). Default: the study file's, else local.
+    #[arg(long, value_enum, display_order = 3)]
+    executor: Option<study::ExecutorArg>,
+}
+
+impl DesignRunArgs {
+    /// `--out`, else `reports/<name>/`.
+    pub fn out(&self, name: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| default_out(name))
+    }
+
+    /// The study file's executor with `--executor` over it.
+    pub fn executor(
+        &self,
+        spec: &catcher::executor::ExecutorSpec,
+    ) -> catcher::executor::ExecutorSpec {
+        spec.clone().with_override(self.executor.map(study::ExecutorArg::kind))
+    }
+}
+
+/// The first line `optimise` and `pareto` print: study, optimiser, designs, simulations, time.
+pub fn print_design_run(
+    name: &str,
+    run: &catcher::optim::RunResult,
+    (simulations, reused): (usize, usize),
+    wall_seconds: f64,
+) {
+    println!(
+        "{name} by {}: {} designs, {simulations} simulations ({reused} designs resumed), {wall_seconds:.1} s",
+        run.optimizer,
+        run.history.records.len(),
+    );
+}
+
 /// Exit status of an optimisation: 1 (with a message on stderr) when no evaluation
 /// succeeded, though the report is written; else success.
 pub fn no_success_exit(h: &catcher::optim::History) -> ExitCode {

@@ -4,36 +4,29 @@ use std::process::ExitCode;
 use clap::Args;
 
 use catcher::design::optimise::OptimiseStudy;
-use catcher::optim::Problem;
+use catcher::design::pareto::record_json;
 
 #[derive(Args, Debug)]
 #[command(after_help = catcher::optim::catalogue::help(false))]
 pub struct OptimiseArgs {
     /// Optimisation study file (TOML), e.g. studies/optimal-damping.toml.
     study: PathBuf,
-    /// Output folder (default reports/<study name>/); rerunning into the same folder resumes.
-    #[arg(long)]
-    out: Option<PathBuf>,
+    #[command(flatten)]
+    run: super::DesignRunArgs,
     /// Print {"best": {"x", "objectives", "constraints"}, "evaluations", "history_csv"}.
-    #[arg(long)]
+    #[arg(long, display_order = 2)]
     json: bool,
-    /// Where the drops run: local (this machine) or slurm (each optimiser batch of q designs
-    /// times the scenarios as one array job; the file's [executor] table, else its
-    /// defaults). Default: the study file's, else local.
-    #[arg(long, value_enum)]
-    executor: Option<super::study::ExecutorArg>,
     /// Run on this machine: it replaces the root of every case's base chain (e.g. a
     /// calibrated machine, `reports/paper-calibration/calibrated-machine.toml`).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", display_order = 4)]
     machine: Option<PathBuf>,
 }
 
 pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
     catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let mut study = OptimiseStudy::load(&a.study)?;
-    study.spec.executor =
-        study.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
-    let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
+    study.spec.executor = a.run.executor(&study.spec.executor);
+    let out = a.run.out(&study.spec.name);
     let bar = super::progress::Bar::new(study.spec.budget, "designs", a.json);
     let (study, o) = study.run(&out, bar.callback())?;
     bar.finish();
@@ -45,34 +38,9 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
     if a.json {
         let v = match best {
             Some(b) => {
-                let e = b.result.as_ref().ok();
-                let x: serde_json::Map<String, serde_json::Value> = p
-                    .variables
-                    .iter()
-                    .zip(p.physical(&b.x))
-                    .map(|(v, x)| (v.key.clone(), x.into()))
-                    .collect();
-                let obj: serde_json::Map<String, serde_json::Value> = p
-                    .spec
-                    .objectives
-                    .iter()
-                    .map(|g| {
-                        (
-                            g.output.clone(),
-                            e.and_then(|e| e.outputs.get(&g.output))
-                                .copied()
-                                .unwrap_or(f64::NAN)
-                                .into(),
-                        )
-                    })
-                    .collect();
-                let con: serde_json::Map<String, serde_json::Value> = p
-                    .constraint_names()
-                    .into_iter()
-                    .zip(e.map(|e| e.constraints.clone()).unwrap_or_default())
-                    .map(|(n, g)| (n, g.into()))
-                    .collect();
-                serde_json::json!({"x": x, "objectives": obj, "constraints": con, "feasible": b.feasible})
+                let mut m = record_json(p, b);
+                m.insert("feasible".into(), b.feasible.into());
+                serde_json::Value::Object(m)
             }
             None => serde_json::Value::Null,
         };
@@ -84,14 +52,11 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
             "report": readme.display().to_string(),
         }))?;
     } else {
-        println!(
-            "{} by {}: {} designs, {} simulations ({} designs resumed), {:.1} s",
-            study.spec.name,
-            o.run.optimizer,
-            o.run.history.records.len(),
-            o.simulations,
-            o.reused,
-            o.wall_seconds
+        super::print_design_run(
+            &study.spec.name,
+            &o.run,
+            (o.simulations, o.reused),
+            o.wall_seconds,
         );
         match best {
             Some(b) => {

@@ -10,24 +10,17 @@ use catcher::design::pareto::{front_json, ParetoStudy};
 pub struct ParetoArgs {
     /// Pareto study file (TOML), e.g. studies/drop-pareto.toml.
     study: PathBuf,
-    /// Output folder (default reports/<study name>/); rerunning into the same folder resumes.
-    #[arg(long)]
-    out: Option<PathBuf>,
+    #[command(flatten)]
+    run: super::DesignRunArgs,
     /// Print the front as a JSON array of {eval, x, objectives, constraints} on stdout.
-    #[arg(long)]
+    #[arg(long, display_order = 2)]
     json: bool,
-    /// Where the drops run: local (this machine) or slurm (each optimiser batch of q designs
-    /// times the scenarios as one array job; the file's [executor] table, else its
-    /// defaults). Default: the study file's, else local.
-    #[arg(long, value_enum)]
-    executor: Option<super::study::ExecutorArg>,
 }
 
 pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
     let mut study = ParetoStudy::load(&a.study)?;
-    study.spec.executor =
-        study.spec.executor.clone().with_override(a.executor.map(super::study::ExecutorArg::kind));
-    let out = a.out.clone().unwrap_or_else(|| super::default_out(&study.spec.name));
+    study.spec.executor = a.run.executor(&study.spec.executor);
+    let out = a.run.out(&study.spec.name);
     let bar = super::progress::Bar::new(study.spec.budget, "designs", a.json);
     let (study, o) = study.run(&out, bar.callback())?;
     bar.finish();
@@ -37,14 +30,11 @@ pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
     if a.json {
         super::print_json(&front_json(&study.problem, &o.run.history, &o.front))?;
     } else {
-        println!(
-            "{} by {}: {} designs, {} simulations ({} designs resumed), {:.1} s",
-            study.spec.name,
-            o.run.optimizer,
-            o.run.history.records.len(),
-            o.simulations,
-            o.reused,
-            o.wall_seconds
+        super::print_design_run(
+            &study.spec.name,
+            &o.run,
+            (o.simulations, o.reused),
+            o.wall_seconds,
         );
         println!(
             "  front: {} designs, normalised hypervolume {:.4}",

@@ -655,37 +655,54 @@ pub fn write_front_csv(
     w.flush()
 }
 
+/// A design as JSON: `{"x": {key: value}, "objectives": {output: value}, "constraints":
+/// {name: g}}` in physical units; a failed evaluation has null objectives and no constraints.
+pub fn record_json(
+    problem: &DesignProblem,
+    r: &crate::optim::Record,
+) -> serde_json::Map<String, serde_json::Value> {
+    let e = r.result.as_ref().ok();
+    let x: serde_json::Map<String, serde_json::Value> = problem
+        .variables
+        .iter()
+        .zip(problem.physical(&r.x))
+        .map(|(v, x)| (v.key.clone(), x.into()))
+        .collect();
+    let obj: serde_json::Map<String, serde_json::Value> = problem
+        .spec
+        .objectives
+        .iter()
+        .map(|g| {
+            let v = e.and_then(|e| e.outputs.get(&g.output)).copied().unwrap_or(f64::NAN);
+            (g.output.clone(), v.into())
+        })
+        .collect();
+    let con: serde_json::Map<String, serde_json::Value> = problem
+        .constraint_names()
+        .into_iter()
+        .zip(e.map(|e| e.constraints.as_slice()).unwrap_or_default())
+        .map(|(n, g)| (n, (*g).into()))
+        .collect();
+    let mut m = serde_json::Map::new();
+    m.insert("x".into(), x.into());
+    m.insert("objectives".into(), obj.into());
+    m.insert("constraints".into(), con.into());
+    m
+}
+
 /// The front as JSON: an array of `{"eval", "x": {key: value}, "objectives": {output:
-/// value}, "constraints": {name: g}}`, ordered by the first objective.
+/// value}, "constraints": {name: g}}` ([`record_json`]), ordered by the first objective;
+/// failed evaluations are left out.
 pub fn front_json(problem: &DesignProblem, h: &History, idx: &[usize]) -> serde_json::Value {
     let mut order = idx.to_vec();
     order.sort_by(|&a, &b| h.records[a].f().total_cmp(&h.records[b].f()));
     let items: Vec<serde_json::Value> = order
         .iter()
-        .filter_map(|&i| {
-            let r = &h.records[i];
-            let e = r.result.as_ref().ok()?;
-            let x: serde_json::Map<String, serde_json::Value> = problem
-                .variables
-                .iter()
-                .zip(problem.physical(&r.x))
-                .map(|(v, x)| (v.key.clone(), x.into()))
-                .collect();
-            let obj: serde_json::Map<String, serde_json::Value> = problem
-                .spec
-                .objectives
-                .iter()
-                .map(|g| {
-                    (g.output.clone(), e.outputs.get(&g.output).copied().unwrap_or(f64::NAN).into())
-                })
-                .collect();
-            let con: serde_json::Map<String, serde_json::Value> = problem
-                .constraint_names()
-                .into_iter()
-                .zip(e.constraints.iter())
-                .map(|(n, g)| (n, (*g).into()))
-                .collect();
-            Some(serde_json::json!({"eval": i + 1, "x": x, "objectives": obj, "constraints": con}))
+        .filter(|&&i| h.records[i].result.is_ok())
+        .map(|&i| {
+            let mut m = record_json(problem, &h.records[i]);
+            m.insert("eval".into(), (i + 1).into());
+            m.into()
         })
         .collect();
     serde_json::Value::Array(items)
