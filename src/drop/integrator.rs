@@ -386,7 +386,7 @@ impl<const N: usize> Stepper<N> {
             sys.rhs(t + a::C[i] * h, &z, &mut self.k[i]);
         }
         self.counters.rhs_evaluations += 5;
-        let (s, y, k) = (&self.settings, &self.y, &self.k);
+        let (y, k) = (&self.y, &self.k);
         let mut finite = true;
         for q in 0..N {
             let mut acc = 0.0;
@@ -408,12 +408,22 @@ impl<const N: usize> Stepper<N> {
             e[q] = h * acc;
         }
         sys.solve(&mut e);
+        (finite, self.error_norm(ynew, |q| e[q]))
+    }
+
+    /// The RMS over the controlled components of `e(i) / (atol_i + rtol max(|y_i|,
+    /// |ynew_i|))`, the error norm of the explicit and the IMEX pairs (Hairer, Norsett &
+    /// Wanner, *Solving ODEs I*, Eq. II.4.11).
+    #[inline(always)]
+    fn error_norm(&self, ynew: &[f64; N], e: impl Fn(usize) -> f64) -> f64 {
+        let s = &self.settings;
         let mut sum = 0.0;
-        for &q in &self.ctl[..self.n_ctl] {
-            let sc = s.atol[q] + s.rtol * y[q].abs().max(ynew[q].abs());
-            sum += (e[q] / sc) * (e[q] / sc);
+        for &i in &self.ctl[..self.n_ctl] {
+            let ei = e(i);
+            let sc = s.atol[i] + s.rtol * self.y[i].abs().max(ynew[i].abs());
+            sum += (ei / sc) * (ei / sc);
         }
-        (finite, (sum / self.n_ctl.max(1) as f64).sqrt())
+        (sum / self.n_ctl.max(1) as f64).sqrt()
     }
 
     /// One Dormand-Prince 5(4) attempt of size `h`: `y_new` and the error norm.
@@ -423,7 +433,6 @@ impl<const N: usize> Stepper<N> {
         h: f64,
         ynew: &mut [f64; N],
     ) -> (bool, f64) {
-        let s = &self.settings;
         let mut tmp = [0.0; N];
         let t = self.t;
         let y = &self.y;
@@ -466,20 +475,17 @@ impl<const N: usize> Stepper<N> {
         }
         sys.rhs(t + h, ynew, k6);
         self.counters.rhs_evaluations += 6;
-        // Error estimate over the controlled components.
-        let mut sum = 0.0;
-        for &i in &self.ctl[..self.n_ctl] {
-            let e = h
-                * (E[0] * k0[i]
-                    + E[2] * k2[i]
-                    + E[3] * k3[i]
-                    + E[4] * k4[i]
-                    + E[5] * k5[i]
-                    + E[6] * k6[i]);
-            let sc = s.atol[i] + s.rtol * y[i].abs().max(ynew[i].abs());
-            sum += (e / sc) * (e / sc);
-        }
-        (finite, (sum / self.n_ctl.max(1) as f64).sqrt())
+        // Error estimate: the 5th minus the embedded 4th-order solution.
+        let (k0, k) = (&self.dy, &self.k);
+        let e = |i: usize| {
+            h * (E[0] * k0[i]
+                + E[2] * k[2][i]
+                + E[3] * k[3][i]
+                + E[4] * k[4][i]
+                + E[5] * k[5][i]
+                + E[6] * k[6][i])
+        };
+        (finite, self.error_norm(ynew, e))
     }
 
     /// One DOP853 attempt of size `h`: `y_new` and Hairer's combined error norm
