@@ -13,45 +13,74 @@ pub mod population;
 
 use crate::toml_io::FileError;
 
+/// What the pipeline reads of an objective-file study (`optimise`, `pareto`).
+pub struct StudyParts<'a> {
+    /// The study's name (the default output folder, Slurm job names).
+    pub name: &'a str,
+    /// The objective file, relative to the study file.
+    pub objective: &'a str,
+    /// The optimiser as written.
+    pub optimizer: &'a crate::optim::catalogue::OptimizerChoice,
+    /// Evaluation budget.
+    pub budget: usize,
+    /// Designs an optimiser batch may hold.
+    pub batch_size: usize,
+    /// Where the drops run.
+    pub executor: &'a crate::executor::ExecutorSpec,
+}
+
+/// An objective-file study file: read and checked by [`read_study`], written to its output
+/// folder by [`pipeline::prepare_design`].
+pub trait StudyFile: serde::de::DeserializeOwned + serde::Serialize {
+    /// The smallest budget it can run with.
+    const MIN_BUDGET: usize;
+    /// The parts every such study has.
+    fn parts(&self) -> StudyParts<'_>;
+    /// The optimiser it asks for, built from its settings.
+    fn build_optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String>;
+}
+
 /// Read a study file that names an objective file (relative to it) into its spec
 /// ([`crate::toml_io::read`]: unknown keys, wrong types and TOML syntax are errors naming the
-/// file, the key path and the value) and load that objective.
-pub(crate) fn read_study<T: serde::de::DeserializeOwned>(
+/// file, the key path and the value), check its run settings ([`check_run_settings`]) and
+/// load that objective.
+pub(crate) fn read_study<T: StudyFile>(
     path: &std::path::Path,
-    objective: impl Fn(&T) -> &str,
 ) -> Result<(T, crate::objective::DesignProblem), String> {
     let spec: T = crate::toml_io::read(path)?;
-    let name = objective(&spec);
+    let parts = spec.parts();
+    let name = parts.objective;
     let file = path.parent().unwrap_or(std::path::Path::new(".")).join(name);
     if !file.is_file() {
         let message = format!("objective file {} does not exist", file.display());
         return Err(FileError::field(path, "objective", format!("{name:?}"), message).into());
     }
-    Ok((spec, crate::objective::DesignProblem::load(file)?))
+    let problem = crate::objective::DesignProblem::load(file)?;
+    check_run_settings(path, &parts, spec.build_optimizer(), T::MIN_BUDGET)?;
+    Ok((spec, problem))
 }
 
 /// The checks every objective-file study makes of its run settings: the optimiser
 /// (`optimizer`: building it from the study), the budget (at least `min_budget`), the batch
 /// size and the executor.
-pub(crate) fn check_run_settings(
+fn check_run_settings(
     path: &std::path::Path,
-    optimizer: (&str, Result<Box<dyn crate::optim::Optimizer>, String>),
-    (budget, min_budget): (usize, usize),
-    batch_size: usize,
-    executor: &crate::executor::ExecutorSpec,
+    parts: &StudyParts<'_>,
+    built: Result<Box<dyn crate::optim::Optimizer>, String>,
+    min_budget: usize,
 ) -> Result<(), FileError> {
-    let (name, built) = optimizer;
+    let name = parts.optimizer.key();
     built.map_err(|e| FileError::field(path, "optimizer", format!("{name:?}"), e))?;
-    if budget < min_budget {
+    if parts.budget < min_budget {
         return Err(FileError::field(
             path,
             "budget",
-            budget,
+            parts.budget,
             format!("must be at least {min_budget}"),
         ));
     }
-    executor.validate().map_err(|e| FileError::content(path, e))?;
-    if batch_size == 0 {
+    parts.executor.validate().map_err(|e| FileError::content(path, e))?;
+    if parts.batch_size == 0 {
         return Err(FileError::field(path, "batch_size", 0, "must be at least 1"));
     }
     Ok(())

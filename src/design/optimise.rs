@@ -64,6 +64,25 @@ pub struct OptimiseSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
+impl super::StudyFile for OptimiseSpec {
+    const MIN_BUDGET: usize = 1;
+
+    fn parts(&self) -> super::StudyParts<'_> {
+        super::StudyParts {
+            name: &self.name,
+            objective: &self.objective,
+            optimizer: &self.optimizer,
+            budget: self.budget,
+            batch_size: self.batch_size,
+            executor: &self.executor,
+        }
+    }
+
+    fn build_optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String> {
+        self.optimizer()
+    }
+}
+
 /// The `[robustness]` table of a study: conditions to recheck the optimum under, as
 /// scenarios (dotted machine keys and one row of values per condition).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -206,14 +225,7 @@ impl OptimiseStudy {
     /// Load and validate a study file and its objective.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
         let path = path.as_ref();
-        let (spec, problem) = super::read_study(path, |s: &OptimiseSpec| &s.objective)?;
-        super::check_run_settings(
-            path,
-            (spec.optimizer.key(), spec.optimizer()),
-            (spec.budget, 1),
-            spec.batch_size,
-            &spec.executor,
-        )?;
+        let (spec, problem) = super::read_study::<OptimiseSpec>(path)?;
         for (i, p) in spec.initial_points.iter().enumerate() {
             if p.len() != problem.variables.len() {
                 return Err(format!(
@@ -282,7 +294,7 @@ impl OptimiseStudy {
     ) -> Result<(Self, OptimiseOutcome), String> {
         let t0 = Instant::now();
         let OptimiseStudy { spec, path, problem } = self;
-        let (folder, problem) = prepare_design(out, problem, &spec, &spec.executor, &spec.name)?;
+        let (folder, problem) = prepare_design(out, problem, &spec)?;
         let me = OptimiseStudy { spec, path, problem };
         let resume = Resume { json: folder.history_json(), key: me.resume_key() };
         let view = me.problem.scalarized();

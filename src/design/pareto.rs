@@ -93,6 +93,25 @@ pub struct ParetoSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
+impl super::StudyFile for ParetoSpec {
+    const MIN_BUDGET: usize = 2;
+
+    fn parts(&self) -> super::StudyParts<'_> {
+        super::StudyParts {
+            name: &self.name,
+            objective: &self.objective,
+            optimizer: &self.optimizer,
+            budget: self.budget,
+            batch_size: self.batch_size,
+            executor: &self.executor,
+        }
+    }
+
+    fn build_optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String> {
+        optimizer(&self.optimizer, self.population)
+    }
+}
+
 fn parego() -> OptimizerChoice {
     "parego".into()
 }
@@ -204,14 +223,7 @@ impl ParetoStudy {
     /// Load and validate a study file and its objective.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
         let path = path.as_ref();
-        let (spec, problem) = super::read_study(path, |s: &ParetoSpec| &s.objective)?;
-        super::check_run_settings(
-            path,
-            (spec.optimizer.key(), optimizer(&spec.optimizer, spec.population)),
-            (spec.budget, 2),
-            spec.batch_size,
-            &spec.executor,
-        )?;
+        let (spec, problem) = super::read_study::<ParetoSpec>(path)?;
         let fail = |k: &str, v: &dyn std::fmt::Display, m: &str| {
             Err(format!("{}: {k} = {v}: {m}", path.display()))
         };
@@ -258,7 +270,7 @@ impl ParetoStudy {
     ) -> Result<(Self, ParetoOutcome), String> {
         let t0 = Instant::now();
         let ParetoStudy { spec, path, problem } = self;
-        let (folder, problem) = prepare_design(out, problem, &spec, &spec.executor, &spec.name)?;
+        let (folder, problem) = prepare_design(out, problem, &spec)?;
         let me = ParetoStudy { spec, path, problem };
         let resume = Resume { json: folder.history_json(), key: me.resume_key() };
         let (budget, seed, batch_size) = (me.spec.budget, me.spec.seed, me.spec.batch_size);

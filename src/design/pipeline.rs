@@ -81,14 +81,12 @@ impl OutputFolder {
 
 /// Open the output folder `out` of an objective-file study ([`OutputFolder::open`]), write
 /// the study `spec` there as TOML, and give `problem` the folder's lock, its evaluation cache
-/// and the executor `executor` asks for (Slurm's shared folder is `out/slurm/`). The problem
+/// and the executor the study asks for (Slurm's shared folder is `out/slurm/`). The problem
 /// holds the lock until it is dropped.
 pub fn prepare_design(
     out: &Path,
     problem: DesignProblem,
-    spec: &impl serde::Serialize,
-    executor: &crate::executor::ExecutorSpec,
-    name: &str,
+    spec: &impl super::StudyFile,
 ) -> Result<(OutputFolder, DesignProblem), String> {
     let study_toml = toml::to_string(spec).map_err(|e| e.to_string())?;
     let folder = OutputFolder::open(out)?;
@@ -97,7 +95,8 @@ pub fn prepare_design(
         .with_cache_file(&folder.cache_file())
         .map_err(|e| format!("{}: {e}", out.display()))?;
     folder.write_study(&study_toml)?;
-    let problem = super::attach_executor(problem, executor, out, name)?;
+    let parts = spec.parts();
+    let problem = super::attach_executor(problem, parts.executor, out, parts.name)?;
     Ok((folder, problem))
 }
 
