@@ -5,6 +5,33 @@
 //! history (JSON for resume, CSV for people), the evaluation cache. [`pipeline`] owns that
 //! folder, the resume key, replay and checkpoints for optimise, pareto and calibrate.
 
+/// `impl StudyFile` for a study spec with the fields `name`, `objective`, `optimizer`,
+/// `budget`, `batch_size` and `executor`; `build` makes its optimiser from the spec `s`.
+macro_rules! impl_study_file {
+    ($t:ty, min_budget = $min:expr, build = |$s:ident| $build:expr) => {
+        impl $crate::design::StudyFile for $t {
+            const MIN_BUDGET: usize = $min;
+
+            fn parts(&self) -> $crate::design::StudyParts<'_> {
+                $crate::design::StudyParts {
+                    name: &self.name,
+                    objective: &self.objective,
+                    optimizer: &self.optimizer,
+                    budget: self.budget,
+                    batch_size: self.batch_size,
+                    executor: &self.executor,
+                }
+            }
+
+            fn build_optimizer(&self) -> Result<Box<dyn $crate::optim::Optimizer>, String> {
+                let $s = self;
+                $build
+            }
+        }
+    };
+}
+use impl_study_file;
+
 pub mod history;
 pub mod optimise;
 pub mod pareto;

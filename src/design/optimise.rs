@@ -64,24 +64,7 @@ pub struct OptimiseSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
-impl super::StudyFile for OptimiseSpec {
-    const MIN_BUDGET: usize = 1;
-
-    fn parts(&self) -> super::StudyParts<'_> {
-        super::StudyParts {
-            name: &self.name,
-            objective: &self.objective,
-            optimizer: &self.optimizer,
-            budget: self.budget,
-            batch_size: self.batch_size,
-            executor: &self.executor,
-        }
-    }
-
-    fn build_optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String> {
-        self.optimizer()
-    }
-}
+super::impl_study_file!(OptimiseSpec, min_budget = 1, build = |s| s.optimizer());
 
 /// The `[robustness]` table of a study: conditions to recheck the optimum under, as
 /// scenarios (dotted machine keys and one row of values per condition).

@@ -93,24 +93,11 @@ pub struct ParetoSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
-impl super::StudyFile for ParetoSpec {
-    const MIN_BUDGET: usize = 2;
-
-    fn parts(&self) -> super::StudyParts<'_> {
-        super::StudyParts {
-            name: &self.name,
-            objective: &self.objective,
-            optimizer: &self.optimizer,
-            budget: self.budget,
-            batch_size: self.batch_size,
-            executor: &self.executor,
-        }
-    }
-
-    fn build_optimizer(&self) -> Result<Box<dyn crate::optim::Optimizer>, String> {
-        optimizer(&self.optimizer, self.population)
-    }
-}
+super::impl_study_file!(
+    ParetoSpec,
+    min_budget = 2,
+    build = |s| optimizer(&s.optimizer, s.population)
+);
 
 fn parego() -> OptimizerChoice {
     "parego".into()
