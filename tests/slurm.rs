@@ -153,6 +153,47 @@ fn paper_study_through_slurm_equals_the_local_run() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Run the optimisation study `DIR/study.toml` locally into `DIR/local` and through Slurm
+/// (`tasks_per_job` tasks per array job) into `DIR/slurm`, and check both evaluated the
+/// same `n` designs with the same results; the local history.
+fn local_and_slurm_histories_agree(
+    d: &Path,
+    tasks_per_job: usize,
+    n: usize,
+) -> catcher::optim::History {
+    use catcher::design::optimise::OptimiseStudy;
+    let study = OptimiseStudy::load(d.join("study.toml")).unwrap();
+    let (_, local) = study.run(&d.join("local"), None).unwrap();
+    let mut study = OptimiseStudy::load(d.join("study.toml")).unwrap();
+    study.spec.executor = slurm(vec![CATCHER.into()], tasks_per_job, 1);
+    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
+    let (a, b) = (&local.run.history.records, &remote.run.history.records);
+    assert_eq!(a.len(), n);
+    assert_eq!(a.len(), b.len());
+    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
+        assert_eq!(ra.x, rb.x, "design {i}");
+        assert_eq!(ra.result, rb.result, "design {i}");
+    }
+    local.run.history
+}
+
+/// The number of drop requests in each batch file of the Slurm run in `d` (`d/slurm/`), by
+/// file name.
+fn batch_sizes(d: &Path) -> Vec<(String, usize)> {
+    let mut out: Vec<(String, usize)> = std::fs::read_dir(d.join("slurm/slurm/batches"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .map(|e| {
+            let t = std::fs::read_to_string(e.path()).unwrap();
+            let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
+            (e.file_name().to_string_lossy().into_owned(), f.requests.len())
+        })
+        .collect();
+    out.sort();
+    out
+}
+
 #[test]
 fn ego_batches_through_slurm_give_the_local_history() {
     if skip("ego_batches_through_slurm_give_the_local_history") {
@@ -190,25 +231,13 @@ sense = "minimize"
          seed = 3\nbatch_size = 3\n[ego]\nn_init = 3\n",
     )
     .unwrap();
-    let study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    let (_, local) = study.run(&d.join("local"), None).unwrap();
-    let mut study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    study.spec.executor = slurm(vec![CATCHER.into()], 2, 1);
-    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
-    let (a, b) = (&local.run.history.records, &remote.run.history.records);
-    assert_eq!(a.len(), 9);
-    assert_eq!(a.len(), b.len());
-    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
-        assert_eq!(ra.x, rb.x, "design {i}");
-        assert_eq!(ra.result, rb.result, "design {i}");
-    }
+    local_and_slurm_histories_agree(&d, 2, 9);
     // Initial design of 3 then two batches of 3, each one array job of 6 drops (3 designs x
     // 2 scenarios).
-    for b in ["b0001", "b0002", "b0003"] {
-        let t = std::fs::read_to_string(d.join(format!("slurm/slurm/batches/{b}.json"))).unwrap();
-        let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
-        assert_eq!(f.requests.len(), 6, "{b}");
-    }
+    let sizes = batch_sizes(&d);
+    let want: Vec<(String, usize)> =
+        ["b0001.json", "b0002.json", "b0003.json"].iter().map(|b| (b.to_string(), 6)).collect();
+    assert_eq!(sizes[..3], want[..], "{sizes:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -254,31 +283,14 @@ value = 0.5
          budget = 4\nseed = 2\nbatch_size = 2\n",
     )
     .unwrap();
-    let study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    let (_, local) = study.run(&d.join("local"), None).unwrap();
-    let mut study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    study.spec.executor = slurm(vec![CATCHER.into()], 4, 1);
-    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
-    let (a, b) = (&local.run.history.records, &remote.run.history.records);
-    assert_eq!(a.len(), 4);
-    assert_eq!(a.len(), b.len());
-    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
-        assert_eq!(ra.x, rb.x, "design {i}");
-        assert_eq!(ra.result, rb.result, "design {i}");
-        assert!(ra.result.is_ok(), "design {i}: {:?}", ra.result);
+    let h = local_and_slurm_histories_agree(&d, 4, 4);
+    for (i, r) in h.records.iter().enumerate() {
+        assert!(r.result.is_ok(), "design {i}: {:?}", r.result);
     }
     // Each batch of 2 designs x 4 samples went out as one array job of 8 drops.
-    let batches: Vec<_> = std::fs::read_dir(d.join("slurm/slurm/batches"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-        .collect();
-    assert!(!batches.is_empty());
-    for b in batches {
-        let t = std::fs::read_to_string(b.path()).unwrap();
-        let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
-        assert_eq!(f.requests.len(), 8, "{}", b.path().display());
-    }
+    let sizes = batch_sizes(&d);
+    assert!(!sizes.is_empty());
+    assert!(sizes.iter().all(|(_, n)| *n == 8), "{sizes:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

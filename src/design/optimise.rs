@@ -276,9 +276,8 @@ impl OptimiseStudy {
         progress: Option<Box<dyn Fn(usize) + Send>>,
     ) -> Result<(Self, OptimiseOutcome), String> {
         let t0 = Instant::now();
-        let OptimiseStudy { spec, path, problem } = self;
-        let (folder, problem) = prepare_design(out, problem, &spec)?;
-        let me = OptimiseStudy { spec, path, problem };
+        let (folder, problem) = prepare_design(out, self.problem, &self.spec)?;
+        let me = Self { problem, ..self };
         let resume = Resume { json: folder.history_json(), key: me.resume_key() };
         let view = me.problem.scalarized();
         let settings = RunSettings {

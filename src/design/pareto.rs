@@ -256,9 +256,8 @@ impl ParetoStudy {
         progress: Option<Box<dyn Fn(usize) + Send>>,
     ) -> Result<(Self, ParetoOutcome), String> {
         let t0 = Instant::now();
-        let ParetoStudy { spec, path, problem } = self;
-        let (folder, problem) = prepare_design(out, problem, &spec)?;
-        let me = ParetoStudy { spec, path, problem };
+        let (folder, problem) = prepare_design(out, self.problem, &self.spec)?;
+        let me = Self { problem, ..self };
         let resume = Resume { json: folder.history_json(), key: me.resume_key() };
         let (budget, seed, batch_size) = (me.spec.budget, me.spec.seed, me.spec.batch_size);
         let settings = RunSettings { budget, seed, batch_size, ..Default::default() };
