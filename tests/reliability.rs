@@ -187,6 +187,32 @@ fn external_objective(dir: &Path, extra: &str, timeout: f64) -> PathBuf {
     )
 }
 
+/// A folder `tmp(name)` with `model.py` (the text `model`), the external objective
+/// `good.toml` ([`external_objective`] with `extra`) and `opt.toml`, a random-search
+/// optimisation of it with `budget` and `seed`; `None` (the test passes) without python3.
+fn python_optimisation(
+    name: &str,
+    model: &str,
+    extra: &str,
+    (budget, seed): (usize, u64),
+) -> Option<PathBuf> {
+    if !have_python() {
+        return None;
+    }
+    let d = tmp(name);
+    write(&d, "model.py", model);
+    external_objective(&d, extra, 5.0);
+    write(
+        &d,
+        "opt.toml",
+        &format!(
+            "name = \"t\"\nobjective = \"good.toml\"\noptimizer = \"random\"\nbudget = \
+             {budget}\nseed = {seed}\n"
+        ),
+    );
+    Some(d)
+}
+
 fn evaluate_json(dir: &Path, file: &str, x: &str) -> (i32, serde_json::Value, String) {
     let (code, out, err) = run(dir, &["evaluate", file, "--x", x, "--json", "--out", "cache"]);
     let v = serde_json::from_str(&out).unwrap_or(serde_json::Value::Null);
@@ -459,17 +485,7 @@ fn defects_11_12_objective_and_study_messages() {
 
 #[test]
 fn defect_13_an_edited_history_is_not_replayed() {
-    if !have_python() {
-        return;
-    }
-    let d = tmp("tamper");
-    write(&d, "model.py", MODEL);
-    external_objective(&d, "", 5.0);
-    write(
-        &d,
-        "opt.toml",
-        "name = \"t\"\nobjective = \"good.toml\"\noptimizer = \"random\"\nbudget = 4\nseed = 3\n",
-    );
+    let Some(d) = python_optimisation("tamper", MODEL, "", (4, 3)) else { return };
     let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "r", "--json"]);
     assert_eq!(code, 0, "{err}");
     let before = history_without_wall(&d.join("r/history.csv"));
@@ -565,19 +581,11 @@ fn killed_study_resumes_to_the_uninterrupted_result() {
 
 #[test]
 fn killed_optimisation_resumes_to_the_uninterrupted_result() {
-    if !have_python() {
-        return;
-    }
-    let d = tmp("killopt");
     // Each evaluation takes at least 50 ms, so the 12-evaluation run outlasts the first
     // seeded kill (144 ms) however fast the machine.
-    write(&d, "model.py", &format!("import time\ntime.sleep(0.05)\n{MODEL}"));
-    external_objective(&d, "[[constraints]]\noutput = \"g\"\nop = \"<=\"\nvalue = 0.8\n", 5.0);
-    write(
-        &d,
-        "opt.toml",
-        "name = \"t\"\nobjective = \"good.toml\"\noptimizer = \"random\"\nbudget = 12\nseed = 7\n",
-    );
+    let model = format!("import time\ntime.sleep(0.05)\n{MODEL}");
+    let g = "[[constraints]]\noutput = \"g\"\nop = \"<=\"\nvalue = 0.8\n";
+    let Some(d) = python_optimisation("killopt", &model, g, (12, 7)) else { return };
     let (code, _, err) = run(&d, &["optimise", "./opt.toml", "--out", "ref"]);
     assert_eq!(code, 0, "{err}");
     let reference = history_without_wall(&d.join("ref/history.csv"));
