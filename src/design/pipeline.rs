@@ -195,22 +195,10 @@ impl Observer for Progress {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::{Evaluation, Stop};
+    use crate::optim::Stop;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    struct Line(AtomicUsize);
-    impl Problem for Line {
-        fn name(&self) -> String {
-            "line".into()
-        }
-        fn bounds(&self) -> Vec<(f64, f64)> {
-            vec![(0.0, 1.0)]
-        }
-        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-            self.0.fetch_add(1, Ordering::SeqCst);
-            Ok(Evaluation { objectives: vec![x[0]], ..Default::default() })
-        }
-    }
+    use crate::optim::tests::CountingLine as Line;
 
     struct Grid(usize);
     impl Optimizer for Grid {

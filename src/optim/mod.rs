@@ -534,7 +534,7 @@ fn run_observed(driver: Driver, optimizer: &dyn Optimizer) -> (RunResult, Option
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use std::collections::BTreeMap;
 
@@ -558,6 +558,21 @@ mod tests {
                 constraints: vec![0.5 - x[0]],
                 outputs: BTreeMap::new(),
             })
+        }
+    }
+
+    /// `f(x) = x0` on `[0, 1]`, counting its evaluations (the replay and resume tests).
+    pub(crate) struct CountingLine(pub std::sync::atomic::AtomicUsize);
+    impl Problem for CountingLine {
+        fn name(&self) -> String {
+            "line".into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 1.0)]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            self.0.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            Ok(Evaluation { objectives: vec![x[0]], ..Default::default() })
         }
     }
 
@@ -611,20 +626,7 @@ mod tests {
 
     #[test]
     fn replay_answers_from_history() {
-        struct Counting(std::sync::atomic::AtomicUsize);
-        impl Problem for Counting {
-            fn name(&self) -> String {
-                "c".into()
-            }
-            fn bounds(&self) -> Vec<(f64, f64)> {
-                vec![(0.0, 1.0)]
-            }
-            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-                self.0.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                Ok(Evaluation { objectives: vec![x[0]], ..Default::default() })
-            }
-        }
-        let p = Counting(Default::default());
+        let p = CountingLine(Default::default());
         let pts: Vec<Vec<f64>> = (0..4).map(|i| vec![i as f64 / 4.0]).collect();
         let first = optimize(&p, &Fixed(pts[..2].to_vec()), RunSettings::default());
         let d = Driver::new(&p, RunSettings::default()).with_replay(first.history);
