@@ -411,6 +411,19 @@ pub(crate) mod testkit {
         optimize(p, opt, settings(budget, seed))
     }
 
+    /// `opt` gets below Branin's target with `branin` evaluations and below `tolerance` on
+    /// the default [`Quadratic`] with `quadratic` evaluations (seed 1 both).
+    pub fn assert_reaches_branin_and_quadratic(
+        opt: &dyn Optimizer,
+        branin: usize,
+        (quadratic, tolerance): (usize, f64),
+    ) {
+        let r = best_on(&Branin, opt, branin, 1);
+        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
+        let r = best_on(&Quadratic::default(), opt, quadratic, 1);
+        assert!(r.best_record().unwrap().f() < tolerance, "{:?}", r.best_record());
+    }
+
     /// Bounds, failures, determinism across seeds and thread pools, and resume.
     pub fn check_common(opt: &dyn Optimizer, budget: usize) {
         // Bounds are never left, on a box problem and a constrained one.

@@ -210,8 +210,8 @@ impl Optimizer for Brent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::{best_on, check_common};
-    use crate::benchmark::problems::{Branin, Forrester, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{assert_reaches_branin_and_quadratic, check_common};
+    use crate::benchmark::problems::{Forrester, TestProblem};
     use crate::optim::{optimize, Evaluation, Problem, RunSettings};
 
     struct OneD(fn(f64) -> Option<f64>, (f64, f64));
@@ -272,10 +272,7 @@ mod tests {
 
     #[test]
     fn coordinate_search_on_branin_and_quadratic() {
-        let r = best_on(&Branin, &Brent::default(), 3000, 1);
-        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
-        let r = best_on(&Quadratic::default(), &Brent::default(), 500, 1);
-        assert!(r.best_record().unwrap().f() < 1e-9);
+        assert_reaches_branin_and_quadratic(&Brent::default(), 3000, (500, 1e-9));
     }
 
     #[test]

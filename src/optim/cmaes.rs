@@ -394,16 +394,13 @@ impl Optimizer for CmaEs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::{batch_sizes, best_on, check_common};
-    use crate::benchmark::problems::{Branin, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{
+        assert_reaches_branin_and_quadratic, batch_sizes, check_common,
+    };
 
     #[test]
     fn reaches_branin_and_quadratic() {
-        let cma = CmaEs::default();
-        let r = best_on(&Branin, &cma, 500, 1);
-        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
-        let r = best_on(&Quadratic::default(), &cma, 1000, 1);
-        assert!(r.best_record().unwrap().f() < 1e-10, "{:?}", r.best_record());
+        assert_reaches_branin_and_quadratic(&CmaEs::default(), 500, (1000, 1e-10));
     }
 
     #[test]

@@ -187,8 +187,9 @@ impl Optimizer for NelderMead {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::benchmark::problems::testkit::assert_reaches_branin_and_quadratic;
     use crate::benchmark::problems::testkit::{best_on, check_common};
-    use crate::benchmark::problems::{Branin, Gramacy, Quadratic, TestProblem};
+    use crate::benchmark::problems::{Branin, Gramacy, TestProblem};
     use crate::optim::{optimize, RunSettings};
 
     #[test]
@@ -204,11 +205,7 @@ mod tests {
     #[test]
     fn reaches_branin_quadratic_and_gramacy() {
         let nm = NelderMead::default();
-        let r = best_on(&Branin, &nm, 100, 1);
-        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
-        let q = Quadratic::default();
-        let r = best_on(&q, &nm, 400, 1);
-        assert!(r.best_record().unwrap().f() < 1e-8);
+        assert_reaches_branin_and_quadratic(&nm, 100, (400, 1e-8));
         let r = best_on(&Gramacy, &nm, 150, 1);
         let b = r.best_record().unwrap();
         assert!(b.feasible && b.f() < Gramacy.target(), "{b:?}");

@@ -139,16 +139,14 @@ impl Optimizer for ParticleSwarm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::{batch_sizes, best_on, check_common};
-    use crate::benchmark::problems::{Branin, Quadratic, TestProblem};
+    use crate::benchmark::problems::testkit::{
+        assert_reaches_branin_and_quadratic, batch_sizes, check_common,
+    };
+    use crate::benchmark::problems::Branin;
 
     #[test]
     fn reaches_branin_and_quadratic() {
-        let pso = ParticleSwarm::default();
-        let r = best_on(&Branin, &pso, 1000, 1);
-        assert!(r.best_record().unwrap().f() < Branin.target(), "{:?}", r.best_record());
-        let r = best_on(&Quadratic::default(), &pso, 1000, 1);
-        assert!(r.best_record().unwrap().f() < 1e-4, "{:?}", r.best_record());
+        assert_reaches_branin_and_quadratic(&ParticleSwarm::default(), 1000, (1000, 1e-4));
     }
 
     #[test]
