@@ -133,6 +133,27 @@ impl DesignRunArgs {
         self.out.clone().unwrap_or_else(|| default_out(name))
     }
 
+    /// Run a study (`run`, into `--out`, else `reports/<name>/`) under a progress bar of
+    /// `budget` designs (none with `json`), then write its report (`report`, given the folder
+    /// and the command that regenerates it, `cargo run --release -- <cmd> <study>`): the run's
+    /// result and the README's path.
+    pub fn run_and_report<T>(
+        &self,
+        (cmd, study): (&str, &std::path::Path),
+        (name, budget, json): (&str, usize, bool),
+        run: impl FnOnce(&std::path::Path, Option<Box<dyn Fn(usize) + Send>>) -> Result<T, String>,
+        report: impl FnOnce(&T, &std::path::Path, &str) -> std::io::Result<PathBuf>,
+    ) -> Result<(T, PathBuf), String> {
+        let out = self.out(name);
+        let bar = progress::Bar::new(budget, "designs", json);
+        let done = run(&out, bar.callback())?;
+        bar.finish();
+        let command = format!("cargo run --release -- {cmd} {}", study.display());
+        let readme =
+            report(&done, &out, &command).map_err(|e| format!("{}: {e}", out.display()))?;
+        Ok((done, readme))
+    }
+
     /// The study file's executor with `--executor` over it.
     pub fn executor(
         &self,

@@ -26,13 +26,13 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
     catcher::machine::set_machine_root(a.machine.clone()).map_err(|e| e.to_string())?;
     let mut study = OptimiseStudy::load(&a.study)?;
     study.spec.executor = a.run.executor(&study.spec.executor);
-    let out = a.run.out(&study.spec.name);
-    let bar = super::progress::Bar::new(study.spec.budget, "designs", a.json);
-    let (study, o) = study.run(&out, bar.callback())?;
-    bar.finish();
-    let command = format!("cargo run --release -- optimise {}", a.study.display());
-    let readme = catcher::report::optimise::write(&study, &o, &out, &command)
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let (name, budget) = (study.spec.name.clone(), study.spec.budget);
+    let ((study, o), readme) = a.run.run_and_report(
+        ("optimise", &a.study),
+        (&name, budget, a.json),
+        |out, progress| study.run(out, progress),
+        |(study, o), out, command| catcher::report::optimise::write(study, o, out, command),
+    )?;
     let p = &study.problem;
     let best = o.run.best_record();
     if a.json {

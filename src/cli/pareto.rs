@@ -20,13 +20,13 @@ pub struct ParetoArgs {
 pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
     let mut study = ParetoStudy::load(&a.study)?;
     study.spec.executor = a.run.executor(&study.spec.executor);
-    let out = a.run.out(&study.spec.name);
-    let bar = super::progress::Bar::new(study.spec.budget, "designs", a.json);
-    let (study, o) = study.run(&out, bar.callback())?;
-    bar.finish();
-    let command = format!("cargo run --release -- pareto {}", a.study.display());
-    let readme = catcher::report::pareto::write(&study, &o, &out, &command)
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let (name, budget) = (study.spec.name.clone(), study.spec.budget);
+    let ((study, o), readme) = a.run.run_and_report(
+        ("pareto", &a.study),
+        (&name, budget, a.json),
+        |out, progress| study.run(out, progress),
+        |(study, o), out, command| catcher::report::pareto::write(study, o, out, command),
+    )?;
     if a.json {
         super::print_json(&front_json(&study.problem, &o.run.history, &o.front))?;
     } else {
