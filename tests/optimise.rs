@@ -1,22 +1,17 @@
 //! The optimisation study end to end on short drops: the run, the sweep, the reruns with
 //! other seeds, the robustness recheck and the report.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use catcher::design::optimise::OptimiseStudy;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-optimise-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("optimise", name)
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use common::write;
 
 const OBJECTIVE: &str = r#"name = "short"
 machine = "MACHINE"

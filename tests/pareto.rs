@@ -2,15 +2,14 @@
 //! other feasible design is dominated by it, a finished study resumes with zero new
 //! simulations, and `--json` prints the front.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use catcher::design::pareto::ParetoStudy;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-pareto-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("pareto", name)
 }
 
 /// A tiny drop study: 2 variables, 1 scenario, 10 ms drops, 12 designs.

@@ -4,6 +4,8 @@
 //! (and `sh`); they say so and return when it is absent. Set `CATCHER_TEST_BIN` to run them
 //! against another `catcher` binary.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -15,17 +17,10 @@ fn bin() -> String {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-rel-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("rel", name)
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use common::write;
 
 fn machine() -> String {
     format!("{}/studies/reference-machine.toml", env!("CARGO_MANIFEST_DIR"))

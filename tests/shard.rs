@@ -1,6 +1,8 @@
 //! `--shard K/N`: each shard runs every N-th case into its own file; a plain run merges the
 //! shard files and runs only what is missing, giving the same table as one plain run.
 
+mod common;
+
 use std::path::PathBuf;
 
 use catcher::study::{
@@ -8,10 +10,7 @@ use catcher::study::{
 };
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-shard-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("shard", name)
 }
 
 fn spec(n: usize) -> StudySpec {

@@ -12,6 +12,8 @@
 //! `catcher study` leaves no job in the queue and a rerun completes from the results on disk.
 //! Drops are 10-20 ms of simulated time.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -40,15 +42,10 @@ fn skip(test: &str) -> bool {
     false
 }
 
-fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
-}
+use common::repo;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-slurm-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("slurm", name)
 }
 
 fn slurm(worker: Vec<String>, tasks_per_job: usize, retries: usize) -> ExecutorSpec {

@@ -1,6 +1,8 @@
 //! The study runner: expansion of grids and samples, validation, resume, failed cases,
 //! thread-count independence. Drops are short (t_end 0.01-0.02 s) to keep this fast.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use catcher::study::{run_study, RunConfig, StudySpec, StudyTable};
@@ -11,10 +13,7 @@ fn base() -> String {
 
 /// A fresh temporary folder for one test.
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-study-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("study", name)
 }
 
 /// Write a study file (with the reference machine as base) and load it.

@@ -1,0 +1,26 @@
+//! Helpers the integration tests share (`mod common;` in each test file; each uses part of
+//! it): a fresh temporary folder per test, a path in the repository, writing a file.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+/// A fresh, empty folder `catcher-<suite>-<name>-<pid>` in the system's temporary folder
+/// (whatever an earlier run left there is removed first).
+pub fn tmp(suite: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("catcher-{suite}-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `p` (relative to the repository's root) as a path.
+pub fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// Write `text` to `dir/name`; its path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
