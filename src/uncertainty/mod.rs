@@ -116,6 +116,50 @@ pub struct SampleSet {
     pub settings: Vec<Vec<(String, f64)>>,
 }
 
+/// The entries of `uncertainty.<name>`, an array of tables (`[[uncertainty.<name>]]`; none
+/// when absent), each checked to be a table without keys outside `known`.
+fn array_of_tables<'a>(
+    t: &'a toml::Table,
+    name: &str,
+    known: &[&str],
+) -> Result<Vec<&'a toml::Table>, UncertaintyError> {
+    let Some(v) = t.get(name) else { return Ok(Vec::new()) };
+    let arr = v.as_array().ok_or_else(|| {
+        let m = format!("must be an array of tables ([[uncertainty.{name}]])");
+        uerr(format!("uncertainty.{name}"), v, m)
+    })?;
+    let mut out = Vec::new();
+    for (i, e) in arr.iter().enumerate() {
+        let e = e
+            .as_table()
+            .ok_or_else(|| uerr(format!("uncertainty.{name}[{i}]"), e, "must be a table"))?;
+        if let Some(key) = e.keys().find(|key| !known.contains(&key.as_str())) {
+            let m = format!("unknown key; known: {}", known.join(", "));
+            return Err(uerr(format!("uncertainty.{name}[{i}].{key}"), &e[key], m));
+        }
+        out.push(e);
+    }
+    Ok(out)
+}
+
+/// `e[field]` as an array of two strings, else an error on `key` (the value, or `(missing)`)
+/// with `message`.
+fn two_strings<'a>(
+    e: &'a toml::Table,
+    key: String,
+    field: &str,
+    message: &str,
+) -> Result<[&'a str; 2], UncertaintyError> {
+    match e.get(field).and_then(|v| v.as_array()).map(|a| a.as_slice()) {
+        Some([toml::Value::String(a), toml::Value::String(b)]) => Ok([a.as_str(), b.as_str()]),
+        _ => Err(uerr(
+            key,
+            e.get(field).map(|v| v.to_string()).unwrap_or("(missing)".into()),
+            message,
+        )),
+    }
+}
+
 fn flatten(t: &toml::Table, prefix: &str, out: &mut Vec<(String, toml::Value)>) {
     for (k, v) in t {
         let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
@@ -190,24 +234,10 @@ impl Uncertainty {
             u.assignments.push((k.clone(), Assignment::Input(u.inputs.len())));
             u.inputs.push(Input { name: k.clone(), distribution: d, text: s.to_string() });
         }
-        if let Some(v) = t.get("polar") {
-            let arr = v.as_array().ok_or_else(|| {
-                uerr(p("polar"), v, "must be an array of tables ([[uncertainty.polar]])")
-            })?;
-            for (i, e) in arr.iter().enumerate() {
+        {
+            let polar = array_of_tables(t, "polar", &["name", "keys", "magnitude", "angle"])?;
+            for (i, e) in polar.into_iter().enumerate() {
                 let k = |f: &str| format!("uncertainty.polar[{i}].{f}");
-                let e = e
-                    .as_table()
-                    .ok_or_else(|| uerr(p(&format!("polar[{i}]")), e, "must be a table"))?;
-                for key in e.keys() {
-                    if !["name", "keys", "magnitude", "angle"].contains(&key.as_str()) {
-                        return Err(uerr(
-                            k(key),
-                            &e[key],
-                            "unknown key; known: name, keys, magnitude, angle",
-                        ));
-                    }
-                }
                 let name = match e.get("name") {
                     None => format!("polar{}", i + 1),
                     Some(n) => n
@@ -215,18 +245,7 @@ impl Uncertainty {
                         .ok_or_else(|| uerr(k("name"), n, "must be a string"))?
                         .to_string(),
                 };
-                let keys: Vec<String> = match e.get("keys").and_then(|v| v.as_array()) {
-                    Some(a) if a.len() == 2 && a.iter().all(|x| x.is_str()) => {
-                        a.iter().map(|x| x.as_str().unwrap_or_default().to_string()).collect()
-                    }
-                    _ => {
-                        return Err(uerr(
-                            k("keys"),
-                            e.get("keys").map(|v| v.to_string()).unwrap_or("(missing)".into()),
-                            "needs two machine keys [x, y]",
-                        ))
-                    }
-                };
+                let keys = two_strings(e, k("keys"), "keys", "needs two machine keys [x, y]")?;
                 let dist = |f: &str, default: Option<&str>| -> Result<Input, UncertaintyError> {
                     let text = match (e.get(f), default) {
                         (Some(v), _) => v
@@ -245,8 +264,8 @@ impl Uncertainty {
                 let m = u.inputs.len();
                 u.inputs.push(dist("magnitude", None)?);
                 u.inputs.push(dist("angle", Some("angle"))?);
-                u.assignments.push((keys[0].clone(), Assignment::PolarX(m, m + 1)));
-                u.assignments.push((keys[1].clone(), Assignment::PolarY(m, m + 1)));
+                u.assignments.push((keys[0].to_string(), Assignment::PolarX(m, m + 1)));
+                u.assignments.push((keys[1].to_string(), Assignment::PolarY(m, m + 1)));
             }
         }
         for (k, s) in derived {
@@ -272,36 +291,11 @@ impl Uncertainty {
             })?;
             u.assignments.push((k.clone(), Assignment::Offset(i, sign * c)));
         }
-        if let Some(v) = t.get("correlation") {
-            let arr = v.as_array().ok_or_else(|| {
-                uerr(
-                    p("correlation"),
-                    v,
-                    "must be an array of tables ([[uncertainty.correlation]])",
-                )
-            })?;
-            for (i, e) in arr.iter().enumerate() {
+        {
+            let correlation = array_of_tables(t, "correlation", &["inputs", "rho"])?;
+            for (i, e) in correlation.into_iter().enumerate() {
                 let k = |f: &str| format!("uncertainty.correlation[{i}].{f}");
-                let e = e
-                    .as_table()
-                    .ok_or_else(|| uerr(p(&format!("correlation[{i}]")), e, "must be a table"))?;
-                for key in e.keys() {
-                    if !["inputs", "rho"].contains(&key.as_str()) {
-                        return Err(uerr(k(key), &e[key], "unknown key; known: inputs, rho"));
-                    }
-                }
-                let names: Vec<&str> = match e.get("inputs").and_then(|v| v.as_array()) {
-                    Some(a) if a.len() == 2 && a.iter().all(|x| x.is_str()) => {
-                        a.iter().filter_map(|x| x.as_str()).collect()
-                    }
-                    _ => {
-                        return Err(uerr(
-                            k("inputs"),
-                            e.get("inputs").map(|v| v.to_string()).unwrap_or("(missing)".into()),
-                            "needs two input names [a, b]",
-                        ))
-                    }
-                };
+                let names = two_strings(e, k("inputs"), "inputs", "needs two input names [a, b]")?;
                 let mut idx = [0usize; 2];
                 for (j, n) in names.iter().enumerate() {
                     idx[j] = u.inputs.iter().position(|x| x.name == *n).ok_or_else(|| {
