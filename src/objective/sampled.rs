@@ -104,25 +104,15 @@ pub(super) fn resolve(
     path: &Path,
 ) -> Result<Option<Sampled>, ObjectiveError> {
     let Some(table) = &spec.uncertainty else {
-        for (i, g) in spec.objectives.iter().enumerate() {
-            if let Some(s) = &g.statistic {
-                return Err(ferr(
-                    path,
-                    &format!("objectives[{i}].statistic"),
-                    s,
-                    "needs an [uncertainty] table",
-                ));
-            }
-        }
-        for (i, c) in spec.constraints.iter().enumerate() {
-            if let Some(s) = &c.statistic {
-                return Err(ferr(
-                    path,
-                    &format!("constraints[{i}].statistic"),
-                    s,
-                    "needs an [uncertainty] table",
-                ));
-            }
+        let objectives = spec.objectives.iter().map(|g| ("objectives", &g.statistic));
+        let constraints = spec.constraints.iter().map(|c| ("constraints", &c.statistic));
+        let given = objectives
+            .enumerate()
+            .chain(constraints.enumerate())
+            .find_map(|(i, (list, s))| Some((list, i, s.as_ref()?)));
+        if let Some((list, i, s)) = given {
+            let key = format!("{list}[{i}].statistic");
+            return Err(ferr(path, &key, s, "needs an [uncertainty] table"));
         }
         return Ok(None);
     };
