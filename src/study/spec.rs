@@ -384,6 +384,21 @@ fn digits(n: usize) -> usize {
     n.saturating_sub(1).to_string().len().max(3)
 }
 
+/// One case per point, named `<prefix>-<i>` (zero-padded to [`digits`]), setting its keys.
+fn numbered_cases(prefix: &str, points: Vec<Vec<(String, toml::Value)>>) -> Vec<CaseSpec> {
+    let w = digits(points.len());
+    points
+        .into_iter()
+        .enumerate()
+        .map(|(i, set)| CaseSpec {
+            name: format!("{prefix}-{i:0w$}"),
+            file: None,
+            set,
+            cb_stiffness: None,
+        })
+        .collect()
+}
+
 impl StudySpec {
     /// A study in code: a base machine and no cases yet (add them with [`StudySpec::case`]).
     pub fn new(name: impl Into<String>, base: impl Into<PathBuf>) -> Self {
@@ -577,18 +592,7 @@ impl StudySpec {
                 };
                 axes.push((k, values));
             }
-            let points = full_factorial(&axes);
-            let w = digits(points.len());
-            cases = points
-                .into_iter()
-                .enumerate()
-                .map(|(i, set)| CaseSpec {
-                    name: format!("grid-{i:0w$}"),
-                    file: None,
-                    set,
-                    cb_stiffness: None,
-                })
-                .collect();
+            cases = numbered_cases("grid", full_factorial(&axes));
         }
         if let Some(s) = &f.sample {
             let mut entries = Vec::new();
@@ -629,17 +633,7 @@ impl StudySpec {
                 SampleMethod::Lhs => "lhs",
                 SampleMethod::Sobol => "sobol",
             };
-            let w = digits(pts.len());
-            cases = pts
-                .into_iter()
-                .enumerate()
-                .map(|(i, set)| CaseSpec {
-                    name: format!("{prefix}-{i:0w$}"),
-                    file: None,
-                    set,
-                    cb_stiffness: None,
-                })
-                .collect();
+            cases = numbered_cases(prefix, pts);
         }
         let mut seen = BTreeMap::new();
         for (i, c) in cases.iter().enumerate() {
