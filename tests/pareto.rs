@@ -14,21 +14,10 @@ fn tmp(name: &str) -> PathBuf {
 
 /// A tiny drop study: 2 variables, 1 scenario, 10 ms drops, 12 designs.
 fn tiny_drop_study(dir: &Path, optimizer: &str) -> PathBuf {
-    let machine = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/reference-machine.toml");
     std::fs::write(
         dir.join("tiny.toml"),
         format!(
-            r#"
-name = "tiny"
-machine = {machine:?}
-t_end = 0.01
-
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
-
+            r#"{}
 [[variables]]
 key = "magnetic_bearing.side_load_x_n"
 lower = 0.0
@@ -44,7 +33,8 @@ output = "total_heat_j"
 output = "min_air_gap_mm"
 op = ">="
 value = 0.05
-"#
+"#,
+            common::damping_objective("tiny")
         ),
     )
     .unwrap();

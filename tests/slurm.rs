@@ -200,16 +200,9 @@ fn ego_batches_through_slurm_give_the_local_history() {
     std::fs::write(
         d.join("obj.toml"),
         format!(
-            r#"name = "ego-slurm-test"
-machine = "{}"
-t_end = 0.01
+            r#"{}
 [fixed]
 "magnetic_bearing.side_load_x_n" = 0.0
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
 [scenarios]
 keys = ["contact.dynamic_friction"]
 values = [[0.1], [0.3]]
@@ -218,7 +211,7 @@ aggregate = "worst"
 output = "peak_radial_force_n"
 sense = "minimize"
 "#,
-            repo("studies/reference-machine.toml").display()
+            common::damping_objective("ego-slurm-test")
         ),
     )
     .unwrap();
@@ -247,14 +240,7 @@ fn a_sampled_objective_through_slurm_gives_the_local_history() {
     std::fs::write(
         d.join("obj.toml"),
         format!(
-            r#"name = "sampled-slurm-test"
-machine = "{}"
-t_end = 0.01
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
+            r#"{}
 [uncertainty]
 samples = 4
 sampling = "lhs"
@@ -270,7 +256,7 @@ statistic = "probability(min_air_gap_mm < 0.1)"
 op = "<="
 value = 0.5
 "#,
-            repo("studies/reference-machine.toml").display()
+            common::damping_objective("sampled-slurm-test")
         ),
     )
     .unwrap();

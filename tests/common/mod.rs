@@ -24,3 +24,15 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// The start of an objective file of short drops (10 ms) of the reference machine: `name`,
+/// the machine, `t_end`, and the support damping (500 .. 1e5 N s/m, log scale) as the first
+/// design variable; the caller appends its other tables.
+pub fn damping_objective(name: &str) -> String {
+    let machine = repo("studies/reference-machine.toml").display().to_string();
+    format!(
+        "name = \"{name}\"\nmachine = {machine:?}\nt_end = 0.01\n[[variables]]\n\
+         key = \"support.radial_damping_n_s_per_m\"\nlower = 500.0\nupper = 100000.0\n\
+         scale = \"log\"\n"
+    )
+}
