@@ -233,21 +233,13 @@ fn ishigami_sobol_indices_match_the_closed_form() {
         })
         .collect();
     let s = sobol_indices(&f, n, 3, 0.95, 1).unwrap();
+    for (what, got, exact) in [("S", &s.first, first), ("ST", &s.total, total)] {
+        for i in 0..3 {
+            let (g, e) = (&got[i], exact[i]);
+            assert!((g.value - e).abs() < 0.02, "{what}{} {g:?} vs {e}", i + 1);
+        }
+    }
     for i in 0..3 {
-        assert!(
-            (s.first[i].value - first[i]).abs() < 0.02,
-            "S{} {:?} vs {}",
-            i + 1,
-            s.first[i],
-            first[i]
-        );
-        assert!(
-            (s.total[i].value - total[i]).abs() < 0.02,
-            "ST{} {:?} vs {}",
-            i + 1,
-            s.total[i],
-            total[i]
-        );
         assert!(s.first[i].std_error > 0.0 && s.first[i].std_error < 0.05);
     }
 }
