@@ -22,7 +22,7 @@
 use rand::Rng as _;
 
 use super::sample::{unit_points, Sampling};
-use super::stats::{quantile_sorted, Estimate, BOOTSTRAP_RESAMPLES};
+use super::stats::{Estimate, BOOTSTRAP_RESAMPLES};
 
 /// The unit-cube rows of a Saltelli design: A (N rows), B (N rows), then AB_1 .. AB_d
 /// (N rows each), `N (d + 2)` in all.
@@ -114,17 +114,7 @@ pub fn sobol_indices(
             }
         }
     }
-    let est = |value: f64, mut b: Vec<f64>| {
-        let m = b.iter().sum::<f64>() / b.len() as f64;
-        let se = (b.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (b.len() - 1) as f64).sqrt();
-        b.sort_by(f64::total_cmp);
-        let a = 0.5 * (1.0 - confidence);
-        Estimate {
-            value,
-            std_error: se,
-            interval: (quantile_sorted(&b, a), quantile_sorted(&b, 1.0 - a)),
-        }
-    };
+    let est = |value: f64, b: Vec<f64>| Estimate::from_bootstrap(value, b, confidence);
     Ok(SobolIndices {
         first: s1.iter().zip(b1).map(|(v, b)| est(*v, b)).collect(),
         total: st.iter().zip(bt).map(|(v, b)| est(*v, b)).collect(),

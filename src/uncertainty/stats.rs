@@ -92,6 +92,23 @@ pub struct Estimate {
     pub interval: (f64, f64),
 }
 
+impl Estimate {
+    /// `value` with the standard deviation of its bootstrap `replicates` as the standard
+    /// error and their `confidence` percentile interval (Efron & Tibshirani 1993, ch. 6, 13).
+    pub fn from_bootstrap(value: f64, mut replicates: Vec<f64>, confidence: f64) -> Estimate {
+        let b = &mut replicates;
+        let m = b.iter().sum::<f64>() / b.len() as f64;
+        let se = (b.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (b.len() - 1) as f64).sqrt();
+        b.sort_by(f64::total_cmp);
+        let a = 0.5 * (1.0 - confidence);
+        Estimate {
+            value,
+            std_error: se,
+            interval: (quantile_sorted(b, a), quantile_sorted(b, 1.0 - a)),
+        }
+    }
+}
+
 impl Statistic {
     /// Parse `mean`, `quantile(0.95)`, `probability(min_air_gap_mm < 0.1)`, ...
     pub fn parse(text: &str) -> Result<Statistic, String> {
@@ -238,16 +255,7 @@ impl Statistic {
             }
             boot.push(self.point(&r, worst_high));
         }
-        let m = boot.iter().sum::<f64>() / boot.len() as f64;
-        let se =
-            (boot.iter().map(|b| (b - m).powi(2)).sum::<f64>() / (boot.len() - 1) as f64).sqrt();
-        boot.sort_by(f64::total_cmp);
-        let a = 0.5 * (1.0 - confidence);
-        Estimate {
-            value,
-            std_error: se,
-            interval: (quantile_sorted(&boot, a), quantile_sorted(&boot, 1.0 - a)),
-        }
+        Estimate::from_bootstrap(value, boot, confidence)
     }
 }
 
