@@ -1,5 +1,5 @@
-//! Small shared helpers: seeded random numbers, normal deviates, stable hashing and the
-//! complementary error function.
+//! Small shared helpers: seeded random numbers, normal deviates, stable hashing, the
+//! complementary error function and relative paths.
 
 use rand::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -87,6 +87,23 @@ pub fn erfc(x: f64) -> f64 {
         }
         (-x * x).exp() / (std::f64::consts::PI.sqrt() * f)
     }
+}
+
+/// The path of `target` seen from the folder `from`, both absolute (or both relative to the
+/// same folder): `..` for each of `from`'s components below their common prefix, then the rest
+/// of `target`.
+pub fn relative_to(target: &std::path::Path, from: &std::path::Path) -> std::path::PathBuf {
+    let tc: Vec<_> = target.components().collect();
+    let fc: Vec<_> = from.components().collect();
+    let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
+    let mut out = std::path::PathBuf::new();
+    for _ in common..fc.len() {
+        out.push("..");
+    }
+    for c in &tc[common..] {
+        out.push(c);
+    }
+    out
 }
 
 #[cfg(test)]

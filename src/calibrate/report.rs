@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 
 use super::{Calibration, Outcome, ScreenRow};
 use crate::report::format::{format_number, CALIBRATION_STYLE};
@@ -18,18 +18,7 @@ pub fn relative_path(target: &Path, from: &Path) -> PathBuf {
     let abs = |p: &Path| {
         p.canonicalize().unwrap_or_else(|_| std::env::current_dir().unwrap_or_default().join(p))
     };
-    let (t, f) = (abs(target), abs(from));
-    let tc: Vec<Component> = t.components().collect();
-    let fc: Vec<Component> = f.components().collect();
-    let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
-    let mut out = PathBuf::new();
-    for _ in common..fc.len() {
-        out.push("..");
-    }
-    for c in &tc[common..] {
-        out.push(c.as_os_str());
-    }
-    out
+    crate::util::relative_to(&abs(target), &abs(from))
 }
 
 /// The text of a machine file: `base = <root machine, relative to dir>` plus the fitted keys.

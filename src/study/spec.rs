@@ -823,17 +823,7 @@ pub fn relative_path(path: &Path, dir: &Path) -> PathBuf {
     let (Ok(p), Ok(d)) = (path.canonicalize(), dir.canonicalize()) else {
         return path.to_path_buf();
     };
-    let pc: Vec<_> = p.components().collect();
-    let dc: Vec<_> = d.components().collect();
-    let common = pc.iter().zip(&dc).take_while(|(a, b)| a == b).count();
-    let mut out = PathBuf::new();
-    for _ in common..dc.len() {
-        out.push("..");
-    }
-    for c in &pc[common..] {
-        out.push(c);
-    }
-    out
+    crate::util::relative_to(&p, &d)
 }
 
 #[cfg(test)]
