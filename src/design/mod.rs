@@ -56,7 +56,7 @@ pub struct StudyParts<'a> {
     pub executor: &'a crate::executor::ExecutorSpec,
 }
 
-/// An objective-file study file: read and checked by [`read_study`], written to its output
+/// An objective-file study file: read and checked when a study is loaded, written to its output
 /// folder by [`pipeline::prepare_design`].
 pub trait StudyFile: serde::de::DeserializeOwned + serde::Serialize {
     /// The smallest budget it can run with.
