@@ -114,21 +114,19 @@ fn non_positive_physical_values_rejected() {
 
 #[test]
 fn impossible_bearing_geometry_rejected() {
-    let (key, _, msg) = err_of(&[("catcher_bearing.free_contact_angle_deg", "50.0")]);
-    assert_eq!(key, "catcher_bearing.free_contact_angle_deg");
-    assert!(msg.contains("(0, 45)"));
-    let (key, _, _) = err_of(&[("catcher_bearing.free_contact_angle_deg", "0.0")]);
-    assert_eq!(key, "catcher_bearing.free_contact_angle_deg");
-    let (key, _, msg) = err_of(&[("catcher_bearing.inner_groove_radius_m", "1.9e-3")]);
-    assert_eq!(key, "catcher_bearing.inner_groove_radius_m");
-    assert!(msg.contains("does not fit"));
-    let (key, _, _) = err_of(&[("catcher_bearing.outer_groove_radius_m", "1.9845e-3")]);
-    assert_eq!(key, "catcher_bearing.outer_groove_radius_m");
-    let (key, _, msg) = err_of(&[("catcher_bearing.pitch_diameter_m", "0.036")]);
-    assert_eq!(key, "catcher_bearing.pitch_diameter_m");
-    assert!(msg.contains("bore..OD"));
-    let (key, _, _) = err_of(&[("catcher_bearing.pitch_diameter_m", "0.016")]);
-    assert_eq!(key, "catcher_bearing.pitch_diameter_m");
+    // (key, value, a part of the message, where the test pins one)
+    for (k, v, part) in [
+        ("catcher_bearing.free_contact_angle_deg", "50.0", Some("(0, 45)")),
+        ("catcher_bearing.free_contact_angle_deg", "0.0", None),
+        ("catcher_bearing.inner_groove_radius_m", "1.9e-3", Some("does not fit")),
+        ("catcher_bearing.outer_groove_radius_m", "1.9845e-3", None),
+        ("catcher_bearing.pitch_diameter_m", "0.036", Some("bore..OD")),
+        ("catcher_bearing.pitch_diameter_m", "0.016", None),
+    ] {
+        let (key, _, msg) = err_of(&[(k, v)]);
+        assert_eq!(key, k, "{k} = {v}");
+        assert!(part.is_none_or(|p| msg.contains(p)), "{k} = {v}: {msg}");
+    }
 }
 
 #[test]
