@@ -2,34 +2,22 @@
 //! other feasible design is dominated by it, a finished study resumes with zero new
 //! simulations, and `--json` prints the front.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use catcher::design::pareto::ParetoStudy;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-pareto-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("pareto", name)
 }
 
 /// A tiny drop study: 2 variables, 1 scenario, 10 ms drops, 12 designs.
 fn tiny_drop_study(dir: &Path, optimizer: &str) -> PathBuf {
-    let machine = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/reference-machine.toml");
     std::fs::write(
         dir.join("tiny.toml"),
         format!(
-            r#"
-name = "tiny"
-machine = {machine:?}
-t_end = 0.01
-
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
-
+            r#"{}
 [[variables]]
 key = "magnetic_bearing.side_load_x_n"
 lower = 0.0
@@ -45,7 +33,8 @@ output = "total_heat_j"
 output = "min_air_gap_mm"
 op = ">="
 value = 0.05
-"#
+"#,
+            common::damping_objective("tiny")
         ),
     )
     .unwrap();

@@ -12,6 +12,8 @@
 //! `catcher study` leaves no job in the queue and a rerun completes from the results on disk.
 //! Drops are 10-20 ms of simulated time.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -40,15 +42,10 @@ fn skip(test: &str) -> bool {
     false
 }
 
-fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
-}
+use common::repo;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-slurm-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("slurm", name)
 }
 
 fn slurm(worker: Vec<String>, tasks_per_job: usize, retries: usize) -> ExecutorSpec {
@@ -153,6 +150,47 @@ fn paper_study_through_slurm_equals_the_local_run() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Run the optimisation study `DIR/study.toml` locally into `DIR/local` and through Slurm
+/// (`tasks_per_job` tasks per array job) into `DIR/slurm`, and check both evaluated the
+/// same `n` designs with the same results; the local history.
+fn local_and_slurm_histories_agree(
+    d: &Path,
+    tasks_per_job: usize,
+    n: usize,
+) -> catcher::optim::History {
+    use catcher::design::optimise::OptimiseStudy;
+    let study = OptimiseStudy::load(d.join("study.toml")).unwrap();
+    let (_, local) = study.run(&d.join("local"), None).unwrap();
+    let mut study = OptimiseStudy::load(d.join("study.toml")).unwrap();
+    study.spec.executor = slurm(vec![CATCHER.into()], tasks_per_job, 1);
+    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
+    let (a, b) = (&local.run.history.records, &remote.run.history.records);
+    assert_eq!(a.len(), n);
+    assert_eq!(a.len(), b.len());
+    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
+        assert_eq!(ra.x, rb.x, "design {i}");
+        assert_eq!(ra.result, rb.result, "design {i}");
+    }
+    local.run.history
+}
+
+/// The number of drop requests in each batch file of the Slurm run in `d` (`d/slurm/`), by
+/// file name.
+fn batch_sizes(d: &Path) -> Vec<(String, usize)> {
+    let mut out: Vec<(String, usize)> = std::fs::read_dir(d.join("slurm/slurm/batches"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .map(|e| {
+            let t = std::fs::read_to_string(e.path()).unwrap();
+            let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
+            (e.file_name().to_string_lossy().into_owned(), f.requests.len())
+        })
+        .collect();
+    out.sort();
+    out
+}
+
 #[test]
 fn ego_batches_through_slurm_give_the_local_history() {
     if skip("ego_batches_through_slurm_give_the_local_history") {
@@ -162,16 +200,9 @@ fn ego_batches_through_slurm_give_the_local_history() {
     std::fs::write(
         d.join("obj.toml"),
         format!(
-            r#"name = "ego-slurm-test"
-machine = "{}"
-t_end = 0.01
+            r#"{}
 [fixed]
 "magnetic_bearing.side_load_x_n" = 0.0
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
 [scenarios]
 keys = ["contact.dynamic_friction"]
 values = [[0.1], [0.3]]
@@ -180,7 +211,7 @@ aggregate = "worst"
 output = "peak_radial_force_n"
 sense = "minimize"
 "#,
-            repo("studies/reference-machine.toml").display()
+            common::damping_objective("ego-slurm-test")
         ),
     )
     .unwrap();
@@ -190,25 +221,13 @@ sense = "minimize"
          seed = 3\nbatch_size = 3\n[ego]\nn_init = 3\n",
     )
     .unwrap();
-    let study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    let (_, local) = study.run(&d.join("local"), None).unwrap();
-    let mut study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    study.spec.executor = slurm(vec![CATCHER.into()], 2, 1);
-    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
-    let (a, b) = (&local.run.history.records, &remote.run.history.records);
-    assert_eq!(a.len(), 9);
-    assert_eq!(a.len(), b.len());
-    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
-        assert_eq!(ra.x, rb.x, "design {i}");
-        assert_eq!(ra.result, rb.result, "design {i}");
-    }
+    local_and_slurm_histories_agree(&d, 2, 9);
     // Initial design of 3 then two batches of 3, each one array job of 6 drops (3 designs x
     // 2 scenarios).
-    for b in ["b0001", "b0002", "b0003"] {
-        let t = std::fs::read_to_string(d.join(format!("slurm/slurm/batches/{b}.json"))).unwrap();
-        let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
-        assert_eq!(f.requests.len(), 6, "{b}");
-    }
+    let sizes = batch_sizes(&d);
+    let want: Vec<(String, usize)> =
+        ["b0001.json", "b0002.json", "b0003.json"].iter().map(|b| (b.to_string(), 6)).collect();
+    assert_eq!(sizes[..3], want[..], "{sizes:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -221,14 +240,7 @@ fn a_sampled_objective_through_slurm_gives_the_local_history() {
     std::fs::write(
         d.join("obj.toml"),
         format!(
-            r#"name = "sampled-slurm-test"
-machine = "{}"
-t_end = 0.01
-[[variables]]
-key = "support.radial_damping_n_s_per_m"
-lower = 500.0
-upper = 100000.0
-scale = "log"
+            r#"{}
 [uncertainty]
 samples = 4
 sampling = "lhs"
@@ -244,7 +256,7 @@ statistic = "probability(min_air_gap_mm < 0.1)"
 op = "<="
 value = 0.5
 "#,
-            repo("studies/reference-machine.toml").display()
+            common::damping_objective("sampled-slurm-test")
         ),
     )
     .unwrap();
@@ -254,31 +266,14 @@ value = 0.5
          budget = 4\nseed = 2\nbatch_size = 2\n",
     )
     .unwrap();
-    let study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    let (_, local) = study.run(&d.join("local"), None).unwrap();
-    let mut study = catcher::design::optimise::OptimiseStudy::load(d.join("study.toml")).unwrap();
-    study.spec.executor = slurm(vec![CATCHER.into()], 4, 1);
-    let (_, remote) = study.run(&d.join("slurm"), None).unwrap();
-    let (a, b) = (&local.run.history.records, &remote.run.history.records);
-    assert_eq!(a.len(), 4);
-    assert_eq!(a.len(), b.len());
-    for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
-        assert_eq!(ra.x, rb.x, "design {i}");
-        assert_eq!(ra.result, rb.result, "design {i}");
-        assert!(ra.result.is_ok(), "design {i}: {:?}", ra.result);
+    let h = local_and_slurm_histories_agree(&d, 4, 4);
+    for (i, r) in h.records.iter().enumerate() {
+        assert!(r.result.is_ok(), "design {i}: {:?}", r.result);
     }
     // Each batch of 2 designs x 4 samples went out as one array job of 8 drops.
-    let batches: Vec<_> = std::fs::read_dir(d.join("slurm/slurm/batches"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-        .collect();
-    assert!(!batches.is_empty());
-    for b in batches {
-        let t = std::fs::read_to_string(b.path()).unwrap();
-        let f: catcher::executor::worker::BatchFile = serde_json::from_str(&t).unwrap();
-        assert_eq!(f.requests.len(), 8, "{}", b.path().display());
-    }
+    let sizes = batch_sizes(&d);
+    assert!(!sizes.is_empty());
+    assert!(sizes.iter().all(|(_, n)| *n == 8), "{sizes:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -113,6 +113,70 @@ pub fn default_out(name: &str) -> PathBuf {
     PathBuf::from("reports").join(name)
 }
 
+/// The options `catcher optimise` and `catcher pareto` share: the output folder and where
+/// the drops run (their `display_order`s keep each command's `--help` in its own order).
+#[derive(clap::Args, Debug)]
+pub struct DesignRunArgs {
+    /// Output folder (default reports/<study name>/); rerunning into the same folder resumes.
+    #[arg(long, display_order = 1)]
+    out: Option<PathBuf>,
+    /// Where the drops run: local (this machine) or slurm (each optimiser batch of q designs
+    /// times the scenarios as one array job; the file's [executor] table, else its
+    /// defaults). Default: the study file's, else local.
+    #[arg(long, value_enum, display_order = 3)]
+    executor: Option<study::ExecutorArg>,
+}
+
+impl DesignRunArgs {
+    /// `--out`, else `reports/<name>/`.
+    pub fn out(&self, name: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| default_out(name))
+    }
+
+    /// Run a study (`run`, into `--out`, else `reports/<name>/`) under a progress bar of
+    /// `budget` designs (none with `json`), then write its report (`report`, given the folder
+    /// and the command that regenerates it, `cargo run --release -- <cmd> <study>`): the run's
+    /// result and the README's path.
+    pub fn run_and_report<T>(
+        &self,
+        (cmd, study): (&str, &std::path::Path),
+        (name, budget, json): (&str, usize, bool),
+        run: impl FnOnce(&std::path::Path, Option<Box<dyn Fn(usize) + Send>>) -> Result<T, String>,
+        report: impl FnOnce(&T, &std::path::Path, &str) -> std::io::Result<PathBuf>,
+    ) -> Result<(T, PathBuf), String> {
+        let out = self.out(name);
+        let bar = progress::Bar::new(budget, "designs", json);
+        let done = run(&out, bar.callback())?;
+        bar.finish();
+        let command = format!("cargo run --release -- {cmd} {}", study.display());
+        let readme =
+            report(&done, &out, &command).map_err(|e| format!("{}: {e}", out.display()))?;
+        Ok((done, readme))
+    }
+
+    /// The study file's executor with `--executor` over it.
+    pub fn executor(
+        &self,
+        spec: &catcher::executor::ExecutorSpec,
+    ) -> catcher::executor::ExecutorSpec {
+        spec.clone().with_override(self.executor.map(study::ExecutorArg::kind))
+    }
+}
+
+/// The first line `optimise` and `pareto` print: study, optimiser, designs, simulations, time.
+pub fn print_design_run(
+    name: &str,
+    run: &catcher::optim::RunResult,
+    (simulations, reused): (usize, usize),
+    wall_seconds: f64,
+) {
+    println!(
+        "{name} by {}: {} designs, {simulations} simulations ({reused} designs resumed), {wall_seconds:.1} s",
+        run.optimizer,
+        run.history.records.len(),
+    );
+}
+
 /// Exit status of an optimisation: 1 (with a message on stderr) when no evaluation
 /// succeeded, though the report is written; else success.
 pub fn no_success_exit(h: &catcher::optim::History) -> ExitCode {

@@ -64,6 +64,8 @@ pub struct OptimiseSpec {
     pub executor: crate::executor::ExecutorSpec,
 }
 
+super::impl_study_file!(OptimiseSpec, min_budget = 1, build = |s| s.optimizer());
+
 /// The `[robustness]` table of a study: conditions to recheck the optimum under, as
 /// scenarios (dotted machine keys and one row of values per condition).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -206,14 +208,7 @@ impl OptimiseStudy {
     /// Load and validate a study file and its objective.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, String> {
         let path = path.as_ref();
-        let (spec, problem) = super::read_study(path, |s: &OptimiseSpec| &s.objective)?;
-        super::check_run_settings(
-            path,
-            (spec.optimizer.key(), spec.optimizer()),
-            (spec.budget, 1),
-            spec.batch_size,
-            &spec.executor,
-        )?;
+        let (spec, problem) = super::read_study::<OptimiseSpec>(path)?;
         for (i, p) in spec.initial_points.iter().enumerate() {
             if p.len() != problem.variables.len() {
                 return Err(format!(
@@ -281,9 +276,8 @@ impl OptimiseStudy {
         progress: Option<Box<dyn Fn(usize) + Send>>,
     ) -> Result<(Self, OptimiseOutcome), String> {
         let t0 = Instant::now();
-        let OptimiseStudy { spec, path, problem } = self;
-        let (folder, problem) = prepare_design(out, problem, &spec, &spec.executor, &spec.name)?;
-        let me = OptimiseStudy { spec, path, problem };
+        let (folder, problem) = prepare_design(out, self.problem, &self.spec)?;
+        let me = Self { problem, ..self };
         let resume = Resume { json: folder.history_json(), key: me.resume_key() };
         let view = me.problem.scalarized();
         let settings = RunSettings {
