@@ -190,3 +190,27 @@ fn evaluate_json_on_fresh_samples_has_the_documented_keys() {
     assert!(err.contains("no [uncertainty]"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_optimise_report_regenerates_with_the_runs_out_and_machine() {
+    let dir = std::env::temp_dir().join(format!("catcher-cli-machine-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let obj = format!(
+        "name = \"o\"\nmachine = \"{root}/studies/reference-machine.toml\"\nt_end = 0.005\n\
+         [[variables]]\nkey = \"support.radial_damping_n_s_per_m\"\nlower = 2000.0\n\
+         upper = 12000.0\n[[objectives]]\noutput = \"peak_radial_force_n\"\n"
+    );
+    std::fs::write(dir.join("o.toml"), obj).unwrap();
+    let study = "name = \"m\"\nobjective = \"o.toml\"\noptimizer = \"random\"\nbudget = 2\n";
+    std::fs::write(dir.join("s.toml"), study).unwrap();
+    let (s, out) = (dir.join("s.toml"), dir.join("out"));
+    let machine = format!("{root}/studies/reference-machine-calibrated.toml");
+    let args = ["optimise", s.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    let (code, _, err) = catcher(&[&args[..], &["--machine", &machine, "--json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    let want = format!("--out {} --machine {machine}`", out.display());
+    assert!(readme.contains(&want), "no `{want}` in the README's regenerate command");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -135,11 +135,11 @@ impl DesignRunArgs {
 
     /// Run a study (`run`, into `--out`, else `reports/<name>/`) under a progress bar of
     /// `budget` designs (none with `json`), then write its report (`report`, given the folder
-    /// and the command that regenerates it, `cargo run --release -- <cmd> <study>`): the run's
-    /// result and the README's path.
+    /// and the command that regenerates it, `cargo run --release -- <cmd> <study>` with the
+    /// `--out` and `--machine` this run was given): the run's result and the README's path.
     pub fn run_and_report<T>(
         &self,
-        (cmd, study): (&str, &std::path::Path),
+        (cmd, study, machine): (&str, &std::path::Path, Option<&std::path::Path>),
         (name, budget, json): (&str, usize, bool),
         run: impl FnOnce(&std::path::Path, Option<Box<dyn Fn(usize) + Send>>) -> Result<T, String>,
         report: impl FnOnce(&T, &std::path::Path, &str) -> std::io::Result<PathBuf>,
@@ -148,7 +148,13 @@ impl DesignRunArgs {
         let bar = progress::Bar::new(budget, "designs", json);
         let done = run(&out, bar.callback())?;
         bar.finish();
-        let command = format!("cargo run --release -- {cmd} {}", study.display());
+        let mut command = format!("cargo run --release -- {cmd} {}", study.display());
+        if let Some(dir) = &self.out {
+            command += &format!(" --out {}", dir.display());
+        }
+        if let Some(m) = machine {
+            command += &format!(" --machine {}", m.display());
+        }
         let readme =
             report(&done, &out, &command).map_err(|e| format!("{}: {e}", out.display()))?;
         Ok((done, readme))

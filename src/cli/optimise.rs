@@ -28,7 +28,7 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
     study.spec.executor = a.run.executor(&study.spec.executor);
     let (name, budget) = (study.spec.name.clone(), study.spec.budget);
     let ((study, o), readme) = a.run.run_and_report(
-        ("optimise", &a.study),
+        ("optimise", &a.study, a.machine.as_deref()),
         (&name, budget, a.json),
         |out, progress| study.run(out, progress),
         |(study, o), out, command| catcher::report::optimise::write(study, o, out, command),

@@ -22,7 +22,7 @@ pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
     study.spec.executor = a.run.executor(&study.spec.executor);
     let (name, budget) = (study.spec.name.clone(), study.spec.budget);
     let ((study, o), readme) = a.run.run_and_report(
-        ("pareto", &a.study),
+        ("pareto", &a.study, None),
         (&name, budget, a.json),
         |out, progress| study.run(out, progress),
         |(study, o), out, command| catcher::report::pareto::write(study, o, out, command),
