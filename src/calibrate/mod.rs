@@ -2,12 +2,14 @@
 //!
 //! A calibration file names the parameters (machine keys with bounds and a scale), the cases
 //! (case files with their own base chains; the parameters go on top) and a CSV of
-//! measurements (`case, output, value[, weight]`). The loss is the weighted sum of squared
-//! log ratios over the **fit** cells (cases with `holdout = false`):
+//! measurements (`case, output, value[, weight][, residual, scale]`). The loss is the weighted
+//! sum of squared residuals over the **fit** cells (cases with `holdout = false`):
 //!
-//! `L(p) = sum_i w_i ln(y_i(p) / m_i)^2`
+//! `L(p) = sum_i w_i r_i(p)^2`, by default `r_i = ln(y_i(p) / m_i)`
 //!
-//! (the ratio floored at [`RATIO_FLOOR`]: a closed air gap is simulated as negative),
+//! (the ratio floored at [`RATIO_FLOOR`]: a closed air gap is simulated as negative); a row
+//! with `residual = linear` uses `r_i = (y_i(p) - m_i) / scale_i` instead, for outputs that
+//! can reach zero or change sign ([`residual::Residual`]),
 //! minimised by any of catcher's single-objective optimisers through the optimisation
 //! driver (budget, history, resume by replay) on the unit box of the parameters. Every drop
 //! goes through the evaluation cache, keyed like an objective's (simulator version, t_end,
@@ -22,6 +24,8 @@
 
 pub mod gauss_newton;
 pub mod report;
+pub mod report_residuals;
+pub mod residual;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -154,6 +158,9 @@ pub struct Measurement {
     pub value: f64,
     /// Weight in the loss (0: reported only).
     pub weight: f64,
+    /// How its residual is formed (CSV columns `residual`, `scale`; default log).
+    #[serde(default)]
+    pub residual: residual::Residual,
     /// Whether its case is a holdout case.
     pub holdout: bool,
 }
@@ -491,8 +498,8 @@ impl Calibration {
         Ok(out)
     }
 
-    /// The weighted log residuals `sqrt(w) ln(max(sim / measured, RATIO_FLOOR))` of the fit
-    /// cells.
+    /// The weighted residuals `sqrt(w) r` of the fit cells: by default the log residual
+    /// `ln(max(sim / measured, RATIO_FLOOR))`, `(sim - measured) / scale` for a linear row.
     pub fn residuals(
         &self,
         sims: &BTreeMap<String, BTreeMap<String, f64>>,
@@ -506,7 +513,7 @@ impl Calibration {
                     .copied()
                     .ok_or_else(|| format!("{}: no output {}", m.case, m.output))?;
                 if s.is_finite() {
-                    Ok(m.weight.sqrt() * (s / m.value).max(RATIO_FLOOR).ln())
+                    Ok(m.weight.sqrt() * m.residual.of(s, m.value))
                 } else {
                     Err(format!("{} {}: simulated {s} is not finite", m.case, m.output))
                 }
@@ -599,12 +606,13 @@ pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>
             "header",
             head.join(","),
             format!(
-                "missing column(s) {}; needed: case, output, value[, weight]",
+                "missing column(s) {}; needed: case, output, value[, weight][, residual, scale]",
                 missing.join(", ")
             ),
         ));
     };
     let iw = col("weight");
+    let (ir, isc) = (col("residual"), col("scale"));
     let known = known_outputs();
     let mut seen = BTreeSet::new();
     let mut out = Vec::new();
@@ -645,12 +653,18 @@ pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>
         if !(weight >= 0.0 && weight.is_finite()) {
             return Err(ferr(file, &at("weight"), weight, "must be a non-negative number"));
         }
-        if weight > 0.0 && !(value > 0.0 && value.is_finite()) {
+        let cell = |i: Option<usize>| i.map(get).unwrap_or_default();
+        let residual = residual::Residual::parse(&cell(ir), &cell(isc))
+            .map_err(|(f, v, msg)| ferr(file, &at(f), v, msg))?;
+        if !value.is_finite() {
+            return Err(ferr(file, &at("value"), value, "must be a finite number"));
+        }
+        if weight > 0.0 && residual.needs_positive() && value <= 0.0 {
             return Err(ferr(
                 file,
                 &at("value"),
                 value,
-                "must be positive under the log loss (give weight 0 to report it only)",
+                "must be positive under the log loss (give weight 0 to report it only, or residual = linear with a scale)",
             ));
         }
         if !seen.insert((case.clone(), output.clone())) {
@@ -661,7 +675,7 @@ pub fn read_measurements(file: &Path, cases: &[Case]) -> Result<Vec<Measurement>
                 "a second row for this case and output",
             ));
         }
-        out.push(Measurement { case, output, value, weight, holdout: c.holdout });
+        out.push(Measurement { case, output, value, weight, residual, holdout: c.holdout });
     }
     Ok(out)
 }
@@ -767,7 +781,13 @@ impl Calibration {
         let cells: Vec<String> = self
             .fit_cells()
             .iter()
-            .map(|m| format!("{},{},{:e},{:e}", m.case, m.output, m.value, m.weight))
+            .map(|m| match m.residual {
+                // The log rows keep their key of before, so an old history still resumes.
+                residual::Residual::Log => {
+                    format!("{},{},{:e},{:e}", m.case, m.output, m.value, m.weight)
+                }
+                r => format!("{},{},{:e},{:e},{}", m.case, m.output, m.value, m.weight, r.label()),
+            })
             .collect();
         let tables: Vec<String> =
             self.cases.iter().filter(|c| !c.holdout).map(|c| c.table.to_string()).collect();

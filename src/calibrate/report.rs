@@ -153,6 +153,7 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
         o.wall_seconds,
         o.optimise_seconds
     );
+    s.push_str(super::report_residuals::residuals_section(cal, o).trim_start());
     let pr = cal.parameter_results(o);
     let _ = writeln!(s, "## Fitted parameters\n\n| key | bounds | scale | initial | fitted | std error | verdict |\n|---|---|---|---:|---:|---:|---|");
     for (j, v) in cal.variables.iter().enumerate() {

@@ -6,8 +6,11 @@ fn case(name: &str) -> String {
     format!("{}/studies/paper/case-{name}.toml", env!("CARGO_MANIFEST_DIR"))
 }
 
+/// A fresh directory per call (tests run in parallel, and several call `load_err`).
 fn tmp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("catcher-cal-{tag}-{}", std::process::id()));
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = std::env::temp_dir().join(format!("catcher-cal-{tag}-{}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -85,6 +88,61 @@ fn bad_calibration_files_name_file_field_and_value() {
     assert!(
         load_err(&HUB.replace("scale = \"log\"", "scale = \"cubic\""), OK_CSV).contains("cal.toml")
     );
+}
+
+/// The `residual`/`scale` columns: bad cells name the file, the line, the field and the
+/// value; a linear row may measure zero or a negative value; the residuals of log rows are the
+/// floored log ratio bit for bit (with or without the new columns), a linear row's is
+/// `sqrt(w) (y - m) / scale`, and the report lists the linear rows.
+#[test]
+fn linear_residual_rows_are_validated_and_enter_the_loss_as_documented() {
+    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,cubic,\n");
+    assert!(
+        e.contains("m.csv")
+            && e.contains("line 2: residual = cubic")
+            && e.contains("unknown residual form"),
+        "{e}"
+    );
+    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,linear,-0.05\n");
+    assert!(
+        e.contains("m.csv") && e.contains("line 2: scale = -0.05") && e.contains("positive"),
+        "{e}"
+    );
+    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,linear,0\n");
+    assert!(e.contains("line 2: scale = 0") && e.contains("positive"), "{e}");
+    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,linear,\n");
+    assert!(e.contains("line 2: scale = ") && e.contains("needs a number"), "{e}");
+    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,,0.05\n");
+    assert!(e.contains("line 2: scale = 0.05") && e.contains("has no scale"), "{e}");
+
+    let d = tmp("resid");
+    let csv = "case,output,value,weight,residual,scale\n\
+               A,peak_radial_force_n,2000,1,,\n\
+               A,min_air_gap_mm,-0.01,4,linear,0.05\n\
+               A,drag_heat_j,50,2,log,\n\
+               H,min_air_gap_mm,0.1,1,linear,0.05\n";
+    let cal = Calibration::load(write_cal(&d, HUB, csv, ""), None).unwrap();
+    let plain = "case,output,value,weight\nA,peak_radial_force_n,2000,1\nA,drag_heat_j,50,2\n";
+    let old = Calibration::load(write_cal(&d, HUB, plain, ""), None).unwrap();
+    let sims: BTreeMap<String, BTreeMap<String, f64>> = [(
+        "A".to_string(),
+        [("peak_radial_force_n", 2345.6), ("min_air_gap_mm", 0.02), ("drag_heat_j", 1.0)]
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
+    )]
+    .into();
+    let r = cal.residuals(&sims).unwrap();
+    let r_old = old.residuals(&sims).unwrap();
+    assert_eq!(r.len(), 3, "the holdout row never enters");
+    assert_eq!(r[0].to_bits(), r_old[0].to_bits());
+    assert_eq!(r[0].to_bits(), (2345.6f64 / 2000.0).ln().to_bits());
+    assert_eq!(r[2].to_bits(), r_old[1].to_bits());
+    assert_eq!(r[2].to_bits(), (2f64.sqrt() * (1.0f64 / 50.0).max(RATIO_FLOOR).ln()).to_bits());
+    assert!((r[1] - 2.0 * (0.02 - -0.01) / 0.05).abs() < 1e-12, "{}", r[1]);
+    // A linear row in the resume key; log rows keep theirs.
+    assert_ne!(cal.resume_key(), old.resume_key());
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// Twin experiment: measurements made by catcher at a known Palmgren f0 are recovered from a wrong start; a key that changes no output (the output
