@@ -51,7 +51,7 @@ fn fmt(v: f64) -> String {
     format_number(v, &CALIBRATION_STYLE)
 }
 
-fn get(o: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, out: &str) -> f64 {
+pub(super) fn get(o: &BTreeMap<String, BTreeMap<String, f64>>, case: &str, out: &str) -> f64 {
     o.get(case).and_then(|m| m.get(out)).copied().unwrap_or(f64::NAN)
 }
 

@@ -4,6 +4,7 @@
 
 use std::fmt::Write;
 
+use super::report::get;
 use super::residual::Residual;
 use super::{Calibration, Outcome};
 
@@ -33,13 +34,11 @@ pub fn residuals_section(cal: &Calibration, o: &Outcome) -> String {
         s,
         "| case | set | output | weight | scale | measured | initial | residual | fitted | residual |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|"
     );
-    let val =
-        |outs: &std::collections::BTreeMap<String, std::collections::BTreeMap<String, f64>>,
-         m: &super::Measurement| {
-            outs.get(&m.case).and_then(|c| c.get(&m.output)).copied().unwrap_or(f64::NAN)
-        };
     for (m, scale) in rows {
-        let (a, b) = (val(&o.initial_outputs, m), val(&o.fitted_outputs, m));
+        let (a, b) = (
+            get(&o.initial_outputs, &m.case, &m.output),
+            get(&o.fitted_outputs, &m.case, &m.output),
+        );
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {:.4} | {:.4} | {:+.3} | {:.4} | {:+.3} |",

@@ -96,24 +96,18 @@ fn bad_calibration_files_name_file_field_and_value() {
 /// `sqrt(w) (y - m) / scale`, and the report lists the linear rows.
 #[test]
 fn linear_residual_rows_are_validated_and_enter_the_loss_as_documented() {
-    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,cubic,\n");
-    assert!(
-        e.contains("m.csv")
-            && e.contains("line 2: residual = cubic")
-            && e.contains("unknown residual form"),
-        "{e}"
-    );
-    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,linear,-0.05\n");
-    assert!(
-        e.contains("m.csv") && e.contains("line 2: scale = -0.05") && e.contains("positive"),
-        "{e}"
-    );
-    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,linear,0\n");
-    assert!(e.contains("line 2: scale = 0") && e.contains("positive"), "{e}");
-    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,linear,\n");
-    assert!(e.contains("line 2: scale = ") && e.contains("needs a number"), "{e}");
-    let e = load_err(HUB, "case,output,value,residual,scale\nA,min_air_gap_mm,0.05,,0.05\n");
-    assert!(e.contains("line 2: scale = 0.05") && e.contains("has no scale"), "{e}");
+    // (row's residual and scale cells, what the error must say besides the file)
+    for (cells, needles) in [
+        ("cubic,", ["line 2: residual = cubic", "unknown residual form"]),
+        ("linear,-0.05", ["line 2: scale = -0.05", "positive"]),
+        ("linear,0", ["line 2: scale = 0", "positive"]),
+        ("linear,", ["line 2: scale = ", "needs a number"]),
+        (",0.05", ["line 2: scale = 0.05", "has no scale"]),
+    ] {
+        let csv = format!("case,output,value,residual,scale\nA,min_air_gap_mm,0.05,{cells}\n");
+        let e = load_err(HUB, &csv);
+        assert!(e.contains("m.csv") && needles.iter().all(|n| e.contains(n)), "{cells}: {e}");
+    }
 
     let d = tmp("resid");
     let csv = "case,output,value,weight,residual,scale\n\
