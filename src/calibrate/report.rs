@@ -43,7 +43,7 @@ fn fmt(v: f64) -> String {
     format_number(v, &CALIBRATION_STYLE)
 }
 
-fn get(o: &Outputs, case: &str, out: &str) -> f64 {
+pub(super) fn get(o: &Outputs, case: &str, out: &str) -> f64 {
     o.get(case).and_then(|m| m.get(out)).copied().unwrap_or(f64::NAN)
 }
 
@@ -146,6 +146,7 @@ fn loss_figure(cal: &Calibration, o: &Outcome, dir: &Path) -> std::io::Result<()
 fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
     let mut s = String::new();
     intro(&mut s, cal, o, command);
+    s.push_str(super::report_residuals::residuals_section(cal, o).trim_start());
     parameters_section(&mut s, cal, o);
     how_well_section(&mut s, cal, o);
     trends_section(&mut s, &o.initial_outputs, &o.fitted_outputs);
