@@ -304,93 +304,53 @@ impl DesignProblem {
             return Err(ferr(path, "objectives", "[]", "at least one objective is needed"));
         }
         let known = |n: &str| OUTPUT_NAMES.contains(&n) && n != "wall_seconds";
-        for (i, g) in spec.objectives.iter().enumerate() {
-            if matches!(kind, Kind::Simulator { .. }) && !known(&g.output) {
-                return Err(ferr(
-                    path,
-                    &format!("objectives[{i}].output"),
-                    &g.output,
-                    format!(
-                        "unknown output; known: {}",
-                        OUTPUT_NAMES
-                            .iter()
-                            .filter(|n| **n != "wall_seconds")
-                            .copied()
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ));
+        let simulator = matches!(kind, Kind::Simulator { .. });
+        // `key = value` is refused with `msg` unless `ok`.
+        let require = |ok: bool, key: String, value: &dyn ToString, msg: &str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ferr(path, &key, value.to_string(), msg))
             }
+        };
+        let known_list = || {
+            let names: Vec<&str> =
+                OUTPUT_NAMES.iter().filter(|n| **n != "wall_seconds").copied().collect();
+            format!("unknown output; known: {}", names.join(", "))
+        };
+        for (i, g) in spec.objectives.iter().enumerate() {
+            let key = |field: &str| format!("objectives[{i}].{field}");
+            require(!simulator || known(&g.output), key("output"), &g.output, &known_list())?;
             for (j, part) in g.max_of.iter().enumerate() {
-                if matches!(kind, Kind::Simulator { .. }) && !known(part) {
-                    return Err(ferr(
-                        path,
-                        &format!("objectives[{i}].max_of[{j}]"),
-                        part,
-                        "unknown output",
-                    ));
-                }
+                let ok = !simulator || known(part);
+                require(ok, key(&format!("max_of[{j}]")), part, "unknown output")?;
             }
             if !g.max_of.is_empty() {
-                if g.sense != Sense::Minimize {
-                    return Err(ferr(
-                        path,
-                        &format!("objectives[{i}].max_of"),
-                        format!("{:?}", g.max_of),
-                        "needs sense = \"minimize\" (the maximum of parts is minimised)",
-                    ));
-                }
-                if spec.scenarios.as_ref().is_some_and(|s| s.aggregate == Aggregate::Mean) {
-                    return Err(ferr(
-                        path,
-                        &format!("objectives[{i}].max_of"),
-                        format!("{:?}", g.max_of),
-                        "needs scenarios.aggregate = \"worst\" (a mean of maxima is no maximum)",
-                    ));
-                }
+                let parts = format!("{:?}", g.max_of);
+                require(
+                    g.sense == Sense::Minimize,
+                    key("max_of"),
+                    &parts,
+                    "needs sense = \"minimize\" (the maximum of parts is minimised)",
+                )?;
+                let mean = spec.scenarios.as_ref().is_some_and(|s| s.aggregate == Aggregate::Mean);
+                require(
+                    !mean,
+                    key("max_of"),
+                    &parts,
+                    "needs scenarios.aggregate = \"worst\" (a mean of maxima is no maximum)",
+                )?;
             }
-            if !(g.weight.is_finite() && g.weight >= 0.0) {
-                return Err(ferr(
-                    path,
-                    &format!("objectives[{i}].weight"),
-                    g.weight,
-                    "must be a finite number >= 0",
-                ));
-            }
-            if !(g.scale.is_finite() && g.scale > 0.0) {
-                return Err(ferr(
-                    path,
-                    &format!("objectives[{i}].scale"),
-                    g.scale,
-                    "must be a finite number > 0",
-                ));
-            }
+            let (w, sc) = (g.weight, g.scale);
+            require(w.is_finite() && w >= 0.0, key("weight"), &w, "must be a finite number >= 0")?;
+            require(sc.is_finite() && sc > 0.0, key("scale"), &sc, "must be a finite number > 0")?;
         }
         for (i, c) in spec.constraints.iter().enumerate() {
-            if matches!(kind, Kind::Simulator { .. }) && !known(&c.output) {
-                return Err(ferr(
-                    path,
-                    &format!("constraints[{i}].output"),
-                    &c.output,
-                    "unknown output",
-                ));
-            }
-            if c.op != ">=" && c.op != "<=" {
-                return Err(ferr(
-                    path,
-                    &format!("constraints[{i}].op"),
-                    &c.op,
-                    "must be \">=\" or \"<=\"",
-                ));
-            }
-            if !c.value.is_finite() {
-                return Err(ferr(
-                    path,
-                    &format!("constraints[{i}].value"),
-                    c.value,
-                    "must be finite",
-                ));
-            }
+            let key = |field: &str| format!("constraints[{i}].{field}");
+            require(!simulator || known(&c.output), key("output"), &c.output, "unknown output")?;
+            let op_ok = c.op == ">=" || c.op == "<=";
+            require(op_ok, key("op"), &c.op, "must be \">=\" or \"<=\"")?;
+            require(c.value.is_finite(), key("value"), &c.value, "must be finite")?;
         }
         if let Some(t) = spec.t_end {
             if !(t > 0.0 && t.is_finite()) {
