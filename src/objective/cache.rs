@@ -226,11 +226,24 @@ pub(crate) use counted_cache_accessors;
 mod tests {
     use super::*;
 
+    /// A fresh folder `catcher-cache-<name>-<pid>` and the cache file's path in it.
+    fn fresh(name: &str) -> (PathBuf, PathBuf) {
+        let dir = std::env::temp_dir().join(format!("catcher-cache-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let p = dir.join("cache.jsonl");
+        (dir, p)
+    }
+
+    /// Append `bytes` to the cache file `p` as they are (what a crash or another program
+    /// may leave there).
+    fn append_raw(p: &Path, bytes: &[u8]) {
+        let mut f = OpenOptions::new().append(true).open(p).unwrap();
+        f.write_all(bytes).unwrap();
+    }
+
     #[test]
     fn persists_and_survives_a_torn_line() {
-        let dir = std::env::temp_dir().join(format!("catcher-cache-{}", std::process::id()));
-        let p = dir.join("cache.jsonl");
-        let _ = std::fs::remove_file(&p);
+        let (dir, p) = fresh("torn");
         {
             let c = Cache::open(&p).unwrap();
             let mut o = std::collections::BTreeMap::new();
@@ -239,9 +252,7 @@ mod tests {
             c.put("k2", &Err("diverged".into())).unwrap();
         }
         // A crash mid-write leaves half a line.
-        let mut f = OpenOptions::new().append(true).open(&p).unwrap();
-        f.write_all(b"{\"key\":\"k3\",\"outp").unwrap();
-        drop(f);
+        append_raw(&p, b"{\"key\":\"k3\",\"outp");
         let c = Cache::open(&p).unwrap();
         assert_eq!(c.len(), 2);
         assert_eq!(c.get("k1").unwrap().unwrap()["a"], 1.5);
@@ -257,17 +268,12 @@ mod tests {
     /// later entry was lost and re-simulated on each run.
     #[test]
     fn a_non_utf8_line_is_skipped_not_the_rest() {
-        let dir = std::env::temp_dir().join(format!("catcher-cache-utf8-{}", std::process::id()));
-        let p = dir.join("cache.jsonl");
-        let _ = std::fs::remove_dir_all(&dir);
+        let (dir, p) = fresh("utf8");
         {
             let c = Cache::open(&p).unwrap();
             c.put("k1", &Err("a".into())).unwrap();
         }
-        let mut f = OpenOptions::new().append(true).open(&p).unwrap();
-        f.write_all(b"{\"key\":\"k\xff\"}\n").unwrap();
-        f.write_all(b"{\"key\":\"k2\",\"error\":\"b\"}\n").unwrap();
-        drop(f);
+        append_raw(&p, b"{\"key\":\"k\xff\"}\n{\"key\":\"k2\",\"error\":\"b\"}\n");
         let c = Cache::open(&p).unwrap();
         assert_eq!(c.len(), 2, "the entry after the bad line is loaded");
         assert_eq!(c.get("k2").unwrap().unwrap_err(), "b");
