@@ -14,10 +14,11 @@ fn tmp(name: &str) -> PathBuf {
 
 /// A tiny drop study: 2 variables, 1 scenario, 10 ms drops, 12 designs.
 fn tiny_drop_study(dir: &Path, optimizer: &str) -> PathBuf {
-    std::fs::write(
-        dir.join("tiny.toml"),
-        format!(
-            r#"{}
+    common::write_damping_objective(
+        dir,
+        "tiny.toml",
+        "tiny",
+        r#"
 [[variables]]
 key = "magnetic_bearing.side_load_x_n"
 lower = 0.0
@@ -34,10 +35,7 @@ output = "min_air_gap_mm"
 op = ">="
 value = 0.05
 "#,
-            common::damping_objective("tiny")
-        ),
-    )
-    .unwrap();
+    );
     let study = dir.join("study.toml");
     std::fs::write(
         &study,

@@ -48,6 +48,17 @@ fn tmp(name: &str) -> PathBuf {
     common::tmp("slurm", name)
 }
 
+/// The fresh folder `name` for the test `test`, or `None` when the Slurm tests cannot run
+/// here (see [`skip`]).
+fn start(test: &str, name: &str) -> Option<PathBuf> {
+    (!skip(test)).then(|| tmp(name))
+}
+
+/// Run configuration sending the cases to `exec`.
+fn through(exec: &SlurmExecutor) -> RunConfig<'_> {
+    RunConfig { executor: Some(exec), ..Default::default() }
+}
+
 fn slurm(worker: Vec<String>, tasks_per_job: usize, retries: usize) -> ExecutorSpec {
     ExecutorSpec {
         kind: ExecutorKind::Slurm,
@@ -121,12 +132,7 @@ fn paper_study_through_slurm_equals_the_local_run() {
     let exec = SlurmExecutor::new(slurm(vec![CATCHER.into()], 4, 1), &d.join("slurm"), &spec.name)
         .unwrap();
     let t0 = Instant::now();
-    let remote = run_study(
-        &spec,
-        &d.join("slurm"),
-        &RunConfig { executor: Some(&exec), ..Default::default() },
-    )
-    .unwrap();
+    let remote = run_study(&spec, &d.join("slurm"), &through(&exec)).unwrap();
     let wall = t0.elapsed().as_secs_f64();
     assert!(remote.complete && local.complete);
     assert_eq!(remote.failed, local.failed);
@@ -150,15 +156,22 @@ fn paper_study_through_slurm_equals_the_local_run() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// Run the optimisation study `DIR/study.toml` locally into `DIR/local` and through Slurm
+/// Write the optimisation study `DIR/study.toml` named `name` (its `settings` after the
+/// name and objective) of the objective `DIR/obj.toml` (short drops and `tables`: see
+/// `common::write_damping_objective`); run it locally into `DIR/local` and through Slurm
 /// (`tasks_per_job` tasks per array job) into `DIR/slurm`, and check both evaluated the
 /// same `n` designs with the same results; the local history.
 fn local_and_slurm_histories_agree(
     d: &Path,
+    name: &str,
+    (tables, settings): (&str, &str),
     tasks_per_job: usize,
     n: usize,
 ) -> catcher::optim::History {
     use catcher::design::optimise::OptimiseStudy;
+    common::write_damping_objective(d, "obj.toml", name, tables);
+    let study = format!("name = \"{name}\"\nobjective = \"obj.toml\"\n{settings}");
+    common::write(d, "study.toml", &study);
     let study = OptimiseStudy::load(d.join("study.toml")).unwrap();
     let (_, local) = study.run(&d.join("local"), None).unwrap();
     let mut study = OptimiseStudy::load(d.join("study.toml")).unwrap();
@@ -193,14 +206,10 @@ fn batch_sizes(d: &Path) -> Vec<(String, usize)> {
 
 #[test]
 fn ego_batches_through_slurm_give_the_local_history() {
-    if skip("ego_batches_through_slurm_give_the_local_history") {
+    let Some(d) = start("ego_batches_through_slurm_give_the_local_history", "ego") else {
         return;
-    }
-    let d = tmp("ego");
-    std::fs::write(
-        d.join("obj.toml"),
-        format!(
-            r#"{}
+    };
+    let tables = r#"
 [fixed]
 "magnetic_bearing.side_load_x_n" = 0.0
 [scenarios]
@@ -210,18 +219,9 @@ aggregate = "worst"
 [[objectives]]
 output = "peak_radial_force_n"
 sense = "minimize"
-"#,
-            common::damping_objective("ego-slurm-test")
-        ),
-    )
-    .unwrap();
-    std::fs::write(
-        d.join("study.toml"),
-        "name = \"ego-slurm-test\"\nobjective = \"obj.toml\"\noptimizer = \"ego\"\nbudget = 9\n\
-         seed = 3\nbatch_size = 3\n[ego]\nn_init = 3\n",
-    )
-    .unwrap();
-    local_and_slurm_histories_agree(&d, 2, 9);
+"#;
+    let settings = "optimizer = \"ego\"\nbudget = 9\nseed = 3\nbatch_size = 3\n[ego]\nn_init = 3\n";
+    local_and_slurm_histories_agree(&d, "ego-slurm-test", (tables, settings), 2, 9);
     // Initial design of 3 then two batches of 3, each one array job of 6 drops (3 designs x
     // 2 scenarios).
     let sizes = batch_sizes(&d);
@@ -233,14 +233,11 @@ sense = "minimize"
 
 #[test]
 fn a_sampled_objective_through_slurm_gives_the_local_history() {
-    if skip("a_sampled_objective_through_slurm_gives_the_local_history") {
+    let Some(d) = start("a_sampled_objective_through_slurm_gives_the_local_history", "sampled")
+    else {
         return;
-    }
-    let d = tmp("sampled");
-    std::fs::write(
-        d.join("obj.toml"),
-        format!(
-            r#"{}
+    };
+    let tables = r#"
 [uncertainty]
 samples = 4
 sampling = "lhs"
@@ -255,18 +252,9 @@ output = "min_air_gap_mm"
 statistic = "probability(min_air_gap_mm < 0.1)"
 op = "<="
 value = 0.5
-"#,
-            common::damping_objective("sampled-slurm-test")
-        ),
-    )
-    .unwrap();
-    std::fs::write(
-        d.join("study.toml"),
-        "name = \"sampled-slurm-test\"\nobjective = \"obj.toml\"\noptimizer = \"random\"\n\
-         budget = 4\nseed = 2\nbatch_size = 2\n",
-    )
-    .unwrap();
-    let h = local_and_slurm_histories_agree(&d, 4, 4);
+"#;
+    let settings = "optimizer = \"random\"\nbudget = 4\nseed = 2\nbatch_size = 2\n";
+    let h = local_and_slurm_histories_agree(&d, "sampled-slurm-test", (tables, settings), 4, 4);
     for (i, r) in h.records.iter().enumerate() {
         assert!(r.result.is_ok(), "design {i}: {:?}", r.result);
     }
@@ -279,10 +267,9 @@ value = 0.5
 
 #[test]
 fn a_calibration_through_slurm_gives_the_local_fit() {
-    if skip("a_calibration_through_slurm_gives_the_local_fit") {
+    let Some(d) = start("a_calibration_through_slurm_gives_the_local_fit", "calibrate") else {
         return;
-    }
-    let d = tmp("calibrate");
+    };
     let case = |n: &str| repo(&format!("studies/paper/case-{n}.toml")).display().to_string();
     std::fs::write(
         d.join("cal.toml"),
@@ -313,21 +300,16 @@ fn a_calibration_through_slurm_gives_the_local_fit() {
     assert_eq!(local.loss_history, remote.loss_history);
     assert_eq!(local.fitted_outputs, remote.fitted_outputs);
     // The evaluations went out as array jobs: the fit cases of one evaluation in one batch.
-    let batches = std::fs::read_dir(out.join("slurm/batches"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-        .count();
+    let batches = batch_sizes(&d).len();
     assert!(batches >= 6, "{batches} array jobs for 6 evaluations");
     let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
 fn a_cancelled_task_is_resubmitted_and_the_study_completes() {
-    if skip("a_cancelled_task_is_resubmitted_and_the_study_completes") {
+    let Some(d) = start("a_cancelled_task_is_resubmitted_and_the_study_completes", "cancel") else {
         return;
-    }
-    let d = tmp("cancel");
+    };
     // Each task sleeps 12 s before its drop, so the task seen RUNNING is still far from done
     // when it is cancelled (with 4 s, squeue's lag on a loaded machine once let the victim
     // finish first: nothing to resubmit).
@@ -336,13 +318,7 @@ fn a_cancelled_task_is_resubmitted_and_the_study_completes() {
         SlurmExecutor::new(slurm(slow_worker(12.0), 1, 2), &d.join("slurm"), &spec.name).unwrap();
     let name = exec.job_name().to_string();
     let killed = std::thread::scope(|s| {
-        let h = s.spawn(|| {
-            run_study(
-                &spec,
-                &d.join("slurm"),
-                &RunConfig { executor: Some(&exec), ..Default::default() },
-            )
-        });
+        let h = s.spawn(|| run_study(&spec, &d.join("slurm"), &through(&exec)));
         let mut victim = String::new();
         wait_for("a running task", Duration::from_secs(120), || {
             if let Some(l) = queued(&name).iter().find(|l| l.ends_with("RUNNING")) {
@@ -367,18 +343,15 @@ fn a_cancelled_task_is_resubmitted_and_the_study_completes() {
 
 #[test]
 fn failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run() {
-    if skip("failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run") {
+    let Some(d) = start("failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run", "fail") else {
         return;
-    }
-    let d = tmp("fail");
+    };
     // A case the simulator gives up on (its step budget runs out): one failed row, no retry.
     let spec = small_study("diverge-slurm-test", 2, 0.01)
         .case(catcher::study::CaseSpec::new("diverges").set("simulation.max_steps", 20i64));
     let exec =
         SlurmExecutor::new(slurm(vec![CATCHER.into()], 2, 2), &d.join("a"), &spec.name).unwrap();
-    let o =
-        run_study(&spec, &d.join("a"), &RunConfig { executor: Some(&exec), ..Default::default() })
-            .unwrap();
+    let o = run_study(&spec, &d.join("a"), &through(&exec)).unwrap();
     assert!(o.complete);
     assert_eq!(o.failed, 1);
     let st = o.table.text("diverges", "status").unwrap();
@@ -389,9 +362,7 @@ fn failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run() {
     let worker = vec!["sh".into(), "-c".into(), "echo 'node on fire' >&2; exit 3".into()];
     let exec = SlurmExecutor::new(slurm(worker, 1, 1), &d.join("b"), &spec.name).unwrap();
     let t0 = Instant::now();
-    let o =
-        run_study(&spec, &d.join("b"), &RunConfig { executor: Some(&exec), ..Default::default() })
-            .unwrap();
+    let o = run_study(&spec, &d.join("b"), &through(&exec)).unwrap();
     assert!(t0.elapsed() < Duration::from_secs(120));
     assert!(o.complete);
     assert_eq!(o.failed, 1);
@@ -404,10 +375,9 @@ fn failing_cases_and_tasks_end_as_failed_rows_not_a_hung_run() {
 
 #[test]
 fn an_interrupted_study_leaves_no_job_and_resumes() {
-    if skip("an_interrupted_study_leaves_no_job_and_resumes") {
+    let Some(d) = start("an_interrupted_study_leaves_no_job_and_resumes", "interrupt") else {
         return;
-    }
-    let d = tmp("interrupt");
+    };
     let name = "interrupt-slurm-test";
     let worker: Vec<String> = slow_worker(3.0);
     let study = format!(

@@ -1,5 +1,6 @@
 //! Helpers the integration tests share (`mod common;` in each test file; each uses part of
-//! it): a fresh temporary folder per test, a path in the repository, writing a file.
+//! it): a fresh temporary folder per test, a path in the repository, writing a file, a
+//! short-drop objective file.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -35,4 +36,10 @@ pub fn damping_objective(name: &str) -> String {
          key = \"support.radial_damping_n_s_per_m\"\nlower = 500.0\nupper = 100000.0\n\
          scale = \"log\"\n"
     )
+}
+
+/// Write the objective file `dir/file`: [`damping_objective`]`(name)` followed by `tables`
+/// (the caller's other variables, scenarios, objectives and constraints); its path.
+pub fn write_damping_objective(dir: &Path, file: &str, name: &str, tables: &str) -> PathBuf {
+    write(dir, file, &format!("{}{tables}", damping_objective(name)))
 }
