@@ -43,48 +43,59 @@ fn load_err(params: &str, csv: &str) -> String {
 
 #[test]
 fn bad_calibration_files_name_file_field_and_value() {
-    let e = load_err(HUB, "case,output,value\nB,peak_radial_force_n,2000\n");
-    assert!(
-        e.contains("m.csv") && e.contains("line 2: case = B") && e.contains("not a case"),
-        "{e}"
-    );
-    let e = load_err(HUB, "case,output,value\nA,peak_force,2000\n");
-    assert!(e.contains("line 2: output = peak_force") && e.contains("unknown output"), "{e}");
-    let rev = HUB.replace("lower = 5.0e6", "lower = 6.0e8");
-    let e = load_err(&rev, OK_CSV);
-    assert!(
-        e.contains("cal.toml")
-            && e.contains("parameters[0].upper = 500000000")
-            && e.contains("must exceed lower"),
-        "{e}"
-    );
-    let e = load_err(HUB, "case,value\nA,2000\n");
-    assert!(e.contains("header = case,value") && e.contains("missing column(s) output"), "{e}");
-    let e = load_err(
-        HUB,
-        "case,output,value\nA,peak_radial_force_n,2000\nA,peak_radial_force_n,2100\n",
-    );
-    assert!(
-        e.contains("line 3: case, output = A, peak_radial_force_n") && e.contains("second row"),
-        "{e}"
-    );
-    let e = load_err(HUB, "case,output,value\nA,final_whirl_top_rpm,-300\n");
-    assert!(e.contains("line 2: value = -300") && e.contains("positive under the log loss"), "{e}");
-    // Weight 0 may be negative; a file of holdout and weight-0 rows has nothing to fit.
-    let e = load_err(
-        HUB,
-        "case,output,value,weight\nA,final_whirl_top_rpm,-300,0\nH,peak_radial_force_n,900,1\n",
-    );
-    assert!(e.contains("nothing to fit"), "{e}");
-    let bad_key = HUB.replace(
-        "rotor.flywheel.hub.radial_stiffness_n_per_m",
-        "rotor.flywheel.hub.radial_stifness",
-    );
-    let e = load_err(&bad_key, OK_CSV);
-    assert!(e.contains("parameters[0].key = rotor.flywheel.hub.radial_stifness"), "{e}");
-    assert!(
-        load_err(&HUB.replace("scale = \"log\"", "scale = \"cubic\""), OK_CSV).contains("cal.toml")
-    );
+    let hub = |from: &str, to: &str| HUB.replace(from, to);
+    let m = |rows: &str| format!("case,output,value\n{rows}");
+    // (parameters, measurements, what the message must contain)
+    let cases: [(String, String, &[&str]); 9] = [
+        (
+            HUB.into(),
+            m("B,peak_radial_force_n,2000\n"),
+            &["m.csv", "line 2: case = B", "not a case"],
+        ),
+        (HUB.into(), m("A,peak_force,2000\n"), &["line 2: output = peak_force", "unknown output"]),
+        (
+            hub("lower = 5.0e6", "lower = 6.0e8"),
+            OK_CSV.into(),
+            &["cal.toml", "parameters[0].upper = 500000000", "must exceed lower"],
+        ),
+        (
+            HUB.into(),
+            "case,value\nA,2000\n".into(),
+            &["header = case,value", "missing column(s) output"],
+        ),
+        (
+            HUB.into(),
+            m("A,peak_radial_force_n,2000\nA,peak_radial_force_n,2100\n"),
+            &["line 3: case, output = A, peak_radial_force_n", "second row"],
+        ),
+        (
+            HUB.into(),
+            m("A,final_whirl_top_rpm,-300\n"),
+            &["line 2: value = -300", "positive under the log loss"],
+        ),
+        // Weight 0 may be negative; a file of holdout and weight-0 rows has nothing to fit.
+        (
+            HUB.into(),
+            "case,output,value,weight\nA,final_whirl_top_rpm,-300,0\nH,peak_radial_force_n,900,1\n"
+                .into(),
+            &["nothing to fit"],
+        ),
+        (
+            hub(
+                "rotor.flywheel.hub.radial_stiffness_n_per_m",
+                "rotor.flywheel.hub.radial_stifness",
+            ),
+            OK_CSV.into(),
+            &["parameters[0].key = rotor.flywheel.hub.radial_stifness"],
+        ),
+        (hub("scale = \"log\"", "scale = \"cubic\""), OK_CSV.into(), &["cal.toml"]),
+    ];
+    for (params, csv, wants) in &cases {
+        let e = load_err(params, csv);
+        for w in *wants {
+            assert!(e.contains(w), "{w:?} not in: {e}");
+        }
+    }
 }
 
 /// Twin experiment: measurements made by catcher at a known Palmgren f0 are recovered from a wrong start; a key that changes no output (the output
