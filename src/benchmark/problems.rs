@@ -32,8 +32,44 @@ pub trait TestProblem: Problem {
     }
 }
 
+/// The evaluation of a single-objective problem of value `f`.
 fn single(f: f64) -> Result<Evaluation, String> {
     Ok(Evaluation { objectives: vec![f], ..Default::default() })
+}
+
+/// Implements [`Problem`] (one objective, no constraints) and [`TestProblem`] for the type
+/// `$t` from its name, box, objective `f` (of the problem `$p` and the point `$x`), `f*` and
+/// a minimiser: all the unconstrained problems here differ only in these.
+macro_rules! single_objective {
+    ($t:ty, $name:literal, |$p:ident, $x:ident| {
+        bounds: $bounds:expr,
+        f: $f:expr,
+        f_star: $f_star:expr,
+        optimum: $optimum:expr,
+    }) => {
+        impl Problem for $t {
+            fn name(&self) -> String {
+                $name.into()
+            }
+            fn bounds(&self) -> Vec<(f64, f64)> {
+                let $p = self;
+                $bounds
+            }
+            fn evaluate(&self, $x: &[f64]) -> Result<Evaluation, String> {
+                let $p = self;
+                single($f)
+            }
+        }
+        impl TestProblem for $t {
+            fn f_star(&self) -> f64 {
+                $f_star
+            }
+            fn optimum(&self) -> Vec<f64> {
+                let $p = self;
+                $optimum
+            }
+        }
+    };
 }
 
 /// Branin-Hoo on `[-5, 10] x [0, 15]`; three global minima, `f* = 0.397887`.
@@ -51,26 +87,12 @@ impl Branin {
     }
 }
 
-impl Problem for Branin {
-    fn name(&self) -> String {
-        "branin".into()
-    }
-    fn bounds(&self) -> Vec<(f64, f64)> {
-        vec![(-5.0, 10.0), (0.0, 15.0)]
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-        single(Self::value(x))
-    }
-}
-
-impl TestProblem for Branin {
-    fn f_star(&self) -> f64 {
-        0.397_887_357_729_738
-    }
-    fn optimum(&self) -> Vec<f64> {
-        vec![PI, 2.275]
-    }
-}
+single_objective!(Branin, "branin", |_p, x| {
+    bounds: vec![(-5.0, 10.0), (0.0, 15.0)],
+    f: Branin::value(x),
+    f_star: 0.397_887_357_729_738,
+    optimum: vec![PI, 2.275],
+});
 
 const H6_ALPHA: [f64; 4] = [1.0, 1.2, 3.0, 3.2];
 const H6_A: [[f64; 6]; 4] = [
@@ -103,26 +125,12 @@ impl Hartmann6 {
     }
 }
 
-impl Problem for Hartmann6 {
-    fn name(&self) -> String {
-        "hartmann6".into()
-    }
-    fn bounds(&self) -> Vec<(f64, f64)> {
-        vec![(0.0, 1.0); 6]
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-        single(Self::value(x))
-    }
-}
-
-impl TestProblem for Hartmann6 {
-    fn f_star(&self) -> f64 {
-        -3.322_368_011_415_51
-    }
-    fn optimum(&self) -> Vec<f64> {
-        vec![0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573]
-    }
-}
+single_objective!(Hartmann6, "hartmann6", |_p, x| {
+    bounds: vec![(0.0, 1.0); 6],
+    f: Hartmann6::value(x),
+    f_star: -3.322_368_011_415_51,
+    optimum: vec![0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573],
+});
 
 /// Gramacy et al. (2016): minimise `x1 + x2` on `[0, 1]^2` subject to
 /// `c1 = 1.5 - x1 - 2 x2 - 0.5 sin(2 pi (x1^2 - 2 x2)) <= 0` and
@@ -165,26 +173,12 @@ impl TestProblem for Gramacy {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rosenbrock2;
 
-impl Problem for Rosenbrock2 {
-    fn name(&self) -> String {
-        "rosenbrock2".into()
-    }
-    fn bounds(&self) -> Vec<(f64, f64)> {
-        vec![(-2.0, 2.0); 2]
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-        single((1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2))
-    }
-}
-
-impl TestProblem for Rosenbrock2 {
-    fn f_star(&self) -> f64 {
-        0.0
-    }
-    fn optimum(&self) -> Vec<f64> {
-        vec![1.0, 1.0]
-    }
-}
+single_objective!(Rosenbrock2, "rosenbrock2", |_p, x| {
+    bounds: vec![(-2.0, 2.0); 2],
+    f: (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2),
+    f_star: 0.0,
+    optimum: vec![1.0, 1.0],
+});
 
 /// A bounded quadratic `sum (x_i - c_i)^2` on a box containing `c`; `f* = 0` at `c`.
 #[derive(Debug, Clone, PartialEq)]
@@ -202,52 +196,24 @@ impl Default for Quadratic {
     }
 }
 
-impl Problem for Quadratic {
-    fn name(&self) -> String {
-        "quadratic".into()
-    }
-    fn bounds(&self) -> Vec<(f64, f64)> {
-        self.bounds.clone()
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-        single(x.iter().zip(&self.centre).map(|(x, c)| (x - c).powi(2)).sum())
-    }
-}
-
-impl TestProblem for Quadratic {
-    fn f_star(&self) -> f64 {
-        0.0
-    }
-    fn optimum(&self) -> Vec<f64> {
-        self.centre.clone()
-    }
-}
+single_objective!(Quadratic, "quadratic", |p, x| {
+    bounds: p.bounds.clone(),
+    f: x.iter().zip(&p.centre).map(|(x, c)| (x - c).powi(2)).sum(),
+    f_star: 0.0,
+    optimum: p.centre.clone(),
+});
 
 /// Forrester et al. (2008) 1-D function `(6x - 2)^2 sin(12x - 4)` on `[0, 1]`: a local
 /// minimum near 0.14 and the global one `f* = -6.020740` at `x = 0.757249`.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Forrester;
 
-impl Problem for Forrester {
-    fn name(&self) -> String {
-        "forrester1d".into()
-    }
-    fn bounds(&self) -> Vec<(f64, f64)> {
-        vec![(0.0, 1.0)]
-    }
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-        single((6.0 * x[0] - 2.0).powi(2) * (12.0 * x[0] - 4.0).sin())
-    }
-}
-
-impl TestProblem for Forrester {
-    fn f_star(&self) -> f64 {
-        -6.020_740_055_766_075
-    }
-    fn optimum(&self) -> Vec<f64> {
-        vec![0.757_248_757_841_856]
-    }
-}
+single_objective!(Forrester, "forrester1d", |_p, x| {
+    bounds: vec![(0.0, 1.0)],
+    f: (6.0 * x[0] - 2.0).powi(2) * (12.0 * x[0] - 4.0).sin(),
+    f_star: -6.020_740_055_766_075,
+    optimum: vec![0.757_248_757_841_856],
+});
 
 #[cfg(test)]
 mod tests {
