@@ -1,9 +1,7 @@
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::drop::{simulate, RunOptions, RunStatus};
 use catcher::machine::{check_history_samples, MAX_END_TIME_S};
@@ -51,16 +49,8 @@ pub fn run(a: DropArgs) -> Result<ExitCode, String> {
         check_history_samples(t_end, m.simulation.output_interval_s)
             .map_err(|e| format!("--t-end {t_end} with {e}"))?;
     }
-    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
-        let b = ProgressBar::new(1000);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {percent:>3}% simulated, {elapsed} elapsed, ETA {eta}",
-            )
-            .unwrap(),
-        );
-        b
-    });
+    let template = "{bar:40} {percent:>3}% simulated, {elapsed} elapsed, ETA {eta}";
+    let bar = super::progress::terminal_bar(1000, template, a.json);
     let progress = |t: f64| {
         if let Some(b) = &bar {
             b.set_position((1000.0 * t / t_end) as u64);

@@ -1,9 +1,20 @@
-//! The progress bar of `optimise`, `pareto` and `calibrate`: on a terminal (and without
-//! `--json`), a bar counting evaluations, told of each by the run's progress callback.
+//! The progress bars of the commands: on a terminal (and without `--json`), a bar on
+//! stderr ([`terminal_bar`]); for `optimise`, `pareto` and `calibrate` one counting
+//! evaluations, told of each by the run's progress callback ([`Bar`]).
 
 use std::io::IsTerminal;
 
 use indicatif::{ProgressBar, ProgressStyle};
+
+/// A bar of `len` steps drawn with the indicatif `template` on stderr when it is a terminal
+/// and `json` is off; otherwise none.
+pub fn terminal_bar(len: u64, template: &str, json: bool) -> Option<ProgressBar> {
+    (!json && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::new(len);
+        b.set_style(ProgressStyle::with_template(template).unwrap());
+        b
+    })
+}
 
 /// A progress callback for a run of `len` evaluations (`what`: "designs" or "evaluations"),
 /// or none; the bar is cleared when the value is dropped after the run.
@@ -12,13 +23,9 @@ pub struct Bar(Option<ProgressBar>);
 impl Bar {
     /// A bar on stderr when it is a terminal and `json` is off.
     pub fn new(len: usize, what: &str, json: bool) -> Bar {
-        Bar((!json && std::io::stderr().is_terminal()).then(|| {
-            let b = ProgressBar::new(len as u64);
-            let template =
-                format!("{{bar:40}} {{pos}}/{{len}} {what}, {{elapsed}} elapsed, ETA {{eta}}");
-            b.set_style(ProgressStyle::with_template(&template).unwrap());
-            b
-        }))
+        let template =
+            format!("{{bar:40}} {{pos}}/{{len}} {what}, {{elapsed}} elapsed, ETA {{eta}}");
+        Bar(terminal_bar(len as u64, &template, json))
     }
 
     /// The callback the library's run takes (`None` without a bar).

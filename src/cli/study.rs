@@ -1,9 +1,7 @@
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::executor::ExecutorKind;
 use catcher::study::{bench_parallel, parse_shard, run_study, Progress, RunConfig, StudySpec};
@@ -104,17 +102,11 @@ pub fn run(a: StudyArgs) -> Result<ExitCode, String> {
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let exec_spec = spec.executor.clone().with_override(a.executor.map(ExecutorArg::kind));
     let executor = catcher::executor::build(&exec_spec, &out, a.jobs, &spec.name)?;
-    let bar = (!a.json && std::io::stderr().is_terminal()).then(|| {
-        let b = ProgressBar::new(0);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} cases, {msg}, {elapsed} elapsed, ETA {eta}",
-            )
-            .unwrap(),
-        );
+    let template = "{bar:40} {pos}/{len} cases, {msg}, {elapsed} elapsed, ETA {eta}";
+    let bar = super::progress::terminal_bar(0, template, a.json);
+    if let Some(b) = &bar {
         b.set_message("0 failed");
-        b
-    });
+    }
     let progress = |p: &Progress| {
         if let Some(b) = &bar {
             match p {
