@@ -303,6 +303,35 @@ pub(crate) mod testkit {
         }
     }
 
+    /// The objective and the constraint values at a point, or why its evaluation failed.
+    pub type Values = Result<(f64, Vec<f64>), String>;
+
+    /// A test problem `name` on the box `bounds` from a function of `x` giving the
+    /// objective and the `n_constraints` constraint values (feasible when `<= 0`), or a
+    /// failure message.
+    pub struct Constrained {
+        pub name: &'static str,
+        pub bounds: &'static [(f64, f64)],
+        pub n_constraints: usize,
+        pub f: fn(&[f64]) -> Values,
+    }
+
+    impl Problem for Constrained {
+        fn name(&self) -> String {
+            self.name.into()
+        }
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            self.bounds.to_vec()
+        }
+        fn n_constraints(&self) -> usize {
+            self.n_constraints
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            let (f, constraints) = (self.f)(x)?;
+            Ok(Evaluation { objectives: vec![f], constraints, ..Default::default() })
+        }
+    }
+
     /// `(x1 - 0.3)^2 + (x2 - 0.3)^2` on `[-1, 1]^2` whose best region (within 0.4 of the
     /// minimiser) fails to evaluate.
     pub struct FailingBest;

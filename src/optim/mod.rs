@@ -536,30 +536,21 @@ fn run_observed(driver: Driver, optimizer: &dyn Optimizer) -> (RunResult, Option
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use std::collections::BTreeMap;
+    use crate::benchmark::problems::testkit::Constrained;
 
-    struct Sphere;
-    impl Problem for Sphere {
-        fn name(&self) -> String {
-            "sphere".into()
-        }
-        fn bounds(&self) -> Vec<(f64, f64)> {
-            vec![(-1.0, 1.0); 2]
-        }
-        fn n_constraints(&self) -> usize {
-            1
-        }
-        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+    /// `x0^2 + x1^2` on `[-1, 1]^2` with `0.5 - x0 <= 0`; its evaluation fails for
+    /// `x0 > 0.9`.
+    const SPHERE: Constrained = Constrained {
+        name: "sphere",
+        bounds: &[(-1.0, 1.0); 2],
+        n_constraints: 1,
+        f: |x| {
             if x[0] > 0.9 {
                 return Err("simulated failure".into());
             }
-            Ok(Evaluation {
-                objectives: vec![x[0] * x[0] + x[1] * x[1]],
-                constraints: vec![0.5 - x[0]],
-                outputs: BTreeMap::new(),
-            })
-        }
-    }
+            Ok((x[0] * x[0] + x[1] * x[1], vec![0.5 - x[0]]))
+        },
+    };
 
     /// `f(x) = x0` on `[0, 1]`, counting its evaluations (the replay and resume tests).
     pub(crate) struct CountingLine(pub std::sync::atomic::AtomicUsize);
@@ -592,7 +583,7 @@ pub(crate) mod tests {
     #[test]
     fn feasibility_rule_and_failures() {
         let pts = vec![vec![0.0, 0.0], vec![0.95, 0.0], vec![0.6, 0.1], vec![0.7, 0.0]];
-        let r = optimize(&Sphere, &Fixed(pts), RunSettings { budget: 10, ..Default::default() });
+        let r = optimize(&SPHERE, &Fixed(pts), RunSettings { budget: 10, ..Default::default() });
         assert_eq!(r.status, Status::Converged);
         assert_eq!(r.history.records.len(), 4);
         assert!(!r.history.records[0].feasible); // constraint 0.5 - 0 > 0
@@ -603,7 +594,7 @@ pub(crate) mod tests {
     #[test]
     fn budget_and_bounds() {
         let pts = vec![vec![5.0, -5.0]; 5];
-        let r = optimize(&Sphere, &Fixed(pts), RunSettings { budget: 3, ..Default::default() });
+        let r = optimize(&SPHERE, &Fixed(pts), RunSettings { budget: 3, ..Default::default() });
         assert_eq!(r.status, Status::BudgetExhausted);
         assert_eq!(r.history.records.len(), 3);
         assert_eq!(r.history.records[0].x, vec![1.0, -1.0]);
@@ -611,7 +602,7 @@ pub(crate) mod tests {
 
     #[test]
     fn clamped_points_are_counted_and_merit_ranks_infeasible_last() {
-        let d = Driver::new(&Sphere, RunSettings { budget: 10, ..Default::default() });
+        let d = Driver::new(&SPHERE, RunSettings { budget: 10, ..Default::default() });
         let recs = d
             .evaluate_batch(&[vec![0.6, 0.0], vec![2.0, 0.0], vec![0.6, f64::NAN], vec![0.0, 0.0]])
             .unwrap();
@@ -669,7 +660,7 @@ pub(crate) mod tests {
         let run = |fail_at, fail_init| {
             let log = std::sync::Arc::new(Mutex::new(Vec::new()));
             let obs = Hooks { log: log.clone(), fail_at, fail_init };
-            let d = Driver::new(&Sphere, RunSettings { budget: 4, ..Default::default() })
+            let d = Driver::new(&SPHERE, RunSettings { budget: 4, ..Default::default() })
                 .with_observer(Box::new(obs));
             let r = try_optimize_with(d, &Fixed(pts.clone()));
             let log = log.lock().unwrap().clone();
@@ -689,7 +680,7 @@ pub(crate) mod tests {
         assert_eq!(log, ["init 4", "finish 0"]);
         // Without try_: the status says the run was aborted.
         let log = std::sync::Arc::new(Mutex::new(Vec::new()));
-        let d = Driver::new(&Sphere, RunSettings { budget: 4, ..Default::default() })
+        let d = Driver::new(&SPHERE, RunSettings { budget: 4, ..Default::default() })
             .with_observer(Box::new(Hooks { log, fail_at: Some(0), fail_init: false }));
         let r = optimize_with(d, &Fixed(pts));
         assert_eq!((r.status, r.history.records.len()), (Status::Aborted, 1));

@@ -221,8 +221,9 @@ impl Optimizer for TrustRegion {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::benchmark::problems::testkit::Constrained;
     use crate::optim::ego::test_problems::*;
-    use crate::optim::{optimize, Evaluation, Problem, RunSettings, Status};
+    use crate::optim::{optimize, RunSettings, Status};
 
     #[test]
     fn converges_on_branin_from_the_centre() {
@@ -238,25 +239,12 @@ mod tests {
     #[test]
     fn constrained_quadratic_stays_feasible_and_converges() {
         // min (x - 1)^2 + (y - 1)^2 s.t. x + y <= 1: optimum (0.5, 0.5).
-        struct Q;
-        impl Problem for Q {
-            fn name(&self) -> String {
-                "q".into()
-            }
-            fn bounds(&self) -> Vec<(f64, f64)> {
-                vec![(-2.0, 2.0); 2]
-            }
-            fn n_constraints(&self) -> usize {
-                1
-            }
-            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-                Ok(Evaluation {
-                    objectives: vec![(x[0] - 1.0).powi(2) + (x[1] - 1.0).powi(2)],
-                    constraints: vec![x[0] + x[1] - 1.0],
-                    ..Default::default()
-                })
-            }
-        }
+        const Q: Constrained = Constrained {
+            name: "q",
+            bounds: &[(-2.0, 2.0); 2],
+            n_constraints: 1,
+            f: |x| Ok(((x[0] - 1.0).powi(2) + (x[1] - 1.0).powi(2), vec![x[0] + x[1] - 1.0])),
+        };
         let r = optimize(
             &Q,
             &TrustRegion::default(),
