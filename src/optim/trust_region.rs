@@ -221,17 +221,13 @@ impl Optimizer for TrustRegion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::Constrained;
+    use crate::benchmark::problems::testkit::{best_on, Constrained};
     use crate::optim::ego::test_problems::*;
-    use crate::optim::{optimize, RunSettings, Status};
+    use crate::optim::Status;
 
     #[test]
     fn converges_on_branin_from_the_centre() {
-        let r = optimize(
-            &Branin,
-            &TrustRegion::default(),
-            RunSettings { budget: 80, seed: 1, ..Default::default() },
-        );
+        let r = best_on(&Branin, &TrustRegion::default(), 80, 1);
         let b = r.best_record().unwrap().f();
         assert!(b < 0.397887 + 1e-3, "best {b}");
     }
@@ -245,11 +241,7 @@ mod tests {
             n_constraints: 1,
             f: |x| Ok(((x[0] - 1.0).powi(2) + (x[1] - 1.0).powi(2), vec![x[0] + x[1] - 1.0])),
         };
-        let r = optimize(
-            &Q,
-            &TrustRegion::default(),
-            RunSettings { budget: 60, seed: 1, ..Default::default() },
-        );
+        let r = best_on(&Q, &TrustRegion::default(), 60, 1);
         let b = r.best_record().unwrap();
         assert!(b.feasible && (b.f() - 0.5).abs() < 1e-3, "best {} at {:?}", b.f(), b.x);
         assert!(r.status == Status::Converged || r.history.records.len() == 60);
