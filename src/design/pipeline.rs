@@ -198,7 +198,7 @@ mod tests {
     use crate::optim::Stop;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    use crate::optim::tests::CountingLine as Line;
+    use crate::optim::tests::counting_line;
 
     struct Grid(usize);
     impl Optimizer for Grid {
@@ -231,7 +231,7 @@ mod tests {
         let json = d.join("history.json");
         let key = resume_key(&["study", "objective"]);
         let resume = |k: &str| Some(Resume { json: json.clone(), key: k.to_string() });
-        let p = Line(AtomicUsize::new(0));
+        let p = counting_line();
         let seen = std::sync::Arc::new(AtomicUsize::new(0));
         let s2 = seen.clone();
         let progress: Box<dyn Fn(usize) + Send> = Box::new(move |n| s2.store(n, Ordering::SeqCst));
@@ -242,13 +242,13 @@ mod tests {
         // The same key and a larger budget: the 3 saved designs are replayed, 2 are new.
         let again = run_resumable(&p, settings(5), &Grid(5), resume(&key), None).unwrap();
         assert_eq!((again.replayable, again.run.history.records.len()), (3, 5));
-        assert_eq!(p.0.load(Ordering::SeqCst), 5);
+        assert_eq!(p.calls.load(Ordering::SeqCst), 5);
         // Another key (another study): nothing replayed, every design evaluated again.
         let other = resume_key(&["study", "other objective"]);
         assert_ne!(other, key);
         let fresh = run_resumable(&p, settings(5), &Grid(5), resume(&other), None).unwrap();
         assert_eq!(fresh.replayable, 0);
-        assert_eq!(p.0.load(Ordering::SeqCst), 10);
+        assert_eq!(p.calls.load(Ordering::SeqCst), 10);
         let _ = std::fs::remove_dir_all(&d);
     }
 
@@ -256,7 +256,7 @@ mod tests {
     fn a_checkpoint_that_cannot_be_written_is_the_run_error() {
         let d = tmp("unwritable");
         let json = d.join("no-such-folder").join("history.json");
-        let p = Line(AtomicUsize::new(0));
+        let p = counting_line();
         let r = run_resumable(
             &p,
             settings(4),
@@ -266,7 +266,7 @@ mod tests {
         );
         let e = r.err().expect("an error");
         assert!(e.starts_with(&format!("{}: checkpoint not written", json.display())), "{e}");
-        assert_eq!(p.0.load(Ordering::SeqCst), 1, "the run stopped at the first checkpoint");
+        assert_eq!(p.calls.load(Ordering::SeqCst), 1, "the run stopped at the first checkpoint");
         let _ = std::fs::remove_dir_all(&d);
     }
 

@@ -536,7 +536,7 @@ fn run_observed(driver: Driver, optimizer: &dyn Optimizer) -> (RunResult, Option
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::Constrained;
+    use crate::benchmark::problems::testkit::{Constrained, Strict};
 
     /// `x0^2 + x1^2` on `[-1, 1]^2` with `0.5 - x0 <= 0`; its evaluation fails for
     /// `x0 > 0.9`.
@@ -552,19 +552,16 @@ pub(crate) mod tests {
         },
     };
 
-    /// `f(x) = x0` on `[0, 1]`, counting its evaluations (the replay and resume tests).
-    pub(crate) struct CountingLine(pub std::sync::atomic::AtomicUsize);
-    impl Problem for CountingLine {
-        fn name(&self) -> String {
-            "line".into()
-        }
-        fn bounds(&self) -> Vec<(f64, f64)> {
-            vec![(0.0, 1.0)]
-        }
-        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-            self.0.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-            Ok(Evaluation { objectives: vec![x[0]], ..Default::default() })
-        }
+    /// `f(x) = x0` on `[0, 1]`, counting its evaluations in `calls` (the replay and resume
+    /// tests).
+    pub(crate) fn counting_line() -> Strict<Constrained> {
+        let line = Constrained {
+            name: "line",
+            bounds: &[(0.0, 1.0)],
+            n_constraints: 0,
+            f: |x| Ok((x[0], vec![])),
+        };
+        Strict::new(line)
     }
 
     struct Fixed(Vec<Vec<f64>>);
@@ -617,13 +614,13 @@ pub(crate) mod tests {
 
     #[test]
     fn replay_answers_from_history() {
-        let p = CountingLine(Default::default());
+        let p = counting_line();
         let pts: Vec<Vec<f64>> = (0..4).map(|i| vec![i as f64 / 4.0]).collect();
         let first = optimize(&p, &Fixed(pts[..2].to_vec()), RunSettings::default());
         let d = Driver::new(&p, RunSettings::default()).with_replay(first.history);
         let second = optimize_with(d, &Fixed(pts.clone()));
         assert_eq!(second.history.records.len(), 4);
-        assert_eq!(p.0.load(std::sync::atomic::Ordering::SeqCst), 4); // 2 + 2 new, not 6
+        assert_eq!(p.calls.load(std::sync::atomic::Ordering::SeqCst), 4); // 2 + 2 new, not 6
     }
 
     /// Counts its hooks into a shared log; fails `record` at index `fail_at`, `init` when
