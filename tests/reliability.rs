@@ -63,19 +63,16 @@ fn have_python() -> bool {
     ok
 }
 
-/// A study of `n` short drops (grid over the dynamic friction).
-fn study_file(dir: &Path, n: usize, t_end: f64) -> PathBuf {
+/// A study of `n` short drops (grid over the dynamic friction) written to `dir/s.toml`; its
+/// path as the command line takes it.
+fn study_file(dir: &Path, n: usize, t_end: f64) -> String {
     let values: Vec<String> = (0..n).map(|i| format!("{}", 0.10 + 0.01 * i as f64)).collect();
-    write(
-        dir,
-        "s.toml",
-        &format!(
-            "name = \"k\"\nbase = \"{}\"\nt_end = {t_end}\n[grid]\n\"contact.dynamic_friction\" \
-             = [{}]\n",
-            machine(),
-            values.join(", ")
-        ),
-    )
+    let text = format!(
+        "name = \"k\"\nbase = \"{}\"\nt_end = {t_end}\n[grid]\n\"contact.dynamic_friction\" = [{}]\n",
+        machine(),
+        values.join(", ")
+    );
+    write(dir, "s.toml", &text).to_str().unwrap().to_string()
 }
 
 /// The rows of a study table without the `wall_seconds` column, sorted by case.
@@ -96,8 +93,7 @@ fn rows_without_wall(csv: &Path) -> Vec<Vec<String>> {
 #[test]
 fn defect_1_a_second_study_on_the_same_folder_is_refused_and_no_row_is_lost() {
     let d = tmp("lock");
-    let s = study_file(&d, 4, 0.15);
-    let s = s.to_str().unwrap();
+    let s = &study_file(&d, 4, 0.15);
     let mut first = spawn(&d, &["study", s, "--out", "o", "--jobs", "1"]);
     // Wait until the first run holds the lock (its pid is in the lock file).
     let lock = d.join("o").join(catcher::lockfile::LOCK_FILE);
@@ -133,7 +129,7 @@ fn defect_1_a_lock_left_by_a_dead_run_is_taken_over_and_a_live_one_refuses_optim
     dead.wait().unwrap();
     std::fs::create_dir_all(d.join("o")).unwrap();
     write(&d.join("o"), catcher::lockfile::LOCK_FILE, &format!("{pid}\n"));
-    let (code, _, err) = run(&d, &["study", s.to_str().unwrap(), "--out", "o"]);
+    let (code, _, err) = run(&d, &["study", &s, "--out", "o"]);
     assert_eq!(code, 0, "a stale lock is taken over: {err}");
     // A live holder (this test process) refuses optimise and pareto too.
     let held = catcher::lockfile::lock_dir(&d.join("o")).unwrap();
@@ -170,16 +166,34 @@ a = d["x"]["a"]
 print(json.dumps({"outputs": {"f": (a - 0.3) ** 2, "g": a}}))
 "#;
 
+/// The objective file `dir/file` named `name` of the external program `command` (a TOML
+/// array) with the time limit `timeout` s: one variable `a` in [0, 1], the objective `f`,
+/// then `extra`; its path.
+fn program_objective(
+    dir: &Path,
+    (file, name): (&str, &str),
+    command: &str,
+    timeout: f64,
+    extra: &str,
+) -> PathBuf {
+    let text = format!(
+        "name = \"{name}\"\n[external]\ncommand = {command}\ntimeout_s = {timeout}\n\
+         [[variables]]\nkey = \"a\"\nlower = 0.0\nupper = 1.0\n[[objectives]]\noutput = \"f\"\n{extra}"
+    );
+    write(dir, file, &text)
+}
+
 fn external_objective(dir: &Path, extra: &str, timeout: f64) -> PathBuf {
-    write(
-        dir,
-        "good.toml",
-        &format!(
-            "name = \"ext\"\n[external]\ncommand = [\"python3\", \"model.py\"]\ntimeout_s = \
-             {timeout}\n[[variables]]\nkey = \"a\"\nlower = 0.0\nupper = 1.0\n[[objectives]]\n\
-             output = \"f\"\n{extra}"
-        ),
-    )
+    program_objective(dir, ("good.toml", "ext"), r#"["python3", "model.py"]"#, timeout, extra)
+}
+
+/// The executable shell script `dir/model.sh` of `text`, as the objective `dir/o.toml`
+/// named `name` with the time limit `timeout` s.
+fn script_objective(dir: &Path, name: &str, text: &str, timeout: f64) {
+    write(dir, "model.sh", text);
+    let ok = Command::new("chmod").args(["+x", "model.sh"]).current_dir(dir).status().unwrap();
+    assert!(ok.success());
+    program_objective(dir, ("o.toml", name), r#"["./model.sh"]"#, timeout, "");
 }
 
 /// A folder `tmp(name)` with `model.py` (the text `model`), the external objective
@@ -208,8 +222,13 @@ fn python_optimisation(
     Some(d)
 }
 
+/// `catcher evaluate file --x x --json --out cache` in `dir`: exit code, stdout, stderr.
+fn evaluate(dir: &Path, file: &str, x: &str) -> (i32, String, String) {
+    run(dir, &["evaluate", file, "--x", x, "--json", "--out", "cache"])
+}
+
 fn evaluate_json(dir: &Path, file: &str, x: &str) -> (i32, serde_json::Value, String) {
-    let (code, out, err) = run(dir, &["evaluate", file, "--x", x, "--json", "--out", "cache"]);
+    let (code, out, err) = evaluate(dir, file, x);
     let v = serde_json::from_str(&out).unwrap_or(serde_json::Value::Null);
     (code, v, err)
 }
@@ -246,29 +265,16 @@ fn defects_2_3_7_bare_file_name_required_outputs_on_cache_hits_and_program_edits
 fn defect_3_failures_of_the_environment_are_not_cached() {
     let d = tmp("nocache");
     // Slow (a time-out) while the file `slow` exists; the program itself never changes.
-    write(
-        &d,
-        "model.sh",
-        "#!/bin/sh\ncat >/dev/null\nif [ -f slow ]; then sleep 20; fi\necho '{\"outputs\": \
-         {\"f\": 2.5}}'\n",
-    );
-    let ok = Command::new("chmod").args(["+x", "model.sh"]).current_dir(&d).status().unwrap();
-    assert!(ok.success());
+    let model = "#!/bin/sh\ncat >/dev/null\nif [ -f slow ]; then sleep 20; fi\n\
+                 echo '{\"outputs\": {\"f\": 2.5}}'\n";
+    script_objective(&d, "ns", model, 0.5);
     write(&d, "slow", "");
-    write(
-        &d,
-        "o.toml",
-        "name = \"ns\"\n[external]\ncommand = [\"./model.sh\"]\ntimeout_s = 0.5\n\
-         [[variables]]\nkey = \"a\"\nlower = 0.0\nupper = 1.0\n[[objectives]]\noutput = \"f\"\n",
-    );
-    let (code, out, err) =
-        run(&d, &["evaluate", "o.toml", "--x", "0.5", "--out", "cache", "--json"]);
+    let (code, out, err) = evaluate(&d, "o.toml", "0.5");
     assert_ne!(code, 0);
     assert!(format!("{out}{err}").contains("timed out"), "{out} {err}");
     std::fs::remove_file(d.join("slow")).unwrap();
     // The same inputs again: the time-out must not be served from the cache.
-    let (code, out, err) =
-        run(&d, &["evaluate", "o.toml", "--x", "0.5", "--out", "cache", "--json"]);
+    let (code, out, err) = evaluate(&d, "o.toml", "0.5");
     assert_eq!(code, 0, "{out} {err}");
     assert!(out.contains("2.5"), "{out}");
     std::fs::remove_dir_all(&d).ok();
@@ -278,22 +284,11 @@ fn defect_3_failures_of_the_environment_are_not_cached() {
 fn defect_5_time_out_kills_the_process_group_even_when_a_child_holds_stdout() {
     let d = tmp("pgroup");
     // The program starts a background child that keeps stdout open and records its pid.
-    write(
-        &d,
-        "model.sh",
-        "#!/bin/sh\ncat >/dev/null\nsleep 30 &\necho $! > child.pid\necho '{\"outputs\": \
-         {\"f\": 1.0}}'\n",
-    );
-    Command::new("chmod").args(["+x", "model.sh"]).current_dir(&d).status().unwrap();
-    write(
-        &d,
-        "o.toml",
-        "name = \"pg\"\n[external]\ncommand = [\"./model.sh\"]\ntimeout_s = 1.0\n[[variables]]\n\
-         key = \"a\"\nlower = 0.0\nupper = 1.0\n[[objectives]]\noutput = \"f\"\n",
-    );
+    let model = "#!/bin/sh\ncat >/dev/null\nsleep 30 &\necho $! > child.pid\n\
+                 echo '{\"outputs\": {\"f\": 1.0}}'\n";
+    script_objective(&d, "pg", model, 1.0);
     let t0 = Instant::now();
-    let (code, out, err) =
-        run(&d, &["evaluate", "o.toml", "--x", "0.5", "--out", "cache", "--json"]);
+    let (code, out, err) = evaluate(&d, "o.toml", "0.5");
     let dt = t0.elapsed();
     assert!(dt < Duration::from_secs(15), "bounded by the time-out: {dt:?}");
     assert_ne!(code, 0, "{out}");
@@ -316,15 +311,9 @@ fn defect_5_time_out_kills_the_process_group_even_when_a_child_holds_stdout() {
 #[test]
 fn defect_6_endless_output_is_capped_with_a_message() {
     let d = tmp("yes");
-    write(
-        &d,
-        "o.toml",
-        "name = \"y\"\n[external]\ncommand = [\"yes\"]\ntimeout_s = 60\n[[variables]]\n\
-         key = \"a\"\nlower = 0.0\nupper = 1.0\n[[objectives]]\noutput = \"f\"\n",
-    );
+    program_objective(&d, ("o.toml", "y"), r#"["yes"]"#, 60.0, "");
     let t0 = Instant::now();
-    let (code, out, err) =
-        run(&d, &["evaluate", "o.toml", "--x", "0.5", "--out", "cache", "--json"]);
+    let (code, out, err) = evaluate(&d, "o.toml", "0.5");
     assert_ne!(code, 0);
     assert!(format!("{out}{err}").contains("16 MiB"), "{out} {err}");
     assert!(t0.elapsed() < Duration::from_secs(30));
@@ -470,7 +459,7 @@ fn defects_11_12_objective_and_study_messages() {
     assert!(err.contains("objective = \"gone.toml\""), "{err}");
     // 12: study --bench 0 is refused.
     let s = study_file(&d, 1, 0.01);
-    let (code, _, err) = run(&d, &["study", s.to_str().unwrap(), "--bench", "0"]);
+    let (code, _, err) = run(&d, &["study", &s, "--bench", "0"]);
     assert_eq!(code, 2);
     assert!(err.contains("--bench 0"), "{err}");
     std::fs::remove_dir_all(&d).ok();
@@ -547,8 +536,7 @@ fn killed_study_resumes_to_the_uninterrupted_result() {
     // Long enough (12 one-second drops: about 1.2 s on 2 idle cores today, and still longer
     // than the latest seeded kill, 354 ms, at 0.08 s per drop) that a kill lands while the
     // study runs on a quiet machine too, not only on a loaded one.
-    let s = study_file(&d, 12, 1.0);
-    let s = s.to_str().unwrap();
+    let s = &study_file(&d, 12, 1.0);
     let (code, _, err) = run(&d, &["study", s, "--out", "ref", "--jobs", "1"]);
     assert_eq!(code, 0, "{err}");
     let reference = rows_without_wall(&d.join("ref/indices.csv"));
