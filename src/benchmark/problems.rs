@@ -406,6 +406,12 @@ pub(crate) mod testkit {
         optimize(p, opt, settings(budget, seed))
     }
 
+    /// `opt` gets within `tolerance` of Branin's `f*` with `budget` evaluations (seed 1).
+    pub fn assert_near_branin_minimum(opt: &dyn Optimizer, budget: usize, tolerance: f64) {
+        let b = best_on(&Branin, opt, budget, 1).best_record().unwrap().f();
+        assert!(b < Branin.f_star() + tolerance, "{}: Branin best {b}", opt.name());
+    }
+
     /// `opt` gets below Branin's target with `branin` evaluations and below `tolerance` on
     /// the default [`Quadratic`] with `quadratic` evaluations (seed 1 both).
     pub fn assert_reaches_branin_and_quadratic(

@@ -252,14 +252,12 @@ impl Optimizer for StochasticRbf {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::best_on;
+    use crate::benchmark::problems::testkit::{assert_near_branin_minimum, best_on};
     use crate::optim::ego::test_problems::*;
 
     #[test]
     fn srbf_solves_branin_and_gramacy() {
-        let r = best_on(&Branin, &StochasticRbf::default(), 80, 1);
-        let b = r.best_record().unwrap().f();
-        assert!(b < 0.397887 + 0.02, "Branin best {b}");
+        assert_near_branin_minimum(&StochasticRbf::default(), 80, 0.02);
         let r = best_on(&Gramacy, &StochasticRbf::default(), 80, 1);
         let b = r.best_record().unwrap();
         assert!(b.feasible && b.f() < 0.76, "Gramacy best {} feasible {}", b.f(), b.feasible);

@@ -221,15 +221,12 @@ impl Optimizer for TrustRegion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmark::problems::testkit::{best_on, Constrained};
-    use crate::optim::ego::test_problems::*;
+    use crate::benchmark::problems::testkit::{assert_near_branin_minimum, best_on, Constrained};
     use crate::optim::Status;
 
     #[test]
     fn converges_on_branin_from_the_centre() {
-        let r = best_on(&Branin, &TrustRegion::default(), 80, 1);
-        let b = r.best_record().unwrap().f();
-        assert!(b < 0.397887 + 1e-3, "best {b}");
+        assert_near_branin_minimum(&TrustRegion::default(), 80, 1e-3);
     }
 
     #[test]
