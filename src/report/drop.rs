@@ -73,13 +73,6 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
     let h = &r.history;
     let t = |s: &Sample| s.t_s;
     let mm = 1e3;
-    let mut files = Vec::new();
-    let mut fig = |name: &str, title: &str, panels: Vec<Panel>, cols: usize| -> io::Result<()> {
-        let p = dir.join(name);
-        write_figure(&p, title, &panels, cols)?;
-        files.push(p);
-        Ok(())
-    };
     // The two-series panels over time: x and y of a displacement (metres, drawn in mm), or
     // the top and the bottom CB's value of one quantity.
     let xy_mm =
@@ -108,150 +101,155 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
             ..Default::default()
         }
     };
-    fig(
-        "orbits.svg",
-        "Rotor orbit relative to the inner race (dashed: CB clearance)",
-        vec![
-            orbit("top CB", |s| s.x_top_m - s.inner_x_top_m, |s| s.y_top_m - s.inner_y_top_m),
-            orbit(
-                "bottom CB",
-                |s| s.x_bottom_m - s.inner_x_bottom_m,
-                |s| s.y_bottom_m - s.inner_y_bottom_m,
-            ),
-        ],
-        2,
-    )?;
-    // Fig. 9: rotor motion at the CBs.
-    fig(
-        "rotor-motion.svg",
-        "Rotor at the CBs (Fig. 9)",
-        vec![
-            xy_mm("top CB", "displacement (mm)", |s| s.x_top_m, |s| s.y_top_m),
-            xy_mm("bottom CB", "displacement (mm)", |s| s.x_bottom_m, |s| s.y_bottom_m),
-        ],
-        2,
-    )?;
-    // Figs. 11-12: races.
-    fig(
-        "races.svg",
-        "Inner and outer races (Figs. 11-12)",
-        vec![
-            xy_mm("top inner race", "mm", |s| s.inner_x_top_m, |s| s.inner_y_top_m),
-            xy_mm("bottom inner race", "mm", |s| s.inner_x_bottom_m, |s| s.inner_y_bottom_m),
-            xy_mm("top outer race", "mm", |s| s.outer_x_top_m, |s| s.outer_y_top_m),
-            xy_mm("bottom outer race", "mm", |s| s.outer_x_bottom_m, |s| s.outer_y_bottom_m),
-        ],
-        2,
-    )?;
-    // Fig. 13: spin speeds and whirl.
-    fig(
-        "speeds-whirl.svg",
-        "Spin speeds and whirl rates (Fig. 13; negative whirl = backward)",
-        vec![
-            Panel::new("rotor spin", "t (s)", "rpm").with(series(
-                h,
-                "shaft",
-                |s| s.shaft_speed_rpm,
-                t,
-            )),
-            top_bottom(
-                "inner race spin",
-                "rpm",
-                |s| s.race_speed_top_rpm,
-                |s| s.race_speed_bottom_rpm,
-            ),
-            Panel::new("whirl rate, top CB", "t (s)", "rpm").with(series(
-                h,
-                "",
-                |s| s.whirl_top_rpm,
-                t,
-            )),
-            Panel::new("whirl rate, bottom CB", "t (s)", "rpm").with(series(
-                h,
-                "",
-                |s| s.whirl_bottom_rpm,
-                t,
-            )),
-        ],
-        2,
-    )?;
-    // Fig. 14: contact forces.
-    fig(
-        "contact-forces.svg",
-        "Contact forces (Fig. 14)",
-        vec![
-            top_bottom("normal force", "N", |s| s.normal_force_top_n, |s| s.normal_force_bottom_n),
-            top_bottom(
-                "friction force",
-                "N",
-                |s| s.friction_force_top_n,
-                |s| s.friction_force_bottom_n,
-            ),
-            top_bottom(
-                "radial impulse (Fig. 15)",
-                "N s",
-                |s| s.radial_impulse_top_ns,
-                |s| s.radial_impulse_bottom_ns,
-            ),
-            Panel::new("contact angle", "t (s)", "deg")
-                .with(series(h, "top", |s| s.alpha_top_deg, t).styled(Style::Points))
-                .with(series(h, "bottom", |s| s.alpha_bottom_deg, t).styled(Style::Points)),
-        ],
-        2,
-    )?;
-    // Figs. 16-17: power and heat.
-    fig(
-        "power-heat.svg",
-        "Power loss and heat (Figs. 16-17)",
-        vec![
-            Panel::new("power loss", "t (s)", "W")
-                .with(series(h, "drag", |s| s.drag_power_w, t))
-                .with(series(h, "contact", |s| s.contact_power_w, t)),
-            Panel::new("heat", "t (s)", "J")
-                .with(series(h, "drag", |s| s.drag_heat_j, t))
-                .with(series(h, "contact", |s| s.contact_heat_j, t))
-                .with(series(h, "total", |s| s.drag_heat_j + s.contact_heat_j, t)),
-        ],
-        2,
-    )?;
-    // Figs. 19-20: axial.
-    fig(
-        "axial.svg",
-        "Axial motion and force (Figs. 19-20)",
-        vec![
-            Panel::new("axial position (down)", "t (s)", "mm")
-                .with(series(h, "shaft", |s| s.z_shaft_m * mm, t))
-                .with(series(h, "inner race", |s| s.z_inner_m * mm, t))
-                .with(series(h, "outer race", |s| s.z_outer_m * mm, t)),
-            Panel::new("axial contact force", "t (s)", "N").with(series(
-                h,
-                "",
-                |s| s.axial_force_n,
-                t,
-            )),
-        ],
-        2,
-    )?;
-    // Fig. 18: energy balance.
-    fig(
-        "energy.svg",
-        "Energy balance (Fig. 18)",
-        vec![
-            Panel::new("energy", "t (s)", "J")
-                .with(series(h, "rotor energy drop", |s| s.rotor_energy_drop_j, t))
-                .with(
-                    series(h, "accounted (races, springs, dampers, heat)", |s| s.accounted_j, t)
-                        .styled(Style::Dashed),
+    // The figures (file, title, panels), each drawn in two columns.
+    let mut figures: Vec<(&str, &str, Vec<Panel>)> = vec![
+        (
+            "orbits.svg",
+            "Rotor orbit relative to the inner race (dashed: CB clearance)",
+            vec![
+                orbit("top CB", |s| s.x_top_m - s.inner_x_top_m, |s| s.y_top_m - s.inner_y_top_m),
+                orbit(
+                    "bottom CB",
+                    |s| s.x_bottom_m - s.inner_x_bottom_m,
+                    |s| s.y_bottom_m - s.inner_y_bottom_m,
                 ),
-            Panel::new("residual", "t (s)", "J").with(series(
-                h,
-                "",
-                |s| s.rotor_energy_drop_j - s.accounted_j,
-                t,
-            )),
-        ],
-        2,
-    )?;
+            ],
+        ),
+        // Fig. 9: rotor motion at the CBs.
+        (
+            "rotor-motion.svg",
+            "Rotor at the CBs (Fig. 9)",
+            vec![
+                xy_mm("top CB", "displacement (mm)", |s| s.x_top_m, |s| s.y_top_m),
+                xy_mm("bottom CB", "displacement (mm)", |s| s.x_bottom_m, |s| s.y_bottom_m),
+            ],
+        ),
+        // Figs. 11-12: races.
+        (
+            "races.svg",
+            "Inner and outer races (Figs. 11-12)",
+            vec![
+                xy_mm("top inner race", "mm", |s| s.inner_x_top_m, |s| s.inner_y_top_m),
+                xy_mm("bottom inner race", "mm", |s| s.inner_x_bottom_m, |s| s.inner_y_bottom_m),
+                xy_mm("top outer race", "mm", |s| s.outer_x_top_m, |s| s.outer_y_top_m),
+                xy_mm("bottom outer race", "mm", |s| s.outer_x_bottom_m, |s| s.outer_y_bottom_m),
+            ],
+        ),
+        // Fig. 13: spin speeds and whirl.
+        (
+            "speeds-whirl.svg",
+            "Spin speeds and whirl rates (Fig. 13; negative whirl = backward)",
+            vec![
+                Panel::new("rotor spin", "t (s)", "rpm").with(series(
+                    h,
+                    "shaft",
+                    |s| s.shaft_speed_rpm,
+                    t,
+                )),
+                top_bottom(
+                    "inner race spin",
+                    "rpm",
+                    |s| s.race_speed_top_rpm,
+                    |s| s.race_speed_bottom_rpm,
+                ),
+                Panel::new("whirl rate, top CB", "t (s)", "rpm").with(series(
+                    h,
+                    "",
+                    |s| s.whirl_top_rpm,
+                    t,
+                )),
+                Panel::new("whirl rate, bottom CB", "t (s)", "rpm").with(series(
+                    h,
+                    "",
+                    |s| s.whirl_bottom_rpm,
+                    t,
+                )),
+            ],
+        ),
+        // Fig. 14: contact forces.
+        (
+            "contact-forces.svg",
+            "Contact forces (Fig. 14)",
+            vec![
+                top_bottom(
+                    "normal force",
+                    "N",
+                    |s| s.normal_force_top_n,
+                    |s| s.normal_force_bottom_n,
+                ),
+                top_bottom(
+                    "friction force",
+                    "N",
+                    |s| s.friction_force_top_n,
+                    |s| s.friction_force_bottom_n,
+                ),
+                top_bottom(
+                    "radial impulse (Fig. 15)",
+                    "N s",
+                    |s| s.radial_impulse_top_ns,
+                    |s| s.radial_impulse_bottom_ns,
+                ),
+                Panel::new("contact angle", "t (s)", "deg")
+                    .with(series(h, "top", |s| s.alpha_top_deg, t).styled(Style::Points))
+                    .with(series(h, "bottom", |s| s.alpha_bottom_deg, t).styled(Style::Points)),
+            ],
+        ),
+        // Figs. 16-17: power and heat.
+        (
+            "power-heat.svg",
+            "Power loss and heat (Figs. 16-17)",
+            vec![
+                Panel::new("power loss", "t (s)", "W")
+                    .with(series(h, "drag", |s| s.drag_power_w, t))
+                    .with(series(h, "contact", |s| s.contact_power_w, t)),
+                Panel::new("heat", "t (s)", "J")
+                    .with(series(h, "drag", |s| s.drag_heat_j, t))
+                    .with(series(h, "contact", |s| s.contact_heat_j, t))
+                    .with(series(h, "total", |s| s.drag_heat_j + s.contact_heat_j, t)),
+            ],
+        ),
+        // Figs. 19-20: axial.
+        (
+            "axial.svg",
+            "Axial motion and force (Figs. 19-20)",
+            vec![
+                Panel::new("axial position (down)", "t (s)", "mm")
+                    .with(series(h, "shaft", |s| s.z_shaft_m * mm, t))
+                    .with(series(h, "inner race", |s| s.z_inner_m * mm, t))
+                    .with(series(h, "outer race", |s| s.z_outer_m * mm, t)),
+                Panel::new("axial contact force", "t (s)", "N").with(series(
+                    h,
+                    "",
+                    |s| s.axial_force_n,
+                    t,
+                )),
+            ],
+        ),
+        // Fig. 18: energy balance.
+        (
+            "energy.svg",
+            "Energy balance (Fig. 18)",
+            vec![
+                Panel::new("energy", "t (s)", "J")
+                    .with(series(h, "rotor energy drop", |s| s.rotor_energy_drop_j, t))
+                    .with(
+                        series(
+                            h,
+                            "accounted (races, springs, dampers, heat)",
+                            |s| s.accounted_j,
+                            t,
+                        )
+                        .styled(Style::Dashed),
+                    ),
+                Panel::new("residual", "t (s)", "J").with(series(
+                    h,
+                    "",
+                    |s| s.rotor_energy_drop_j - s.accounted_j,
+                    t,
+                )),
+            ],
+        ),
+    ];
     // Will the bearing survive: ball contact stress against the limit, race temperatures.
     let lh = &r.life_history;
     if !lh.is_empty() {
@@ -261,7 +259,7 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
         };
         let (t0, t1) = (lh[0].t_s, lh[lh.len() - 1].t_s);
         let lim = r.life.stress_limit_pa * 1e-9;
-        fig(
+        figures.push((
             "bearing-life.svg",
             "Catcher bearing: highest ball contact stress and race temperature rise",
             vec![
@@ -275,8 +273,13 @@ pub fn write_plots(r: &DropResult, clearance_m: f64, dir: &Path) -> io::Result<V
                     .with(ls("balls, bottom", |s| s.balls_rise_bottom_k, 1.0))
                     .with(ls("outer race, bottom", |s| s.outer_race_rise_bottom_k, 1.0)),
             ],
-            2,
-        )?;
+        ));
+    }
+    let mut files = Vec::new();
+    for (name, title, panels) in figures {
+        let p = dir.join(name);
+        write_figure(&p, title, &panels, 2)?;
+        files.push(p);
     }
     Ok(files)
 }
