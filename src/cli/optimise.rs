@@ -52,12 +52,7 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
             "report": readme.display().to_string(),
         }))?;
     } else {
-        super::print_design_run(
-            &study.spec.name,
-            &o.run,
-            (o.simulations, o.reused),
-            o.wall_seconds,
-        );
+        super::print_design_run(&name, &o.run, (o.simulations, o.reused), o.wall_seconds);
         match best {
             Some(b) => {
                 for (v, x) in p.variables.iter().zip(p.physical(&b.x)) {

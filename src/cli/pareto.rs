@@ -30,12 +30,7 @@ pub fn run(a: ParetoArgs) -> Result<ExitCode, String> {
     if a.json {
         super::print_json(&front_json(&study.problem, &o.run.history, &o.front))?;
     } else {
-        super::print_design_run(
-            &study.spec.name,
-            &o.run,
-            (o.simulations, o.reused),
-            o.wall_seconds,
-        );
+        super::print_design_run(&name, &o.run, (o.simulations, o.reused), o.wall_seconds);
         println!(
             "  front: {} designs, normalised hypervolume {:.4}",
             o.front.len(),
