@@ -16,11 +16,17 @@ fn tmp(name: &str) -> PathBuf {
     common::tmp("study", name)
 }
 
-/// Write a study file (with the reference machine as base) and load it.
-fn study(dir: &Path, body: &str) -> Result<StudySpec, String> {
-    let path = dir.join("s.toml");
+/// Write the study file `s.toml` (with the reference machine as base) into a fresh folder,
+/// load it, and remove the folder.
+fn study(body: &str) -> Result<StudySpec, String> {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = tmp(&format!("spec-{n}"));
+    let path = d.join("s.toml");
     std::fs::write(&path, format!("name = \"s\"\nbase = \"{}\"\n{body}", base())).unwrap();
-    StudySpec::load(&path).map_err(|e| e.to_string())
+    let spec = StudySpec::load(&path).map_err(|e| e.to_string());
+    let _ = std::fs::remove_dir_all(&d);
+    spec
 }
 
 fn value(c: &catcher::study::CaseSpec, key: &str) -> f64 {
@@ -30,9 +36,7 @@ fn value(c: &catcher::study::CaseSpec, key: &str) -> f64 {
 
 #[test]
 fn grid_counts_bounds_and_log_scale() {
-    let d = tmp("grid");
     let s = study(
-        &d,
         r#"
 [grid]
 "support.radial_damping_n_s_per_m" = { from = 876.0, to = 87600.0, count = 5, scale = "log" }
@@ -58,11 +62,9 @@ fn grid_counts_bounds_and_log_scale() {
     assert_eq!(s.cases[0].name, "grid-000");
 }
 
-fn sample(dir: &Path, method: &str, seed: u64) -> StudySpec {
-    study(
-        dir,
-        &format!(
-            r#"
+fn sample(method: &str, seed: u64) -> StudySpec {
+    study(&format!(
+        r#"
 [sample]
 method = "{method}"
 count = 20
@@ -71,15 +73,13 @@ seed = {seed}
 "contact.dynamic_friction" = {{ from = 0.05, to = 0.3 }}
 "support.radial_damping_n_s_per_m" = {{ from = 876.0, to = 87600.0, scale = "log" }}
 "#
-        ),
-    )
+    ))
     .unwrap()
 }
 
 #[test]
 fn lhs_bounds_strata_and_seeds() {
-    let d = tmp("lhs");
-    let a = sample(&d, "lhs", 7);
+    let a = sample("lhs", 7);
     assert_eq!(a.cases.len(), 20);
     let mut strata = Vec::new();
     for c in &a.cases {
@@ -92,17 +92,15 @@ fn lhs_bounds_strata_and_seeds() {
     }
     strata.sort();
     assert_eq!(strata, (0..20).collect::<Vec<_>>());
-    let same = sample(&d, "lhs", 7);
-    let other = sample(&d, "lhs", 8);
+    let same = sample("lhs", 7);
+    let other = sample("lhs", 8);
     assert_eq!(a.cases, same.cases, "same seed, same cases");
     assert_ne!(a.cases, other.cases, "different seed, different cases");
 }
 
 #[test]
 fn sobol_first_points() {
-    let d = tmp("sobol");
     let s = study(
-        &d,
         r#"
 [sample]
 method = "sobol"
@@ -124,27 +122,25 @@ count = 8
         assert_eq!(keys.map(|k| value(c, k)).as_slice(), e.as_slice(), "{}", c.name);
     }
     // Mapped to a range: lo + u (hi - lo).
-    let m = sample(&d, "sobol", 1);
+    let m = sample("sobol", 1);
     assert_eq!(value(&m.cases[1], "contact.dynamic_friction"), 0.05 + 0.5 * 0.25);
-    assert_eq!(m.cases, sample(&d, "sobol", 2).cases, "Sobol does not depend on the seed");
+    assert_eq!(m.cases, sample("sobol", 2).cases, "Sobol does not depend on the seed");
 }
 
 #[test]
 fn study_file_errors_name_file_key_and_value() {
-    let d = tmp("errors");
-    let e = study(&d, "colour = 3\n[[case]]\nname = \"a\"\n").unwrap_err();
+    let e = study("colour = 3\n[[case]]\nname = \"a\"\n").unwrap_err();
     assert!(e.contains("s.toml") && e.contains("colour"), "{e}");
     let e = study(
-        &d,
         "[grid]\n\"support.radial_damping_n_s_per_m\" = { from = -1.0, to = 10.0, count = 3, scale = \"log\" }\n",
     )
     .unwrap_err();
     assert!(e.contains("support.radial_damping_n_s_per_m") && e.contains("-1"), "{e}");
-    let e = study(&d, "[[case]]\nname = \"a\"\n[grid]\n\"x.y\" = [1]\n").unwrap_err();
+    let e = study("[[case]]\nname = \"a\"\n[grid]\n\"x.y\" = [1]\n").unwrap_err();
     assert!(e.contains("exactly one"), "{e}");
-    let e = study(&d, "t_end = -1.0\n[[case]]\nname = \"a\"\n").unwrap_err();
+    let e = study("t_end = -1.0\n[[case]]\nname = \"a\"\n").unwrap_err();
     assert!(e.contains("t_end") && e.contains("-1"), "{e}");
-    let e = study(&d, "[[case]]\nname = \"a\"\n[[case]]\nname = \"a\"\n").unwrap_err();
+    let e = study("[[case]]\nname = \"a\"\n[[case]]\nname = \"a\"\n").unwrap_err();
     assert!(e.contains("case[1].name") && e.contains("same name"), "{e}");
 }
 
@@ -264,7 +260,6 @@ fn constant_cb_stiffness_changes_the_hash_and_is_validated() {
     assert!(r[0].machine.is_ok() && r[1].machine.is_ok());
     assert_ne!(r[0].hash, r[1].hash, "the stiffness is part of the resume key");
     assert_eq!(r[1].cb_stiffness, Some((5e7, 1e7)));
-    let d = tmp("cb");
-    let e = study(&d, "[[case]]\nname = \"a\"\ncb_stiffness = [-1.0, 1e7]\n").unwrap_err();
+    let e = study("[[case]]\nname = \"a\"\ncb_stiffness = [-1.0, 1e7]\n").unwrap_err();
     assert!(e.contains("case[0].cb_stiffness") && e.contains("-1"), "{e}");
 }
