@@ -221,47 +221,24 @@ impl Optimizer for TrustRegion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::ego::test_problems::*;
-    use crate::optim::{optimize, Evaluation, Problem, RunSettings, Status};
+    use crate::benchmark::problems::testkit::{assert_near_branin_minimum, best_on, Constrained};
+    use crate::optim::Status;
 
     #[test]
     fn converges_on_branin_from_the_centre() {
-        let r = optimize(
-            &Branin,
-            &TrustRegion::default(),
-            RunSettings { budget: 80, seed: 1, ..Default::default() },
-        );
-        let b = r.best_record().unwrap().f();
-        assert!(b < 0.397887 + 1e-3, "best {b}");
+        assert_near_branin_minimum(&TrustRegion::default(), 80, 1e-3);
     }
 
     #[test]
     fn constrained_quadratic_stays_feasible_and_converges() {
         // min (x - 1)^2 + (y - 1)^2 s.t. x + y <= 1: optimum (0.5, 0.5).
-        struct Q;
-        impl Problem for Q {
-            fn name(&self) -> String {
-                "q".into()
-            }
-            fn bounds(&self) -> Vec<(f64, f64)> {
-                vec![(-2.0, 2.0); 2]
-            }
-            fn n_constraints(&self) -> usize {
-                1
-            }
-            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-                Ok(Evaluation {
-                    objectives: vec![(x[0] - 1.0).powi(2) + (x[1] - 1.0).powi(2)],
-                    constraints: vec![x[0] + x[1] - 1.0],
-                    ..Default::default()
-                })
-            }
-        }
-        let r = optimize(
-            &Q,
-            &TrustRegion::default(),
-            RunSettings { budget: 60, seed: 1, ..Default::default() },
-        );
+        const Q: Constrained = Constrained {
+            name: "q",
+            bounds: &[(-2.0, 2.0); 2],
+            n_constraints: 1,
+            f: |x| Ok(((x[0] - 1.0).powi(2) + (x[1] - 1.0).powi(2), vec![x[0] + x[1] - 1.0])),
+        };
+        let r = best_on(&Q, &TrustRegion::default(), 60, 1);
         let b = r.best_record().unwrap();
         assert!(b.feasible && (b.f() - 0.5).abs() < 1e-3, "best {} at {:?}", b.f(), b.x);
         assert!(r.status == Status::Converged || r.history.records.len() == 60);
