@@ -101,3 +101,45 @@ mod tests {
         );
     }
 }
+
+/// An output's axis label with its unit in parentheses, read from the name's unit suffix (the
+/// project's naming rule: `peak_radial_force_n` -> `peak_radial_force_n (N)`); a name without
+/// a known suffix is returned as it is. Longer suffixes are tried first (`_ns` before `_n`).
+pub fn with_unit(output: &str) -> String {
+    const SUFFIXES: [(&str, &str); 12] = [
+        ("_n_s_per_m", "N s/m"),
+        ("_percent", "%"),
+        ("_rpm", "rpm"),
+        ("_ns", "N s"),
+        ("_mm", "mm"),
+        ("_pa", "Pa"),
+        ("_n", "N"),
+        ("_j", "J"),
+        ("_w", "W"),
+        ("_k", "K"),
+        ("_s", "s"),
+        ("_m", "m"),
+    ];
+    match SUFFIXES.iter().find(|(s, _)| output.ends_with(s)) {
+        Some((_, unit)) => format!("{output} ({unit})"),
+        None => output.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod unit_tests {
+    use super::with_unit;
+
+    #[test]
+    fn axis_labels_carry_the_unit_of_the_names_suffix() {
+        assert_eq!(with_unit("peak_radial_force_n"), "peak_radial_force_n (N)");
+        assert_eq!(with_unit("radial_impulse_ns"), "radial_impulse_ns (N s)");
+        assert_eq!(with_unit("total_heat_j"), "total_heat_j (J)");
+        assert_eq!(with_unit("backward_whirl_rpm"), "backward_whirl_rpm (rpm)");
+        assert_eq!(with_unit("min_air_gap_mm"), "min_air_gap_mm (mm)");
+        assert_eq!(with_unit("max_contact_stress_inner_pa"), "max_contact_stress_inner_pa (Pa)");
+        assert_eq!(with_unit("energy_residual_percent"), "energy_residual_percent (%)");
+        assert_eq!(with_unit("contact_time_fraction"), "contact_time_fraction");
+        assert_eq!(with_unit("loss"), "loss");
+    }
+}

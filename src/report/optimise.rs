@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
 
+use super::format::with_unit;
 use super::plot::{write_figure, Panel, Series, Style};
 use crate::design::optimise::{OptimiseOutcome, OptimiseStudy, Sweep};
 use crate::drop::PI_NAMES;
@@ -95,7 +96,7 @@ fn convergence_figure(study: &OptimiseStudy, o: &OptimiseOutcome, out: &Path) ->
     let feas = by_eval(&|r| r.feasible);
     let infeas = by_eval(&|r| !r.feasible && r.f().is_finite());
     let mut conv =
-        Panel::new(format!("{} by {}", p.spec.name, o.run.optimizer), "evaluation", obj.as_str())
+        Panel::new(format!("{} by {}", p.spec.name, o.run.optimizer), "evaluation", with_unit(obj))
             .with(Series::line("best feasible so far", best).styled(Style::LinePoints))
             .with(Series::points("feasible evaluation", feas))
             .with(Series::points("infeasible evaluation", infeas));
@@ -121,7 +122,7 @@ fn surrogate_figure(study: &OptimiseStudy, o: &OptimiseOutcome, out: &Path) -> i
     let (x_label, x_log) = (model.x_label.clone(), model.x_log);
     let mut panels = vec![model];
     let blank = |title: &str| {
-        let mut panel = Panel::new(title, x_label.clone(), obj.as_str());
+        let mut panel = Panel::new(title, x_label.clone(), with_unit(obj));
         panel.x_log = x_log;
         panel
     };
@@ -156,7 +157,7 @@ fn model_panel(study: &OptimiseStudy, o: &OptimiseOutcome) -> Panel {
     let mut panel = Panel::new(
         "Kriging model of the objective (mean +- 2 sd) and the evaluations",
         xlabel,
-        obj.as_str(),
+        with_unit(obj),
     );
     panel.x_log = v.scale == crate::objective::Scale::Log;
     // The data's range: the +-2 sd band is clipped to it widened by its own size, so that

@@ -8,7 +8,7 @@
 //! and over all feasible designs), its importance from Morris `mu*` on the Kriging models
 //! (see [`crate::design::pareto`]).
 
-use super::format::{format_number, DESIGN_STYLE};
+use super::format::{format_number, with_unit, DESIGN_STYLE};
 use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -221,8 +221,8 @@ fn projections_figure(c: &Ctx, out: &Path) -> io::Result<()> {
                 series,
                 ..Panel::new(
                     format!("{} vs {}", objs[b], objs[a]),
-                    objs[a].as_str(),
-                    objs[b].as_str(),
+                    with_unit(&objs[a]),
+                    with_unit(&objs[b]),
                 )
             });
         }

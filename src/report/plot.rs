@@ -190,7 +190,8 @@ fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
 }
 
 fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> io::Result<()> {
-    let ((x0, x1), (y0, y1)) = bounds(p);
+    let ((x0, x1), y) = bounds(p);
+    let (y0, y1) = legend_headroom(p, (x0, x1), y);
     let mut builder = ChartBuilder::on(area);
     builder
         .caption(&p.title, ("sans-serif", 16))
@@ -390,8 +391,23 @@ where
 /// The corner of the plot where the legend covers the fewest data points: each corner's box
 /// (40 % of the width, 35 % of the height, about what a legend of a few lines takes) is
 /// counted over every series' points; ties go upper right, upper left, lower right, lower
-/// left. So a legend never sits on the curves when a free corner exists.
-fn legend_corner(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+/// left. So a legend never sits on the curves when a free corner exists (and `draw_panel`
+/// makes one when none does).
+fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let counts = corner_counts(p, x, y);
+    let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ][best]
+        .clone()
+}
+
+/// Data points (line segments sampled) in each legend-sized corner box: upper right, upper
+/// left, lower right, lower left.
+fn corner_counts(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> [usize; 4] {
     let (w, h) = ((x1 - x0).max(1e-300), (y1 - y0).max(1e-300));
     let mut counts = [0usize; 4];
     let tx = |x: f64| {
@@ -432,14 +448,18 @@ fn legend_corner(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Serie
             }
         }
     }
-    let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
-    [
-        SeriesLabelPosition::UpperRight,
-        SeriesLabelPosition::UpperLeft,
-        SeriesLabelPosition::LowerRight,
-        SeriesLabelPosition::LowerLeft,
-    ][best]
-        .clone()
+    counts
+}
+
+/// Headroom for the legend: when every corner of the data's bounds holds data (and the panel
+/// has a legend), the y range grows upward so the data fill the lower 62 % of the height and
+/// the upper corners (35 % high) are free.
+fn legend_headroom(p: &Panel, x: (f64, f64), (y0, y1): (f64, f64)) -> (f64, f64) {
+    let named = p.series.iter().any(|s| !s.name.is_empty());
+    if p.square || !named || corner_counts(p, x, (y0, y1)).iter().any(|&c| c == 0) {
+        return (y0, y1);
+    }
+    (y0, y0 + (y1 - y0) / 0.62)
 }
 
 fn short(v: f64) -> String {
@@ -475,6 +495,30 @@ mod tests {
         let ((x0, x1), (y0, y1)) = bounds(&p);
         let c = legend_corner(&p, (x0, x1), (y0, y1));
         assert!(matches!(c, SeriesLabelPosition::LowerRight), "{c:?}");
+    }
+
+    #[test]
+    fn a_panel_with_no_free_corner_gets_headroom_for_its_legend() {
+        // Points in all four corners: the y range grows until the upper corners are free,
+        // and the legend goes there; a panel with a free corner keeps its range.
+        let corners = vec![(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0), (0.5, 0.5)];
+        let p = Panel::new("t", "x", "y").with(Series::points("a", corners));
+        let (x, y) = bounds(&p);
+        assert!(corner_counts(&p, x, y).iter().all(|&c| c > 0));
+        let y2 = legend_headroom(&p, x, y);
+        assert_eq!(y2.0, y.0);
+        assert!(y2.1 > y.1);
+        assert_eq!(corner_counts(&p, x, y2)[..2], [0, 0]);
+        assert!(matches!(legend_corner(&p, x, y2), SeriesLabelPosition::UpperRight));
+        let free =
+            Panel::new("t", "x", "y").with(Series::points("a", vec![(0.0, 0.0), (1.0, 0.2)]));
+        let (x, y) = bounds(&free);
+        assert_eq!(legend_headroom(&free, x, y), y);
+        // Without a legend nothing moves.
+        let unnamed = Panel::new("t", "x", "y")
+            .with(Series::points("", vec![(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]));
+        let (x, y) = bounds(&unnamed);
+        assert_eq!(legend_headroom(&unnamed, x, y), y);
     }
 
     #[test]

@@ -173,7 +173,7 @@ pub fn section(
     let g = &p.spec.objectives[0].output;
     let mut panel = Panel::new(
         format!("ECDF of {g} on the {} fresh samples", pop.samples),
-        g.as_str(),
+        super::format::with_unit(g),
         "fraction of drops <= value",
     );
     for (name, _, r) in &pop.designs {
