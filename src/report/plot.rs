@@ -191,7 +191,8 @@ fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
 
 fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> io::Result<()> {
     let ((x0, x1), y) = bounds(p);
-    let (y0, y1) = legend_headroom(p, (x0, x1), y);
+    let legend = LegendBox::of(p, area.dim_in_pixel());
+    let (y0, y1) = legend_headroom(p, legend, (x0, x1), y);
     let mut builder = ChartBuilder::on(area);
     builder
         .caption(&p.title, ("sans-serif", 16))
@@ -207,10 +208,10 @@ fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel)
             grid: t.grid.iter().map(|v| v.log10()).collect(),
         };
         let mut chart = builder.build_cartesian_2d(xs, y0..y1).map_err(err)?;
-        draw_chart(&mut chart, p, (x0, x1), (y0, y1), &|v: &f64| tick_label(10f64.powf(*v)))
+        draw_chart(&mut chart, p, legend, (x0, x1), (y0, y1), &|v: &f64| tick_label(10f64.powf(*v)))
     } else {
         let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
-        draw_chart(&mut chart, p, (x0, x1), (y0, y1), &|v: &f64| short(*v))
+        draw_chart(&mut chart, p, legend, (x0, x1), (y0, y1), &|v: &f64| short(*v))
     }
 }
 
@@ -305,6 +306,7 @@ pub fn tick_label(v: f64) -> String {
 fn draw_chart<'a, 'b: 'a, X>(
     chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, RangedCoordf64>>,
     p: &Panel,
+    legend: LegendBox,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     fmt_x: &dyn Fn(&f64) -> String,
@@ -378,7 +380,7 @@ where
     if any_legend {
         chart
             .configure_series_labels()
-            .position(legend_corner(p, (x0, x1), (y0, y1)))
+            .position(legend_corner(p, legend, (x0, x1), (y0, y1)))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(200, 200, 200))
             .label_font(("sans-serif", 12))
@@ -393,8 +395,8 @@ where
 /// counted over every series' points; ties go upper right, upper left, lower right, lower
 /// left. So a legend never sits on the curves when a free corner exists (and `draw_panel`
 /// makes one when none does).
-fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
-    let counts = corner_counts(p, x, y);
+fn legend_corner(p: &Panel, b: LegendBox, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let counts = corner_counts(p, b, x, y);
     let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
     [
         SeriesLabelPosition::UpperRight,
@@ -407,7 +409,12 @@ fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition
 
 /// Data points (line segments sampled) in each legend-sized corner box: upper right, upper
 /// left, lower right, lower left.
-fn corner_counts(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> [usize; 4] {
+fn corner_counts(
+    p: &Panel,
+    b: LegendBox,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> [usize; 4] {
     let (w, h) = ((x1 - x0).max(1e-300), (y1 - y0).max(1e-300));
     let mut counts = [0usize; 4];
     let tx = |x: f64| {
@@ -440,7 +447,7 @@ fn corner_counts(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> [usiz
                 continue;
             }
             let (u, v) = ((x - x0) / w, (y - y0) / h);
-            let (left, right, low, high) = (u < 0.4, u > 0.6, v < 0.35, v > 0.65);
+            let (left, right, low, high) = (u < b.w, u > 1.0 - b.w, v < b.h, v > 1.0 - b.h);
             for (k, inside) in
                 [high && right, high && left, low && right, low && left].into_iter().enumerate()
             {
@@ -452,14 +459,46 @@ fn corner_counts(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> [usiz
 }
 
 /// Headroom for the legend: when every corner of the data's bounds holds data (and the panel
-/// has a legend), the y range grows upward so the data fill the lower 62 % of the height and
-/// the upper corners (35 % high) are free.
-fn legend_headroom(p: &Panel, x: (f64, f64), (y0, y1): (f64, f64)) -> (f64, f64) {
+/// has a legend), the y range grows upward so the data stay below the legend's box and the
+/// upper corners are free.
+fn legend_headroom(p: &Panel, b: LegendBox, x: (f64, f64), (y0, y1): (f64, f64)) -> (f64, f64) {
     let named = p.series.iter().any(|s| !s.name.is_empty());
-    if p.square || !named || corner_counts(p, x, (y0, y1)).iter().any(|&c| c == 0) {
+    if p.square || !named || corner_counts(p, b, x, (y0, y1)).iter().any(|&c| c == 0) {
         return (y0, y1);
     }
-    (y0, y0 + (y1 - y0) / 0.62)
+    (y0, y0 + (y1 - y0) / (1.0 - b.h - 0.03))
+}
+
+/// The legend's size as fractions of the plot area: width from its longest label, height from
+/// its number of lines (12 px sans-serif: about 6.6 px a character, 17 px a line, plus the
+/// marker and padding), clamped to 20-60 % (the default, 40 % x 35 %, when the size in pixels
+/// is unknown).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LegendBox {
+    w: f64,
+    h: f64,
+}
+
+impl LegendBox {
+    const DEFAULT: LegendBox = LegendBox { w: 0.4, h: 0.35 };
+
+    fn of(p: &Panel, (width_px, height_px): (u32, u32)) -> LegendBox {
+        let names: Vec<usize> = p
+            .series
+            .iter()
+            .filter(|s| !s.name.is_empty())
+            .map(|s| s.name.chars().count())
+            .collect();
+        // The plot area: the panel less its label areas (70 and 40 px), margins and caption.
+        let (pw, ph) = (f64::from(width_px) - 86.0, f64::from(height_px) - 81.0);
+        if names.is_empty() || pw <= 0.0 || ph <= 0.0 {
+            return Self::DEFAULT;
+        }
+        let longest = names.iter().copied().max().unwrap_or(0) as f64;
+        let w = (40.0 + 6.6 * longest) / pw;
+        let h = (12.0 + 17.0 * names.len() as f64) / ph;
+        LegendBox { w: w.clamp(0.2, 0.6), h: h.clamp(0.2, 0.6) }
+    }
 }
 
 fn short(v: f64) -> String {
@@ -478,12 +517,18 @@ mod tests {
             (0..=100).map(|i| (i as f64, (i as f64 / 100.0).powi(3))).collect();
         let p = Panel::new("t", "x", "y").with(Series::line("a", pts));
         let ((x0, x1), (y0, y1)) = bounds(&p);
-        assert!(matches!(legend_corner(&p, (x0, x1), (y0, y1)), SeriesLabelPosition::UpperLeft));
+        assert!(matches!(
+            legend_corner(&p, LegendBox::DEFAULT, (x0, x1), (y0, y1)),
+            SeriesLabelPosition::UpperLeft
+        ));
         // Falling curve: the upper left is taken, the upper right free.
         let pts: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, 1.0 - i as f64 / 100.0)).collect();
         let p = Panel::new("t", "x", "y").with(Series::line("a", pts));
         let ((x0, x1), (y0, y1)) = bounds(&p);
-        assert!(matches!(legend_corner(&p, (x0, x1), (y0, y1)), SeriesLabelPosition::UpperRight));
+        assert!(matches!(
+            legend_corner(&p, LegendBox::DEFAULT, (x0, x1), (y0, y1)),
+            SeriesLabelPosition::UpperRight
+        ));
         // A two-point limit line along the top keeps the legend off the top corners (and a
         // short floor line off the lower left): the lower right is the free one.
         let noise: Vec<(f64, f64)> =
@@ -493,8 +538,23 @@ mod tests {
             .with(Series::line("limit", vec![(0.0, 1.0), (100.0, 1.0)]))
             .with(Series::line("floor", vec![(0.0, 0.0), (40.0, 0.0)]));
         let ((x0, x1), (y0, y1)) = bounds(&p);
-        let c = legend_corner(&p, (x0, x1), (y0, y1));
+        let c = legend_corner(&p, LegendBox::DEFAULT, (x0, x1), (y0, y1));
         assert!(matches!(c, SeriesLabelPosition::LowerRight), "{c:?}");
+    }
+
+    #[test]
+    fn the_legend_box_grows_with_its_longest_label_and_its_lines() {
+        let short = Panel::new("t", "x", "y").with(Series::points("a", vec![(0.0, 0.0)]));
+        let long = Panel::new("t", "x", "y")
+            .with(Series::points("front (non-dominated in all objectives)", vec![(0.0, 0.0)]))
+            .with(Series::points("knee", vec![(0.0, 0.0)]))
+            .with(Series::points("dominated feasible", vec![(0.0, 0.0)]));
+        let (s, l) = (LegendBox::of(&short, (600, 400)), LegendBox::of(&long, (600, 400)));
+        assert_eq!(s, LegendBox { w: 0.2, h: 0.2 });
+        assert!(l.w > 0.5 && l.h >= s.h, "{l:?}");
+        // Three lines in a short panel take half its height.
+        assert!(LegendBox::of(&long, (600, 200)).h > 0.5);
+        assert_eq!(LegendBox::of(&long, (50, 50)), LegendBox::DEFAULT);
     }
 
     #[test]
@@ -504,21 +564,24 @@ mod tests {
         let corners = vec![(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0), (0.5, 0.5)];
         let p = Panel::new("t", "x", "y").with(Series::points("a", corners));
         let (x, y) = bounds(&p);
-        assert!(corner_counts(&p, x, y).iter().all(|&c| c > 0));
-        let y2 = legend_headroom(&p, x, y);
+        assert!(corner_counts(&p, LegendBox::DEFAULT, x, y).iter().all(|&c| c > 0));
+        let y2 = legend_headroom(&p, LegendBox::DEFAULT, x, y);
         assert_eq!(y2.0, y.0);
         assert!(y2.1 > y.1);
-        assert_eq!(corner_counts(&p, x, y2)[..2], [0, 0]);
-        assert!(matches!(legend_corner(&p, x, y2), SeriesLabelPosition::UpperRight));
+        assert_eq!(corner_counts(&p, LegendBox::DEFAULT, x, y2)[..2], [0, 0]);
+        assert!(matches!(
+            legend_corner(&p, LegendBox::DEFAULT, x, y2),
+            SeriesLabelPosition::UpperRight
+        ));
         let free =
             Panel::new("t", "x", "y").with(Series::points("a", vec![(0.0, 0.0), (1.0, 0.2)]));
         let (x, y) = bounds(&free);
-        assert_eq!(legend_headroom(&free, x, y), y);
+        assert_eq!(legend_headroom(&free, LegendBox::DEFAULT, x, y), y);
         // Without a legend nothing moves.
         let unnamed = Panel::new("t", "x", "y")
             .with(Series::points("", vec![(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]));
         let (x, y) = bounds(&unnamed);
-        assert_eq!(legend_headroom(&unnamed, x, y), y);
+        assert_eq!(legend_headroom(&unnamed, LegendBox::DEFAULT, x, y), y);
     }
 
     #[test]
