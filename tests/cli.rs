@@ -153,12 +153,10 @@ fn evaluate_json_on_fresh_samples_has_the_documented_keys() {
     )
     .unwrap()
     .replace(
-        "machine = \"../studies/reference-machine.toml\"",
-        &format!(
-            "machine = \"{}/studies/reference-machine.toml\"\nt_end = 0.012",
-            env!("CARGO_MANIFEST_DIR")
-        ),
+        "machine = \"../studies/",
+        &format!("t_end = 0.012\nmachine = \"{}/studies/", env!("CARGO_MANIFEST_DIR")),
     );
+    assert!(text.contains("t_end = 0.012"), "the objective file names its machine elsewhere");
     let obj = dir.join("o.toml");
     std::fs::write(&obj, text).unwrap();
     let o = obj.to_str().unwrap();
