@@ -463,7 +463,7 @@ fn corner_counts(
 /// upper corners are free.
 fn legend_headroom(p: &Panel, b: LegendBox, x: (f64, f64), (y0, y1): (f64, f64)) -> (f64, f64) {
     let named = p.series.iter().any(|s| !s.name.is_empty());
-    if p.square || !named || corner_counts(p, b, x, (y0, y1)).iter().any(|&c| c == 0) {
+    if p.square || !named || corner_counts(p, b, x, (y0, y1)).contains(&0) {
         return (y0, y1);
     }
     (y0, y0 + (y1 - y0) / (1.0 - b.h - 0.03))
