@@ -1,6 +1,7 @@
 //! Gauss-Newton statistics at a calibration's optimum.
 //!
-//! With `r(u)` the weighted log residuals `sqrt(w_i) ln(y_i / m_i)` of the fit cells and `u`
+//! With `r(u)` the weighted residuals `sqrt(w_i) r_i` of the fit cells (`r_i = ln(y_i / m_i)`,
+//! or `(y_i - m_i) / scale_i` for a linear row: [`super::residual::Residual`]) and `u`
 //! the parameters on their unit box (log keys: uniform in log10 of the value), the Jacobian
 //! `J = dr/du` is taken by central differences of step `h` (one-sided at a bound). The
 //! linearised least-squares theory (e.g. Bates and Watts, *Nonlinear Regression Analysis and
@@ -29,7 +30,7 @@ use super::Calibration;
 pub struct Analysis {
     /// Fit cells n.
     pub cells: usize,
-    /// Residual standard deviation s (of the weighted log residuals).
+    /// Residual standard deviation s (of the weighted residuals).
     pub residual_sigma: f64,
     /// Standard error of each parameter on its unit box (inf: not identifiable).
     pub std_error_unit: Vec<f64>,

@@ -17,7 +17,7 @@
 //! the start and at the optimum: they can never enter the loss.
 //!
 //! At the optimum, [`gauss_newton`] gives the standard errors, the correlation matrix and the
-//! singular values of the Jacobian of the weighted log residuals (central finite
+//! singular values of the Jacobian of the weighted residuals (central finite
 //! differences on the unit box) and the identifiability verdict; [`report`] writes the
 //! folder. Weight-0 rows (e.g. the paper's PIs 13/14, whose sign flips) are reported, never
 //! fitted, and may have any sign.

@@ -161,7 +161,7 @@ fn intro(s: &mut String, cal: &Calibration, o: &Outcome, command: &str) {
     let _ = writeln!(s, "## Regenerate\n\n```sh\n{command}\n```\n");
     let _ = writeln!(
         s,
-        "Optimiser `{}`, budget {}, seed {}, loss `{}` (sum of weight x ln(simulated / measured)^2 over the fit cells). \
+        "Optimiser `{}`, budget {}, seed {}, loss `{}` (sum of weight x residual^2 over the fit cells, the residual ln(simulated / measured) unless the row is linear). \
          {} evaluations ({} replayed from an earlier history), {} drops simulated in this run, {} answered from the cache; \
          status {}. Wall time {:.1} s ({:.1} s optimising, the rest the start/optimum of every case and the Jacobian), \
          on a shared 2-core machine.\n",
@@ -231,7 +231,7 @@ fn identifiability_section(s: &mut String, cal: &Calibration, o: &Outcome) {
     let _ = writeln!(s, "## Identifiability (Gauss-Newton at the optimum)\n");
     let _ = writeln!(
         s,
-        "Central-difference Jacobian of the {} weighted log residuals on the parameters' unit box (step {}; {} evaluations), residual standard deviation {:.3} (a typical cell is off by a factor exp({:.3})).\n",
+        "Central-difference Jacobian of the {} weighted residuals (log ratios; the linear rows above in units of their scale) on the parameters' unit box (step {}; {} evaluations), residual standard deviation {:.3} (a typical log cell is off by a factor exp({:.3})).\n",
         g.cells, cal.spec.jacobian_step, g.evaluations, g.residual_sigma, g.residual_sigma
     );
     for n in &g.notes {
