@@ -12,7 +12,7 @@
 //!   others are re-solved.
 //! * Outside the band the contact slides: `F_t = mu_d F_n sat(v_rel / v_s)` where `v_rel` is
 //!   the full slip velocity at the contact point (spin and whirl terms, from the PL_2
-//!   expression) and `v_s` is `contact.sliding_band_m_per_s` (default 1e-3 m/s). The
+//!   expression) and `v_s` is `contact.sliding_band_m_per_s` (default 3e-3 m/s since simulator r7, 1e-3 before). The
 //!   saturation matters where the whirl terms cancel the spin slip: a rotor rolling around
 //!   the race in backward whirl. There an exact sign flips the force at every step, and a
 //!   tiny `v_s` is a stiff viscous law that forces steps of a few 1e-8 s.

@@ -358,8 +358,12 @@ fn d_face_model() -> String {
 fn default_band() -> f64 {
     1e-4
 }
+/// 3e-3 m/s since simulator r7 (1e-3 before): measured on all 19 paper cases
+/// (`reports/integrator/README.md`, session 5) it halves the violent whirl cases' steps
+/// (I-4 -49 %, I-5 -48 %), keeps the integral PIs within 0.5 % of 1e-3 and moves the whirl
+/// cases' peaks less than the drop phase does; 1e-2 put IV-4's integrals 0.61 % off.
 fn default_slide_band() -> f64 {
-    1e-3
+    3e-3
 }
 fn default_drag_reversal() -> f64 {
     1.0
