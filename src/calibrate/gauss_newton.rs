@@ -20,6 +20,10 @@
 //! error exceeds 0.25 of its unit range (one quarter of its bounds: log keys a factor
 //! `(upper/lower)^0.25`); else *determined*. A singular value below `1e-3 s_max` names its
 //! combination.
+//!
+//! Under a robust loss ([`super::robust`]) the statistics are those of its iteratively
+//! reweighted least-squares form at the optimum: each residual and its Jacobian row are
+//! scaled by `sqrt(rho'((r_i / c)^2))` (1 for the plain sum of squares, which is unchanged).
 
 use serde::Serialize;
 
@@ -75,6 +79,15 @@ pub fn analyse(cal: &Calibration, u: &[f64]) -> Result<Analysis, String> {
             jac[(i, j)] = (b[i] - a[i]) / (hi - lo);
         }
     }
+    let sw: Vec<f64> = r0.iter().map(|r| cal.robust.irls_weight(*r).sqrt()).collect();
+    for (i, w) in sw.iter().enumerate() {
+        if *w != 1.0 {
+            for j in 0..p {
+                jac[(i, j)] *= w;
+            }
+        }
+    }
+    let r0: Vec<f64> = r0.iter().zip(&sw).map(|(r, w)| r * w).collect();
     Ok(stats(
         &jac,
         &r0,

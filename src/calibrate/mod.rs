@@ -26,6 +26,7 @@ pub mod gauss_newton;
 pub mod report;
 pub mod report_residuals;
 pub mod residual;
+pub mod robust;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -102,9 +103,18 @@ pub struct CalibrationSpec {
     /// Points per batch for batch-capable optimisers.
     #[serde(default = "d_batch")]
     pub batch_size: usize,
-    /// The loss: only `"log"` (sum of weight * ln(simulated / measured)^2).
+    /// The loss: only `"log"` (sum of weight * ln(simulated / measured)^2; linear rows as
+    /// their CSV says), taken through `robust`.
     #[serde(default = "d_loss")]
     pub loss: String,
+    /// How each weighted residual enters the loss ([`robust`]): `"none"` (default, the sum of
+    /// squares), `"soft_l1"`, `"cauchy"` or `"huber"`.
+    #[serde(default = "d_robust")]
+    pub robust: String,
+    /// The residual size `c` where a robust form leaves the square (default 0.2: a 22 % miss
+    /// of a log cell). Ignored for `robust = "none"`.
+    #[serde(default = "d_robust_scale")]
+    pub robust_scale: f64,
     /// Simulated time of every drop, s (default each case's `simulation.end_time_s`).
     #[serde(default)]
     pub t_end: Option<f64>,
@@ -142,6 +152,12 @@ fn d_batch() -> usize {
 }
 fn d_loss() -> String {
     "log".into()
+}
+fn d_robust() -> String {
+    "none".into()
+}
+fn d_robust_scale() -> f64 {
+    0.2
 }
 fn d_fd() -> f64 {
     0.02
@@ -193,6 +209,8 @@ pub struct Calibration {
     pub measurements: Vec<Measurement>,
     /// The root machine file of the first case's base chain (for `calibrated-machine.toml`).
     pub root_machine: PathBuf,
+    /// How the residuals enter the loss (`robust`, `robust_scale`).
+    pub robust: robust::RobustLoss,
     cache: CountedCache,
     executor: Option<std::sync::Arc<dyn crate::executor::Executor>>,
 }
@@ -252,6 +270,23 @@ impl Calibration {
         if spec.loss != "log" {
             return Err(ferr(path, "loss", format!("\"{}\"", spec.loss), "only \"log\" is known"));
         }
+        let Some(robust_kind) = robust::RobustKind::parse(&spec.robust) else {
+            return Err(ferr(
+                path,
+                "robust",
+                format!("\"{}\"", spec.robust),
+                format!("unknown robust loss; known: {}", robust::RobustKind::NAMES.join(", ")),
+            ));
+        };
+        if !(spec.robust_scale > 0.0 && spec.robust_scale.is_finite()) {
+            return Err(ferr(
+                path,
+                "robust_scale",
+                spec.robust_scale,
+                "must be a positive, finite residual size (e.g. 0.2)",
+            ));
+        }
+        let robust = robust::RobustLoss { kind: robust_kind, scale: spec.robust_scale };
         spec.optimizer
             .build(false)
             .map_err(|e| ferr(path, "optimizer", format!("\"{}\"", spec.optimizer), e))?;
@@ -306,7 +341,8 @@ impl Calibration {
             }
         }
         resolve_variables(&spec.screen, path, "screen", &cases[0])?;
-        // Starting values: the first case's resolved machine (defaults included).
+        // Starting values: the first case's resolved machine (defaults included; a key the
+        // machine derives when unset, like the face stiffness K_c, starts at its derived value).
         let first = Machine::from_table(cases[0].table.clone(), &cases[0].file)?;
         let resolved = crate::toml_io::parse_table(&first.to_toml(), &cases[0].file)?;
         let initial = spec
@@ -319,6 +355,7 @@ impl Calibration {
                         lookup(&resolved, &p.key)
                             .and_then(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
                     })
+                    .or_else(|| first.derived_value(&p.key))
                     .map(|x| x.clamp(v.lower, v.upper))
                     .unwrap_or_else(|| v.value(0.5))
             })
@@ -358,6 +395,7 @@ impl Calibration {
             cases,
             measurements,
             root_machine,
+            robust,
             cache: CountedCache::memory(),
             executor: None,
         })
@@ -525,7 +563,12 @@ impl Calibration {
     pub fn loss(&self, x: &[f64]) -> Result<(f64, Vec<f64>), String> {
         let sims = self.simulate_cases(x, &[], Some(false))?;
         let r = self.residuals(&sims)?;
-        Ok((r.iter().map(|v| v * v).sum(), r))
+        Ok((self.robust.total(&r), r))
+    }
+
+    /// The loss of a set of outputs (fit cells, through the robust form).
+    pub fn loss_of(&self, sims: &BTreeMap<String, BTreeMap<String, f64>>) -> Result<f64, String> {
+        Ok(self.robust.total(&self.residuals(sims)?))
     }
 }
 
@@ -830,8 +873,8 @@ impl Calibration {
             .collect();
         let initial_outputs = self.simulate_cases(&self.initial, &[], None)?;
         let fitted_outputs = self.simulate_cases(&fitted, &[], None)?;
-        let loss_initial = self.residuals(&initial_outputs)?.iter().map(|r| r * r).sum();
-        let loss_final = self.residuals(&fitted_outputs)?.iter().map(|r| r * r).sum();
+        let loss_initial = self.loss_of(&initial_outputs)?;
+        let loss_final = self.loss_of(&fitted_outputs)?;
         let gn = gauss_newton::analyse(self, &best.x)?;
         Ok(Outcome {
             fitted,
@@ -898,7 +941,7 @@ impl Calibration {
     /// (log keys) or |d ln(output)| across the range (linear keys) over the fit cells.
     pub fn screen(&self) -> Result<Vec<ScreenRow>, String> {
         let base = self.simulate_cases(&self.initial, &[], Some(false))?;
-        let l0: f64 = self.residuals(&base)?.iter().map(|r| r * r).sum();
+        let l0: f64 = self.loss_of(&base)?;
         let vars = resolve_variables(&self.spec.screen, &self.path, "screen", &self.cases[0])?;
         let mut rows = Vec::new();
         for v in &vars {
@@ -906,12 +949,7 @@ impl Calibration {
             for (k, x) in [v.lower, v.upper].into_iter().enumerate() {
                 let sims = self.simulate_cases(&self.initial, &[(v.key.clone(), x)], Some(false));
                 let (l, s) = match sims {
-                    Ok(s) => (
-                        self.residuals(&s)
-                            .map(|r| r.iter().map(|v| v * v).sum())
-                            .unwrap_or(f64::NAN),
-                        s,
-                    ),
+                    Ok(s) => (self.loss_of(&s).unwrap_or(f64::NAN), s),
                     Err(_) => (f64::NAN, BTreeMap::new()),
                 };
                 at[k] = (x, l, s);

@@ -155,13 +155,32 @@ fn readme(cal: &Calibration, o: &Outcome, command: &str) -> String {
     s
 }
 
+/// How the loss sums the residuals, in words.
+fn loss_words(cal: &Calibration) -> String {
+    use super::robust::RobustKind;
+    let c = cal.robust.scale;
+    match cal.robust.kind {
+        RobustKind::None => "sum of weight x residual^2 over the fit cells".into(),
+        k => format!(
+            "robust `{}` with c = {c}: sum over the fit cells of c^2 rho((r / c)^2), r = sqrt(weight) x residual, \
+             so a cell further off than about c pulls less than its square ({})",
+            k.name(),
+            match k {
+                RobustKind::SoftL1 => "rho(z) = 2 (sqrt(1 + z) - 1)",
+                RobustKind::Cauchy => "rho(z) = ln(1 + z)",
+                _ => "rho(z) = z up to 1, 2 sqrt(z) - 1 beyond",
+            }
+        ),
+    }
+}
+
 /// Title, description, the command that regenerates the folder and what the run did.
 fn intro(s: &mut String, cal: &Calibration, o: &Outcome, command: &str) {
     let _ = writeln!(s, "# Calibration: {}\n\n{}\n", cal.spec.name, cal.spec.description);
     let _ = writeln!(s, "## Regenerate\n\n```sh\n{command}\n```\n");
     let _ = writeln!(
         s,
-        "Optimiser `{}`, budget {}, seed {}, loss `{}` (sum of weight x residual^2 over the fit cells, the residual ln(simulated / measured) unless the row is linear). \
+        "Optimiser `{}`, budget {}, seed {}, loss `{}` ({}, the residual ln(simulated / measured) unless the row is linear). \
          {} evaluations ({} replayed from an earlier history), {} drops simulated in this run, {} answered from the cache; \
          status {}. Wall time {:.1} s ({:.1} s optimising, the rest the start/optimum of every case and the Jacobian), \
          on a shared 2-core machine.\n",
@@ -169,6 +188,7 @@ fn intro(s: &mut String, cal: &Calibration, o: &Outcome, command: &str) {
         cal.spec.budget,
         cal.spec.seed,
         cal.spec.loss,
+        loss_words(cal),
         o.evaluations,
         o.replayed,
         cal.simulations(),

@@ -282,3 +282,65 @@ fn trends_section_on_the_papers_own_numbers_holds_the_papers_trends() {
     assert_eq!(rows.len(), trends(&none, &none).len());
     assert!(rows.iter().all(|r| r.split(" | ").nth(3) == Some("n/a")), "{rows:?}");
 }
+
+/// A robust loss keeps an outlier from dragging the fit: twin measurements at a known Palmgren
+/// f0 plus one cell corrupted by x2.5 (a misprint, or a cell the model cannot reach). The sum
+/// of squares lands between the truth and the outlier (a third of the way in ln f0, weights
+/// 2 : 1; measured: f0 = 4.0, the upper bound, for a truth of 3); `soft_l1` with c = 0.02
+/// recovers the truth within 5 % (measured 3.1 %: the outlier's pull is capped at about c). The loss reported is the robust one, and bad `robust` keys name file, field, value.
+#[test]
+fn a_robust_loss_recovers_the_truth_past_an_outlier() {
+    let d = tmp("robust");
+    let f = write_cal(&d, F0, OK_CSV, "");
+    let cal = Calibration::load(&f, None).unwrap();
+    let truth = 3.0;
+    let sims = cal.simulate_cases(&[truth], &[], None).unwrap();
+    let mut csv = String::from("case,output,value,weight\n");
+    for (o, factor, w) in [("drag_heat_j", 1.0, 2), ("max_drag_power_w", 2.5, 1)] {
+        csv += &format!("A,{o},{},{w}\n", sims["A"][o] * factor);
+    }
+    csv += &format!("H,drag_heat_j,{},1\n", sims["H"]["drag_heat_j"]);
+    let fit = |extra: &str| {
+        let f = write_cal(&d, F0, &csv, extra);
+        let cal =
+            Calibration::load(&f, None).unwrap().with_cache_file(&d.join("cache.jsonl")).unwrap();
+        let o = cal.run(None, None).unwrap();
+        let r = cal.residuals(&o.fitted_outputs).unwrap();
+        assert_eq!(o.loss_final.to_bits(), cal.robust.total(&r).to_bits());
+        (o.fitted[0], o.loss_final)
+    };
+    let (plain, _) = fit("");
+    let (robust, loss) = fit("robust = \"soft_l1\"\nrobust_scale = 0.02\n");
+    let (e_plain, e_robust) = ((plain / truth - 1.0).abs(), (robust / truth - 1.0).abs());
+    assert!(e_robust < 0.05, "soft_l1 f0 {robust} vs truth {truth}");
+    assert!(
+        e_plain > 3.0 * e_robust,
+        "squares {plain} should be dragged off: {e_plain} {e_robust}"
+    );
+    // Near the truth only the outlier costs: c^2 2 (sqrt(1 + (ln 2.5 / c)^2) - 1) ~ 0.036.
+    let out = 0.02f64.powi(2) * 2.0 * ((1.0 + (2.5f64.ln() / 0.02).powi(2)).sqrt() - 1.0);
+    assert!(loss > 0.5 * out && loss < 1.5 * out, "{loss} vs {out}");
+    for (extra, needles) in [
+        ("robust = \"tukey\"\n", ["robust = \"tukey\"", "unknown robust loss", "soft_l1"]),
+        ("robust_scale = -1.0\n", ["robust_scale = -1", "positive", "residual size"]),
+    ] {
+        let f = write_cal(&d, F0, OK_CSV, extra);
+        let e = Calibration::load(&f, None).err().expect("an error").to_string();
+        assert!(e.contains("cal.toml") && needles.iter().all(|n| e.contains(n)), "{e}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A key the machine derives when unset (the face stiffness K_c, from the paper's formula)
+/// starts a calibration at its derived value, not at the middle of its box.
+#[test]
+fn an_unset_derived_key_starts_at_its_derived_value() {
+    let d = tmp("derived");
+    let kc = "[[parameters]]\nkey = \"contact.axial_stiffness_n_per_m\"\nlower = 5.0e8\nupper = 5.0e9\nscale = \"log\"\n";
+    let cal = Calibration::load(write_cal(&d, kc, OK_CSV, ""), None).unwrap();
+    let m = cal.machine(0, &[]).unwrap();
+    assert!(m.contact.axial_stiffness_n_per_m.is_none(), "the case leaves K_c to the formula");
+    assert_eq!(cal.initial[0], m.face_stiffness());
+    assert!((cal.initial[0] / 2.601e9 - 1.0).abs() < 1e-3, "{}", cal.initial[0]);
+    let _ = std::fs::remove_dir_all(&d);
+}

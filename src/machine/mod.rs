@@ -127,6 +127,16 @@ impl Machine {
         })
     }
 
+    /// The value a machine key takes when the file leaves it unset and the machine derives it
+    /// (`contact.axial_stiffness_n_per_m`: [`Machine::face_stiffness`]); `None` for any other
+    /// key. A calibration starts such a key here rather than at its box's middle.
+    pub fn derived_value(&self, key: &str) -> Option<f64> {
+        match key {
+            "contact.axial_stiffness_n_per_m" => Some(self.face_stiffness()),
+            _ => None,
+        }
+    }
+
     /// Effective friction radius of the axial face, m: Eq. 13 is `T_za = mu_d r_eff F_cz`
     /// with `r_eff = 2 (r2^3 - r1^3) / (3 (r2^2 - r1^2))`.
     pub fn face_friction_radius(&self) -> f64 {
