@@ -106,9 +106,49 @@ pub fn relative_to(target: &std::path::Path, from: &std::path::Path) -> std::pat
     out
 }
 
+/// `path` with `x/..` pairs and `.` removed, without touching the file system
+/// (`studies/../objectives/a.toml` -> `objectives/a.toml`); a leading `..` stays.
+pub fn lexical_clean(path: &std::path::Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.last() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                Some(Component::RootDir) => {}
+                _ => out.push(c),
+            },
+            _ => out.push(c),
+        }
+    }
+    if out.is_empty() {
+        return std::path::PathBuf::from(".");
+    }
+    out.iter().collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lexical_clean_drops_dot_dot_pairs_only() {
+        use std::path::Path;
+        for (a, b) in [
+            ("studies/../objectives/a.toml", "objectives/a.toml"),
+            ("objectives/../studies/x.toml", "studies/x.toml"),
+            ("./a/./b/../c", "a/c"),
+            ("../a/b", "../a/b"),
+            ("a/../../b", "../b"),
+            ("/a/../../b", "/b"),
+            ("a/..", "."),
+        ] {
+            assert_eq!(lexical_clean(Path::new(a)), Path::new(b), "{a}");
+        }
+    }
 
     #[test]
     fn fnv_known_values() {

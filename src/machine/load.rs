@@ -124,6 +124,30 @@ fn load_chain(
     }
 }
 
+/// The files of `path`'s base chain as [`load_table_with_root`] reads them, `path` first and
+/// the root last; with `root`, the chain's root is replaced by `root` and `root`'s own chain.
+/// Stops at the first file it cannot read (the loader reports that error).
+pub fn base_chain(path: &Path, root: Option<&Path>) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut p = path.to_path_buf();
+    let mut root = root.map(Path::to_path_buf);
+    while out.len() < 64 && !out.contains(&p) {
+        out.push(p.clone());
+        let Ok(t) = crate::toml_io::read_table(&p) else { break };
+        match t.get("base").and_then(|b| b.as_str()) {
+            Some(b) => p = p.parent().unwrap_or(Path::new(".")).join(b),
+            None => match root.take() {
+                Some(r) => {
+                    out.pop();
+                    p = r;
+                }
+                None => break,
+            },
+        }
+    }
+    out
+}
+
 /// Set `key` (dotted path) to `value` (TOML syntax; a bare word is taken as a string).
 pub fn apply_override(
     table: &mut toml::Table,

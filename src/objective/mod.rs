@@ -417,6 +417,13 @@ impl DesignProblem {
         self.variables.iter().zip(x).map(|(v, x)| v.unit(*x)).collect()
     }
 
+    /// The objective's base machine (or case) file as its `machine` key names it, seen from
+    /// the working folder; `None` for an external program.
+    pub fn machine_file(&self) -> Option<PathBuf> {
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        self.spec.machine.as_ref().map(|m| dir.join(m))
+    }
+
     /// The resolved machine of a physical design in a scenario.
     pub fn machine_for(
         &self,

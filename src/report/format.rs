@@ -77,6 +77,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn machine_sentence_names_the_chain_to_its_root_and_the_simulator() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let case = dir.join("studies/paper/../paper/case-I-2.toml");
+        let s = machine_sentence(&case);
+        let clean = crate::util::lexical_clean(&case);
+        assert!(s.starts_with(&format!("Machine `{}` (base chain `", clean.display())), "{s}");
+        assert!(
+            s.contains("case-I-2.toml` -> `") && s.contains("/studies/reference-machine.toml`)"),
+            "{s}"
+        );
+        assert!(
+            s.ends_with(&format!("simulator `{}`.", crate::objective::SIMULATOR_VERSION)),
+            "{s}"
+        );
+        // A root replaced: the chain ends on the given machine (and its own chain).
+        let cal = dir.join("studies/reference-machine-calibrated.toml");
+        let chain = crate::machine::base_chain(&case, Some(&cal));
+        assert_eq!(chain.len(), 3, "{chain:?}");
+        assert_eq!(chain[1], cal);
+        assert!(chain[2].ends_with("reference-machine.toml"), "{chain:?}");
+    }
+
+    #[test]
     fn styles_write_what_each_report_wrote() {
         let t = |v| format_number(v, &TABLE_STYLE);
         assert_eq!([t(9387.4), t(243.66), t(4.344), t(0.1834)], ["9387", "243.7", "4.34", "0.183"]);
@@ -142,4 +165,27 @@ mod unit_tests {
         assert_eq!(with_unit("contact_time_fraction"), "contact_time_fraction");
         assert_eq!(with_unit("loss"), "loss");
     }
+}
+
+/// One sentence naming the machine a run used: the objective's (or study's) machine file, its
+/// base chain down to the root (replaced by `--machine` when one was given) and the simulator
+/// version, so a report says which machine its numbers are of.
+pub fn machine_sentence(machine_file: &std::path::Path) -> String {
+    let root = crate::machine::machine_root();
+    let chain: Vec<String> = crate::machine::base_chain(machine_file, root.as_deref())
+        .iter()
+        .map(|p| format!("`{}`", crate::util::lexical_clean(p).display()))
+        .collect();
+    let via = match chain.len() {
+        0 | 1 => String::new(),
+        _ => format!(" (base chain {})", chain.join(" -> ")),
+    };
+    let over = root.map_or(String::new(), |r| {
+        format!(", its root replaced by `--machine {}`", crate::util::lexical_clean(&r).display())
+    });
+    format!(
+        "Machine {}{via}{over}; simulator `{}`.",
+        chain.first().cloned().unwrap_or_else(|| format!("`{}`", machine_file.display())),
+        crate::objective::SIMULATOR_VERSION
+    )
 }

@@ -262,6 +262,9 @@ fn intro(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome, command: &
         study.spec.seed,
         study.spec.batch_size
     );
+    if let Some(m) = p.machine_file() {
+        let _ = writeln!(md, "{}\n", crate::report::format::machine_sentence(&m));
+    }
     let simulations = o.simulations
         + o.sweep.as_ref().map(|s| s.simulations).unwrap_or(0)
         + o.seed_simulations

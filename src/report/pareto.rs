@@ -353,6 +353,9 @@ fn settings_section(s: &mut String, c: &Ctx) {
     }
     let _ = writeln!(s, "| | |\n|---|---|");
     let _ = writeln!(s, "| objective file | `{}` |", p.path.display());
+    if let Some(m) = p.machine_file() {
+        let _ = writeln!(s, "| machine | {} |", crate::report::format::machine_sentence(&m));
+    }
     let _ = writeln!(
         s,
         "| optimiser | {} (seed {}, batch size {}) |",
