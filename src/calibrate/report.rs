@@ -230,7 +230,9 @@ fn how_well_section(s: &mut String, cal: &Calibration, o: &Outcome) {
         let pct = |x: usize| if a.cells > 0 { 100.0 * x as f64 / a.cells as f64 } else { f64::NAN };
         let _ = writeln!(
             s,
-            "| {name} | {} | {} ({:.0} %) | {} ({:.0} %) | {:.3} | {:.3} |",
+            // One decimal: the thresholds (96 %, 92 %) sit between whole percents
+            // (33 of 36 is 91.7 %, which a whole percent would print as 92 %).
+            "| {name} | {} | {} ({:.1} %) | {} ({:.1} %) | {:.3} | {:.3} |",
             a.cells,
             a.within_30_percent,
             pct(a.within_30_percent),

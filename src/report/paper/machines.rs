@@ -30,10 +30,11 @@ impl MachineRun<'_> {
     }
 }
 
-/// `n of m (p %)`.
+/// `n of m (p %)`, the share to one decimal: the thresholds (96 %, 92 %) sit between
+/// whole percents, and 33 of 36 (91.7 %) must not print as 92 %.
 fn share(a: &Agreement) -> String {
     let pct = 100.0 * a.within_30_percent as f64 / a.cells.max(1) as f64;
-    format!("{} of {} ({pct:.0} %)", a.within_30_percent, a.cells)
+    format!("{} of {} ({pct:.1} %)", a.within_30_percent, a.cells)
 }
 
 /// The section "The reference and the calibrated machine": the agreement with Tables 4-6 per
@@ -146,13 +147,13 @@ mod tests {
         let ln12 = format!("{:.3}", 1.2f64.ln());
         assert_eq!(
             row("Tables 4-6"),
-            format!("| Tables 4-6 | 144 of 180 (80 %) | {ln12} | 180 of 180 (100 %) | 0.000 |")
+            format!("| Tables 4-6 | 144 of 180 (80.0 %) | {ln12} | 180 of 180 (100.0 %) | 0.000 |")
         );
-        assert!(row("Cases I and III (fitted)").contains("144 of 144 (100 %)"), "{md}");
+        assert!(row("Cases I and III (fitted)").contains("144 of 144 (100.0 %)"), "{md}");
         assert_eq!(
             row("Case II (holdout)"),
             format!(
-                "| Case II (holdout) | 0 of 36 (0 %) | {:.3} | 36 of 36 (100 %) | 0.000 |",
+                "| Case II (holdout) | 0 of 36 (0.0 %) | {:.3} | 36 of 36 (100.0 %) | 0.000 |",
                 2f64.ln()
             )
         );
