@@ -90,8 +90,10 @@ fn fit_csv(cal: &Calibration, o: &Outcome) -> String {
     csv
 }
 
-/// `parity.svg`: simulated against measured on log10 axes, with the ±30 % bands, fit and
-/// holdout cells before and after.
+/// `parity.svg`: simulated against measured on log axes (ticks at 1, 2, 5 x 10^k, each cell
+/// in its output's own unit), with the parity line and the ±30 % bands, fit and holdout
+/// cells before and after. Cells at or below zero (a closed air gap) cannot sit on a log
+/// axis and are left out of the plot (the README's tables list them).
 fn parity_figure(cal: &Calibration, o: &Outcome, dir: &Path) -> std::io::Result<()> {
     let pts = |outs: &Outputs, holdout: bool| -> Vec<(f64, f64)> {
         cal.measurements
@@ -99,46 +101,56 @@ fn parity_figure(cal: &Calibration, o: &Outcome, dir: &Path) -> std::io::Result<
             .filter(|m| m.holdout == holdout && m.weight > 0.0)
             .filter_map(|m| {
                 let s = get(outs, &m.case, &m.output);
-                (s > 0.0).then(|| (m.value.log10(), s.log10()))
+                (s > 0.0 && m.value > 0.0).then_some((m.value, s))
             })
             .collect()
     };
-    let all: Vec<f64> =
-        cal.measurements.iter().filter(|m| m.weight > 0.0).map(|m| m.value.log10()).collect();
+    let all: Vec<f64> = cal
+        .measurements
+        .iter()
+        .filter(|m| m.weight > 0.0 && m.value > 0.0)
+        .map(|m| m.value)
+        .collect();
     let (lo, hi) =
         all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
     let band = |f: f64| {
-        Series::line(format!("x{f}"), vec![(lo, lo + f.log10()), (hi, hi + f.log10())])
-            .styled(Style::Dashed)
+        Series::line(format!("x{f}"), vec![(lo, lo * f), (hi, hi * f)]).styled(Style::Dashed)
     };
-    let parity = Panel::new("simulated vs measured (log10)", "log10 measured", "log10 simulated")
-        .with(Series::line("parity", vec![(lo, lo), (hi, hi)]))
-        .with(band(1.3))
-        .with(band(0.7))
-        .with(Series::points("fit, before", pts(&o.initial_outputs, false)))
-        .with(Series::points("fit, after", pts(&o.fitted_outputs, false)))
-        .with(Series::points("holdout, before", pts(&o.initial_outputs, true)))
-        .with(Series::points("holdout, after", pts(&o.fitted_outputs, true)));
+    let mut parity = Panel::new(
+        "simulated vs measured, every fitted output",
+        "measured (the output's unit: N, N s, rpm, W, J, mm)",
+        "simulated (same unit)",
+    )
+    .with(Series::line("parity", vec![(lo, lo), (hi, hi)]))
+    .with(band(1.3))
+    .with(band(0.7))
+    .with(Series::points("fit, before", pts(&o.initial_outputs, false)))
+    .with(Series::points("fit, after", pts(&o.fitted_outputs, false)))
+    .with(Series::points("holdout, before", pts(&o.initial_outputs, true)))
+    .with(Series::points("holdout, after", pts(&o.fitted_outputs, true)));
+    parity.x_log = true;
+    parity.y_log = true;
     write_figure(&dir.join("parity.svg"), &cal.spec.name, &[parity], 1)
 }
 
-/// `loss.svg`: every evaluation's loss and the best so far (log10).
+/// `loss.svg`: every evaluation's loss and the best so far, on a log loss axis.
 fn loss_figure(cal: &Calibration, o: &Outcome, dir: &Path) -> std::io::Result<()> {
     let mut best = f64::INFINITY;
     let mut hist = Vec::new();
     let mut best_h = Vec::new();
     for (i, l) in o.loss_history.iter().enumerate() {
         if l.is_finite() && *l > 0.0 {
-            hist.push(((i + 1) as f64, l.log10()));
+            hist.push(((i + 1) as f64, *l));
             best = best.min(*l);
         }
         if best.is_finite() {
-            best_h.push(((i + 1) as f64, best.log10()));
+            best_h.push(((i + 1) as f64, best));
         }
     }
-    let loss = Panel::new("loss history", "evaluation", "log10 loss")
+    let mut loss = Panel::new("loss history", "evaluation (number)", "loss (dimensionless)")
         .with(Series::points("evaluation", hist))
         .with(Series::line("best so far", best_h));
+    loss.y_log = true;
     write_figure(&dir.join("loss.svg"), &cal.spec.name, &[loss], 1)
 }
 

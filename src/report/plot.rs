@@ -61,6 +61,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Logarithmic x axis.
     pub x_log: bool,
+    /// Logarithmic y axis (points with y <= 0 are left out, as on a log x axis).
+    pub y_log: bool,
     /// Same scale on both axes, symmetric about 0 (orbit plots).
     pub square: bool,
     /// Circles of these radii about the origin (clearance circles).
@@ -190,6 +192,21 @@ fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
 }
 
 fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> io::Result<()> {
+    // A log y axis is drawn as a linear axis over log10(y) with ticks at 1, 2, 5 x 10^k in
+    // data units: the panel's y values are mapped once here, so bounds, legend placement
+    // and headroom all work in the axis' own coordinates.
+    let mapped;
+    let p = if p.y_log {
+        let mut q = p.clone();
+        for s in &mut q.series {
+            s.points =
+                s.points.iter().filter(|(_, y)| *y > 0.0).map(|&(x, y)| (x, y.log10())).collect();
+        }
+        mapped = q;
+        &mapped
+    } else {
+        p
+    };
     let ((x0, x1), y) = bounds(p);
     let legend = LegendBox::of(p, area.dim_in_pixel());
     let (y0, y1) = legend_headroom(p, legend, (x0, x1), y);
@@ -199,19 +216,43 @@ fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel)
         .margin(8)
         .x_label_area_size(40)
         .y_label_area_size(70);
-    if p.x_log {
-        // Ticks at 1, 2, 5 x 10^k (or decades) in data units, placed on the log10 axis.
-        let t = log_ticks(10f64.powf(x0), 10f64.powf(x1), MAX_LOG_LABELS);
-        let xs = LogAxis {
-            inner: (x0..x1).into(),
-            labels: t.labels.iter().map(|v| v.log10()).collect(),
-            grid: t.grid.iter().map(|v| v.log10()).collect(),
-        };
-        let mut chart = builder.build_cartesian_2d(xs, y0..y1).map_err(err)?;
-        draw_chart(&mut chart, p, legend, (x0, x1), (y0, y1), &|v: &f64| tick_label(10f64.powf(*v)))
-    } else {
-        let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
-        draw_chart(&mut chart, p, legend, (x0, x1), (y0, y1), &|v: &f64| short(*v))
+    let log_fmt = |v: &f64| tick_label(10f64.powf(*v));
+    let lin_fmt = |v: &f64| short(*v);
+    let fx: &TickFormat = if p.x_log { &log_fmt } else { &lin_fmt };
+    let fy: &TickFormat = if p.y_log { &log_fmt } else { &lin_fmt };
+    let b = ((x0, x1), (y0, y1));
+    match (p.x_log, p.y_log) {
+        (true, true) => {
+            let mut c =
+                builder.build_cartesian_2d(log_axis(x0, x1), log_axis(y0, y1)).map_err(err)?;
+            draw_chart(&mut c, p, legend, b, fx, fy)
+        }
+        (true, false) => {
+            let mut c = builder.build_cartesian_2d(log_axis(x0, x1), y0..y1).map_err(err)?;
+            draw_chart(&mut c, p, legend, b, fx, fy)
+        }
+        (false, true) => {
+            let mut c = builder.build_cartesian_2d(x0..x1, log_axis(y0, y1)).map_err(err)?;
+            draw_chart(&mut c, p, legend, b, fx, fy)
+        }
+        (false, false) => {
+            let mut c = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+            draw_chart(&mut c, p, legend, b, fx, fy)
+        }
+    }
+}
+
+/// A tick label formatter: axis coordinate to text.
+type TickFormat = dyn Fn(&f64) -> String;
+
+/// The log10 axis over `[v0, v1]` (in log10 units): ticks at 1, 2, 5 x 10^k (or decades) in
+/// data units, placed on the log10 scale.
+fn log_axis(v0: f64, v1: f64) -> LogAxis {
+    let t = log_ticks(10f64.powf(v0), 10f64.powf(v1), MAX_LOG_LABELS);
+    LogAxis {
+        inner: (v0..v1).into(),
+        labels: t.labels.iter().map(|v| v.log10()).collect(),
+        grid: t.grid.iter().map(|v| v.log10()).collect(),
     }
 }
 
@@ -302,17 +343,19 @@ pub fn tick_label(v: f64) -> String {
     }
 }
 
-/// Mesh, series and legend of one panel, on either kind of x axis.
-fn draw_chart<'a, 'b: 'a, X>(
-    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, RangedCoordf64>>,
+/// Mesh, series and legend of one panel, on either kind of axis (a log y axis arrives with
+/// its y values already in log10, see `draw_panel`).
+fn draw_chart<'a, 'b: 'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
     p: &Panel,
     legend: LegendBox,
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
-    fmt_x: &dyn Fn(&f64) -> String,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    fmt_x: &TickFormat,
+    fmt_y: &TickFormat,
 ) -> io::Result<()>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let log = p.x_log;
     chart
@@ -320,7 +363,7 @@ where
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
         .x_label_formatter(fmt_x)
-        .y_label_formatter(&|v| short(*v))
+        .y_label_formatter(fmt_y)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(err)?;
@@ -633,5 +676,38 @@ mod tests {
             Panel::new("t", "x (s)", "y (N)").with(Series::line("a", vec![(0.0, 1.0), (1.0, 2.0)]));
         let svg = render_figure("fig", &[p], 1).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("x (s)") && svg.contains("y (N)"));
+    }
+
+    /// The tick labels of a rendered figure (the text of every `<text>` element).
+    fn texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| Some(t.split_once('>')?.1.split_once("</text>")?.0.trim().to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn a_log_y_axis_labels_data_values_and_drops_non_positive_points() {
+        // y from 1 to 1e4 over four decades: labels in data units (10, 100, 1000), never the
+        // log10 exponents (1, 2, 3) a log10-of-the-data plot would print.
+        let pts = vec![(1.0, 1.0), (2.0, 10.0), (3.0, 100.0), (4.0, 1e4), (5.0, 0.0), (6.0, -3.0)];
+        let mut p = Panel::new("t", "x (s)", "y (N)").with(Series::points("a", pts.clone()));
+        p.y_log = true;
+        let t = texts(&render_figure("fig", &[p.clone()], 1).unwrap());
+        for want in ["10", "100", "1000"] {
+            assert!(t.iter().any(|s| s == want), "{want} not among {t:?}");
+        }
+        // The same data on a linear axis labels 0 .. 10000 in linear steps, no 1000-decade.
+        let mut lin = p.clone();
+        lin.y_log = false;
+        let tl = texts(&render_figure("fig", &[lin], 1).unwrap());
+        assert!(!tl.iter().any(|s| s == "10"), "{tl:?}");
+        // Both axes log: the x ticks are data values too; points at y <= 0 are left out
+        // without breaking the axis (no NaN, no -inf in the SVG).
+        p.x_log = true;
+        let svg = render_figure("fig", &[p], 1).unwrap();
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "non-finite coordinates");
+        let circles = svg.matches("<circle").count();
+        assert!(circles >= 4, "{circles} circles");
     }
 }
