@@ -544,8 +544,27 @@ impl LegendBox {
     }
 }
 
+/// A linear-axis tick label: [`AXIS_STYLE`] without trailing zeros (`20`, `0.95`, `2.5e5`, not
+/// `20.00`, `0.9500`, `2.50e5`): plotters puts ticks on round numbers, so the zeros say
+/// nothing and make the axis harder to read.
 fn short(v: f64) -> String {
-    format_number(v, &AXIS_STYLE)
+    trim_zeros(&format_number(v, &AXIS_STYLE))
+}
+
+/// `12.500` -> `12.5`, `20.00` -> `20`, `2.50e5` -> `2.5e5`, `-0.0` -> `0`; integers and
+/// other text as they are.
+fn trim_zeros(s: &str) -> String {
+    let (mantissa, exponent) = match s.find('e') {
+        Some(i) => s.split_at(i),
+        None => (s, ""),
+    };
+    let m = if mantissa.contains('.') {
+        mantissa.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        mantissa
+    };
+    let m = if m == "-0" { "0" } else { m };
+    format!("{m}{exponent}")
 }
 
 #[cfg(test)]
@@ -676,6 +695,27 @@ mod tests {
             Panel::new("t", "x (s)", "y (N)").with(Series::line("a", vec![(0.0, 1.0), (1.0, 2.0)]));
         let svg = render_figure("fig", &[p], 1).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("x (s)") && svg.contains("y (N)"));
+    }
+
+    #[test]
+    fn linear_tick_labels_carry_no_trailing_zeros() {
+        let cases = [
+            (20.0, "20"),
+            (0.95, "0.95"),
+            (0.2, "0.2"),
+            (-0.05, "-0.05"),
+            (150.0, "150"),
+            (2.5e5, "2.5e5"),
+            (2.0e5, "2e5"),
+            (1e-13, "0"),
+            (1000.0, "1000"),
+            (1.25, "1.25"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(short(v), want, "{v}");
+        }
+        assert_eq!(trim_zeros("-0.000"), "0");
+        assert_eq!(trim_zeros("100"), "100");
     }
 
     /// The tick labels of a rendered figure (the text of every `<text>` element).
