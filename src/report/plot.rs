@@ -158,16 +158,15 @@ pub fn render_figure(title: &str, panels: &[Panel], cols: usize) -> io::Result<S
     Ok(svg)
 }
 
+/// The padded data range of a panel in axis coordinates (`draw_panel` has mapped a log axis).
 fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
-    let tx = |x: f64| if p.x_log { x.log10() } else { x };
     let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
     let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
     for s in &p.series {
         for &(x, y) in &s.points {
-            if !(x.is_finite() && y.is_finite()) || (p.x_log && x <= 0.0) {
+            if !(x.is_finite() && y.is_finite()) {
                 continue;
             }
-            let x = tx(x);
             xs = (xs.0.min(x), xs.1.max(x));
             ys = (ys.0.min(y), ys.1.max(y));
         }
@@ -192,15 +191,22 @@ fn bounds(p: &Panel) -> ((f64, f64), (f64, f64)) {
 }
 
 fn draw_panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> io::Result<()> {
-    // A log y axis is drawn as a linear axis over log10(y) with ticks at 1, 2, 5 x 10^k in
-    // data units: the panel's y values are mapped once here, so bounds, legend placement
-    // and headroom all work in the axis' own coordinates.
+    // A log axis is drawn as a linear axis over log10 of the data with ticks at 1, 2, 5 x
+    // 10^k in data units: the panel's values are mapped once here (a value <= 0 to NaN, which
+    // every later step skips), so bounds, legend placement, headroom and drawing all work in
+    // the axes' own coordinates.
     let mapped;
-    let p = if p.y_log {
+    let p = if p.x_log || p.y_log {
+        let log = |on: bool, v: f64| match (on, v > 0.0) {
+            (false, _) => v,
+            (true, true) => v.log10(),
+            (true, false) => f64::NAN,
+        };
         let mut q = p.clone();
         for s in &mut q.series {
-            s.points =
-                s.points.iter().filter(|(_, y)| *y > 0.0).map(|&(x, y)| (x, y.log10())).collect();
+            for pt in &mut s.points {
+                *pt = (log(p.x_log, pt.0), log(p.y_log, pt.1));
+            }
         }
         mapped = q;
         &mapped
@@ -343,8 +349,8 @@ pub fn tick_label(v: f64) -> String {
     }
 }
 
-/// Mesh, series and legend of one panel, on either kind of axis (a log y axis arrives with
-/// its y values already in log10, see `draw_panel`).
+/// Mesh, series and legend of one panel, on either kind of axis (a log axis arrives with its
+/// values already in log10, see `draw_panel`).
 fn draw_chart<'a, 'b: 'a, X, Y>(
     chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
     p: &Panel,
@@ -357,7 +363,6 @@ where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
-    let log = p.x_log;
     chart
         .configure_mesh()
         .x_desc(p.x_label.as_str())
@@ -379,12 +384,8 @@ where
     let mut any_legend = false;
     for (k, s) in p.series.iter().enumerate() {
         let col = COLORS[k % COLORS.len()];
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log || *x > 0.0))
-            .map(|&(x, y)| (if log { x.log10() } else { x }, y))
-            .collect();
+        let pts: Vec<(f64, f64)> =
+            s.points.iter().filter(|(x, y)| x.is_finite() && y.is_finite()).copied().collect();
         let legend = !s.name.is_empty();
         any_legend |= legend;
         match s.style {
@@ -451,7 +452,7 @@ fn legend_corner(p: &Panel, b: LegendBox, x: (f64, f64), y: (f64, f64)) -> Serie
 }
 
 /// Data points (line segments sampled) in each legend-sized corner box: upper right, upper
-/// left, lower right, lower left.
+/// left, lower right, lower left. In axis coordinates: `draw_panel` has mapped a log axis.
 fn corner_counts(
     p: &Panel,
     b: LegendBox,
@@ -460,24 +461,14 @@ fn corner_counts(
 ) -> [usize; 4] {
     let (w, h) = ((x1 - x0).max(1e-300), (y1 - y0).max(1e-300));
     let mut counts = [0usize; 4];
-    let tx = |x: f64| {
-        if !p.x_log {
-            x
-        } else if x > 0.0 {
-            x.log10()
-        } else {
-            f64::NAN
-        }
-    };
     for s in &p.series {
         // A line covers its segments, not only its vertices: sample each segment too (a
         // two-point limit line across the panel must keep the legend off it).
         let line = !matches!(s.style, Style::Points);
         let mut probes: Vec<(f64, f64)> = Vec::new();
         for (k, &(x, y)) in s.points.iter().enumerate() {
-            let x = tx(x);
             if line && k > 0 {
-                let (xp, yp) = (tx(s.points[k - 1].0), s.points[k - 1].1);
+                let (xp, yp) = s.points[k - 1];
                 for i in 1..16 {
                     let f = i as f64 / 16.0;
                     probes.push((xp + f * (x - xp), yp + f * (y - yp)));
