@@ -117,6 +117,18 @@ fn evaluate_rejects_designs_outside_the_bounds() {
 }
 
 #[test]
+fn calibrate_refuses_an_unknown_robust_override_before_writing_anything() {
+    let out = std::env::temp_dir().join(format!("catcher-robust-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = out.to_str().unwrap();
+    let (code, _, err) =
+        catcher(&["calibrate", "studies/paper-calibration.toml", "--robust", "l2", "--out", o]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--robust l2") && err.contains("unknown robust loss"), "{err}");
+    assert!(!out.exists(), "the refused run created {o}");
+}
+
+#[test]
 fn help_explains_every_command() {
     let (code, out, _) = catcher(&["--help"]);
     assert_eq!(code, 0);

@@ -250,6 +250,24 @@ fn set_key(t: &mut toml::Table, file: &Path, key: &str, v: f64) -> Result<(), Fi
 /// continuous.
 pub const RATIO_FLOOR: f64 = 0.05;
 
+impl CalibrationSpec {
+    /// The same calibration with another robust loss (`catcher calibrate --robust KIND`, to
+    /// compare a robust fit with the plain squares without a copy of the file). The run is
+    /// renamed `NAME-robust-KIND`, so its default output folder, its report's title and its
+    /// calibrated machine's name are never the file's own.
+    pub fn with_robust(mut self, kind: &str) -> Result<Self, String> {
+        if robust::RobustKind::parse(kind).is_none() {
+            return Err(format!(
+                "--robust {kind}: unknown robust loss; known: {}",
+                robust::RobustKind::NAMES.join(", ")
+            ));
+        }
+        self.name = format!("{}-robust-{kind}", self.name);
+        self.robust = kind.to_string();
+        Ok(self)
+    }
+}
+
 impl Calibration {
     /// Load and validate a calibration file (every error names the file, the key and the
     /// value). `machine`: a machine that replaces the root of every case's base chain.

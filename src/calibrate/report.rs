@@ -25,7 +25,12 @@ pub fn relative_path(target: &Path, from: &Path) -> PathBuf {
 pub fn calibrated_machine_toml(cal: &Calibration, o: &Outcome, dir: &Path) -> String {
     let base = relative_path(&cal.root_machine, dir);
     let mut s = String::new();
-    let _ = writeln!(s, "# The machine calibrated by `catcher calibrate {}`:", cal.path.display());
+    let _ = writeln!(
+        s,
+        "# The machine calibrated by `catcher calibrate {}` (run {}):",
+        cal.path.display(),
+        cal.spec.name
+    );
     let _ = writeln!(
         s,
         "# the root machine with the fitted keys (loss {:.4} -> {:.4}).",

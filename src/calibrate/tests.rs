@@ -344,3 +344,22 @@ fn an_unset_derived_key_starts_at_its_derived_value() {
     assert!((cal.initial[0] / 2.601e9 - 1.0).abs() < 1e-3, "{}", cal.initial[0]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_robust_override_renames_the_run_and_refuses_unknown_kinds() {
+    let f = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/paper-calibration.toml");
+    let spec: CalibrationSpec = crate::toml_io::read(&f).expect("reads");
+    assert_eq!((spec.name.as_str(), spec.robust.as_str()), ("paper-calibration", "soft_l1"));
+    let squares = spec.clone().with_robust("none").expect("a known kind");
+    assert_eq!(squares.name, "paper-calibration-robust-none");
+    assert_eq!(squares.robust, "none");
+    // Everything else is the file's: the parameters, cases, budget and seed.
+    assert_eq!(
+        CalibrationSpec { name: spec.name.clone(), robust: spec.robust.clone(), ..squares.clone() },
+        spec
+    );
+    let cal = Calibration::from_spec(squares, &f, None).expect("validates");
+    assert_eq!(cal.robust.kind, robust::RobustKind::None);
+    let e = spec.with_robust("l2").expect_err("unknown kind");
+    assert!(e.contains("--robust l2") && e.contains("soft_l1"), "{e}");
+}

@@ -3,7 +3,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use catcher::calibrate::{report, Calibration};
+use catcher::calibrate::{report, Calibration, CalibrationSpec};
 
 #[derive(Args, Debug)]
 pub struct CalibrateArgs {
@@ -27,11 +27,22 @@ pub struct CalibrateArgs {
     /// array job; the file's [executor] table, else its defaults). Default: the file's.
     #[arg(long, value_enum)]
     executor: Option<super::study::ExecutorArg>,
+    /// Replace the file's `robust` loss for this run: none, soft_l1, cauchy or huber (e.g.
+    /// `--robust none` for the plain squares). The run is named NAME-robust-KIND, so its
+    /// default folder is reports/NAME-robust-KIND/, never the file's own.
+    #[arg(long, value_name = "KIND")]
+    robust: Option<String>,
 }
 
 pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
     let t0 = std::time::Instant::now();
-    let cal = Calibration::load(&a.calibration, a.machine.as_deref())?;
+    let cal = match &a.robust {
+        None => Calibration::load(&a.calibration, a.machine.as_deref())?,
+        Some(kind) => {
+            let spec: CalibrationSpec = catcher::toml_io::read(&a.calibration)?;
+            Calibration::from_spec(spec.with_robust(kind)?, &a.calibration, a.machine.as_deref())?
+        }
+    };
     let out = a.out.clone().unwrap_or_else(|| super::default_out(&cal.spec.name));
     // One run per output folder (issue 12), as for study, optimise and pareto.
     let folder = catcher::design::pipeline::OutputFolder::open(&out)?;
@@ -46,6 +57,9 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode, String> {
     let mut command = format!("cargo run --release -- calibrate {}", a.calibration.display());
     if let Some(m) = &a.machine {
         command.push_str(&format!(" --machine {}", m.display()));
+    }
+    if let Some(kind) = &a.robust {
+        command.push_str(&format!(" --robust {kind}"));
     }
     if a.out.is_some() {
         command.push_str(&format!(" --out {}", out.display()));
