@@ -92,9 +92,22 @@ fn study_with_parts_sweep_seeds_and_robustness_recheck() {
     assert_eq!(bj["objectives"][0]["value"].as_f64(), Some(best.f()));
     assert_eq!(bj["objectives"][0]["statistic"], "value");
     assert_eq!(bj["constraints"][0]["holds"], true);
-    // A rerun is answered from the history and the cache: no new simulation.
-    let (_, again) = OptimiseStudy::load(&s).unwrap().run(&out, None).unwrap();
+    // Every drop's simulation time is in the cache: the README states the cold cost.
+    let cached = std::fs::read_to_string(out.join("cache.jsonl")).unwrap().lines().count();
+    assert_eq!((o.used.drops(), o.used.untimed()), (cached, 0));
+    assert!(o.used.seconds() > 0.0);
+    assert!(text.contains(&format!("This folder's cache holds {cached} drops, which took")));
+    // A rerun is answered from the history and the cache: no new simulation, and the
+    // same recorded cost (not the rerun's own seconds).
+    let (again_study, again) = OptimiseStudy::load(&s).unwrap().run(&out, None).unwrap();
     assert_eq!(again.simulations, 0);
+    assert_eq!(again.used, o.used);
+    let text2 = std::fs::read_to_string(
+        catcher::report::optimise::write(&again_study, &again, &out, "test").unwrap(),
+    )
+    .unwrap();
+    let cost = |t: &str| t.split("This folder's cache holds").nth(1).map(|x| x[..60].to_string());
+    assert_eq!(cost(&text2), cost(&text));
     assert_eq!(again.robustness.unwrap().simulations, 0);
     std::fs::remove_dir_all(&dir).ok();
 }

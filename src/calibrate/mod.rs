@@ -473,9 +473,10 @@ impl Calibration {
             return v;
         }
         self.cache.count_simulations(1);
+        let t0 = std::time::Instant::now();
         let out = crate::objective::simulate_outputs(&m, t_end)
             .map_err(|e| format!("{}: {e}", self.cases[i].name));
-        self.cache.store(&key, &out);
+        self.cache.store(&key, &out, t0.elapsed().as_secs_f64());
         out
     }
 
@@ -523,7 +524,7 @@ impl Calibration {
                     Status::Error { message } => (Err(format!("{name}: {message}")), false),
                 };
                 if cacheable {
-                    self.cache.store(&key, &out);
+                    self.cache.store(&key, &out, r.wall_seconds);
                 }
                 res[j] = Some(out);
             }
@@ -950,6 +951,8 @@ impl Calibration {
             "holdout": self.stats(&o.fitted_outputs, true),
             "evaluations": o.evaluations,
             "simulations": self.simulations(),
+            "cache_drops": self.cache_file_time().drops(),
+            "cache_drop_seconds": self.cache_file_time().seconds(),
             "calibrated_machine": calibrated_machine.display().to_string(),
         })
     }

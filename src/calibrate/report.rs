@@ -200,7 +200,7 @@ fn intro(s: &mut String, cal: &Calibration, o: &Outcome, command: &str) {
         "Optimiser `{}`, budget {}, seed {}, loss `{}` ({}, the residual ln(simulated / measured) unless the row is linear). \
          {} evaluations ({} replayed from an earlier history), {} drops simulated in this run, {} answered from the cache; \
          status {}. Wall time {:.1} s ({:.1} s optimising, the rest the start/optimum of every case and the Jacobian), \
-         on a shared 2-core machine.\n",
+         on a shared 2-core machine.{}\n",
         cal.spec.optimizer,
         cal.spec.budget,
         cal.spec.seed,
@@ -212,7 +212,8 @@ fn intro(s: &mut String, cal: &Calibration, o: &Outcome, command: &str) {
         cal.cache_hits(),
         o.status,
         o.wall_seconds,
-        o.optimise_seconds
+        o.optimise_seconds,
+        cal.cache_file_time().sentence().map(|t| format!(" {t}")).unwrap_or_default()
     );
 }
 

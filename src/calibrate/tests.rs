@@ -241,6 +241,11 @@ fn twin_experiment_recovers_the_truth_and_flags_the_idle_key() {
     {
         assert!(j.get(k).is_some(), "{k}");
     }
+    // The cold cost, from the times the cache recorded (the rerun above simulated nothing).
+    let cached = std::fs::read_to_string(d.join("cache.jsonl")).unwrap().lines().count();
+    assert_eq!(j["cache_drops"].as_u64(), Some(cached as u64));
+    assert!(j["cache_drop_seconds"].as_f64().unwrap() > 0.0);
+    assert!(readme.contains(&format!("This folder's cache holds {cached} drops, which took")));
     assert!(
         j["parameters"]["catcher_bearing.lubricant.drag_viscous_factor"]["std_error"].is_number()
     );

@@ -14,7 +14,8 @@ pub struct CalibrateArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Print {"parameters", "loss", "fit", "holdout", "evaluations", "simulations",
-    /// "calibrated_machine"} as JSON on stdout.
+    /// "cache_drops", "cache_drop_seconds", "calibrated_machine"} as JSON on stdout
+    /// ("cache_drop_seconds": the recorded simulation time of the drops in the folder's cache).
     #[arg(long)]
     json: bool,
     /// Instead of fitting: screen the file's [[screen]] keys one at a time (screening.md).

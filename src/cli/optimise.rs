@@ -13,7 +13,9 @@ pub struct OptimiseArgs {
     study: PathBuf,
     #[command(flatten)]
     run: super::DesignRunArgs,
-    /// Print {"best": {"x", "objectives", "constraints"}, "evaluations", "history_csv"}.
+    /// Print {"best": {"x", "objectives", "constraints"}, "evaluations", "simulations",
+    /// "cache_drops", "cache_drop_seconds", "history_csv", "report"} ("cache_drop_seconds": the
+    /// recorded simulation time of the drops in the folder's cache).
     #[arg(long, display_order = 2)]
     json: bool,
     /// Run on this machine: it replaces the root of every case's base chain (e.g. a
@@ -48,6 +50,8 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
             "best": v,
             "evaluations": o.run.history.records.len(),
             "simulations": o.simulations,
+            "cache_drops": o.used.drops(),
+            "cache_drop_seconds": o.used.seconds(),
             "history_csv": o.history_csv.display().to_string(),
             "report": readme.display().to_string(),
         }))?;

@@ -200,6 +200,9 @@ pub struct OptimiseOutcome {
     pub population: Option<super::population::Population>,
     /// Wall time, s.
     pub wall_seconds: f64,
+    /// The drops the folder's cache holds and their recorded simulation time (every phase
+    /// writes there: for a folder run from an empty cache, the run's cost).
+    pub used: crate::objective::cache::UsedTime,
     /// Files written.
     pub history_csv: PathBuf,
 }
@@ -406,6 +409,7 @@ impl OptimiseStudy {
             let path = out.join("best.json");
             std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
         }
+        let used = crate::objective::cache::UsedTime::of_file(&folder.cache_file());
         let outcome = OptimiseOutcome {
             run,
             simulations,
@@ -418,6 +422,7 @@ impl OptimiseStudy {
             robustness,
             population,
             wall_seconds: t0.elapsed().as_secs_f64(),
+            used,
             history_csv,
         };
         Ok((me, outcome))

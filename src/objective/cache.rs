@@ -34,12 +34,20 @@ struct Line {
     outputs: Option<std::collections::BTreeMap<String, f64>>,
     #[serde(default)]
     error: Option<String>,
+    /// Wall time of the simulation that produced the entry, s (a timing, not a result: it
+    /// is not part of the outcome and never enters a key). Absent in entries written before
+    /// it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    seconds: Option<f64>,
 }
+
+/// One entry in memory: the outcome and, when recorded, how long it took to simulate.
+type Entry = (Outcome, Option<f64>);
 
 /// A persistent cache.
 pub struct Cache {
     path: Option<PathBuf>,
-    map: Mutex<HashMap<String, Outcome>>,
+    map: Mutex<HashMap<String, Entry>>,
     file: Mutex<Option<File>>,
 }
 
@@ -66,8 +74,10 @@ impl Cache {
                     .ok()
                     .and_then(|t| serde_json::from_str::<Line>(t).ok());
                 let v = match parsed {
-                    Some(Line { key, outputs: Some(o), .. }) => (key, Ok(o)),
-                    Some(Line { key, outputs: None, error: Some(e) }) => (key, Err(e)),
+                    Some(Line { key, outputs: Some(o), seconds, .. }) => (key, (Ok(o), seconds)),
+                    Some(Line { key, outputs: None, error: Some(e), seconds }) => {
+                        (key, (Err(e), seconds))
+                    }
                     _ => {
                         bad.push(i + 1);
                         continue;
@@ -118,22 +128,114 @@ impl Cache {
 
     /// Look up a key.
     pub fn get(&self, key: &str) -> Option<Outcome> {
+        self.get_timed(key).map(|e| e.0)
+    }
+
+    /// Look up a key: the outcome and the recorded simulation time, s (`None` for an entry
+    /// written without one).
+    pub fn get_timed(&self, key: &str) -> Option<(Outcome, Option<f64>)> {
         self.map.lock().expect("cache lock").get(key).cloned()
     }
 
-    /// Store an outcome (and append it to the file).
+    /// Store an outcome (and append it to the file), without a simulation time.
     pub fn put(&self, key: &str, v: &Outcome) -> std::io::Result<()> {
+        self.put_timed(key, v, None)
+    }
+
+    /// Store an outcome with the wall time of the simulation that produced it, s (kept in
+    /// the file, so a later run that answers the key from the cache still knows its cost).
+    pub fn put_timed(&self, key: &str, v: &Outcome, seconds: Option<f64>) -> std::io::Result<()> {
+        let seconds = seconds.filter(|s| s.is_finite() && *s >= 0.0);
         let line = match v {
-            Ok(o) => Line { key: key.to_string(), outputs: Some(o.clone()), error: None },
-            Err(e) => Line { key: key.to_string(), outputs: None, error: Some(e.clone()) },
+            Ok(o) => Line { key: key.to_string(), outputs: Some(o.clone()), error: None, seconds },
+            Err(e) => Line { key: key.to_string(), outputs: None, error: Some(e.clone()), seconds },
         };
         let mut text = serde_json::to_string(&line).map_err(std::io::Error::other)?;
         text.push('\n');
         if let Some(f) = self.file.lock().expect("cache file lock").as_mut() {
             crate::lockfile::append_line(f, text.as_bytes())?;
         }
-        self.map.lock().expect("cache lock").insert(key.to_string(), v.clone());
+        self.map.lock().expect("cache lock").insert(key.to_string(), (v.clone(), seconds));
         Ok(())
+    }
+}
+
+/// The drops a cache file holds and the simulation time recorded for them: for a report
+/// folder regenerated from an empty cache, what the run costs, whatever a later rerun's own
+/// wall time is (a rerun answered from the cache takes seconds). Each key counts once.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct UsedTime {
+    /// Every cache key, with its recorded simulation wall time, s (`None`: an entry written
+    /// before times were kept).
+    keys: HashMap<String, Option<f64>>,
+}
+
+impl UsedTime {
+    /// Drops (cache entries, failures included).
+    pub fn drops(&self) -> usize {
+        self.keys.len()
+    }
+
+    /// Sum of their recorded simulation wall times, s (each drop on one thread).
+    pub fn seconds(&self) -> f64 {
+        // Summed in key order, so the figure does not depend on the hash map's order.
+        let mut v: Vec<(&String, f64)> =
+            self.keys.iter().filter_map(|(k, s)| s.map(|s| (k, s))).collect();
+        v.sort_by(|a, b| a.0.cmp(b.0));
+        v.iter().map(|(_, s)| s).sum()
+    }
+
+    /// Drops whose entry has no recorded time.
+    pub fn untimed(&self) -> usize {
+        self.keys.values().filter(|s| s.is_none()).count()
+    }
+
+    /// Read the cache file at `path` (a missing file holds nothing; unreadable lines are
+    /// skipped, as [`Cache::open`] skips them). A key stored twice counts once, with its last
+    /// line's time, as the cache itself keeps the last line.
+    pub fn of_file(path: &Path) -> UsedTime {
+        let mut keys = HashMap::new();
+        if let Ok(f) = File::open(path) {
+            for line in BufReader::new(f).split(b'\n').map_while(Result::ok) {
+                let parsed = std::str::from_utf8(&line)
+                    .ok()
+                    .and_then(|t| serde_json::from_str::<Line>(t).ok())
+                    .filter(|l| l.outputs.is_some() || l.error.is_some());
+                if let Some(l) = parsed {
+                    keys.insert(l.key, l.seconds);
+                }
+            }
+        }
+        UsedTime { keys }
+    }
+
+    /// One sentence for a report about the folder's cache: its drops, their summed
+    /// simulation time, and how many have no record; `None` for an empty cache.
+    pub fn sentence(&self) -> Option<String> {
+        let (drops, untimed) = (self.drops(), self.untimed());
+        if drops == 0 {
+            return None;
+        }
+        let mut s = if untimed == drops {
+            format!(
+                "This folder's cache holds {drops} drops, none with a recorded simulation time \
+                 (entries written before times were kept)."
+            )
+        } else {
+            format!(
+                "This folder's cache holds {drops} drops, which took {:.1} s to simulate when \
+                 first run (the sum of each drop's single-thread wall time, kept in the cache, so \
+                 that a rerun answered from the cache still shows the cost of a run from an empty \
+                 one; on n cores the wall time is about 1/n of it).",
+                self.seconds()
+            )
+        };
+        if untimed > 0 && untimed < drops {
+            s.push_str(&format!(
+                " {untimed} of them have no recorded time (older entries) and are not in the sum."
+            ));
+        }
+        Some(s)
     }
 }
 
@@ -165,11 +267,15 @@ impl CountedCache {
 
     /// The cached outcome of `key`, counted as a hit when there is one.
     pub fn lookup(&self, key: &str) -> Option<Outcome> {
-        let v = self.cache.get(key);
-        if v.is_some() {
-            self.hits.fetch_add(1, Ordering::SeqCst);
-        }
-        v
+        let v = self.cache.get(key)?;
+        self.hits.fetch_add(1, Ordering::SeqCst);
+        Some(v)
+    }
+
+    /// The drops the cache file holds and their recorded simulation time (read from the
+    /// file, so entries other writers appended count too; nothing for an in-memory cache).
+    pub fn file_time(&self) -> UsedTime {
+        self.cache.path().map(UsedTime::of_file).unwrap_or_default()
     }
 
     /// Count `n` simulations the caller is about to run (cache misses).
@@ -177,10 +283,11 @@ impl CountedCache {
         self.simulations.fetch_add(n, Ordering::SeqCst);
     }
 
-    /// Store an outcome; a cache that cannot be written is a warning, not a failed run (the
-    /// outcome is still returned to the caller, only the next run must simulate it again).
-    pub fn store(&self, key: &str, v: &Outcome) {
-        if let Err(e) = self.cache.put(key, v) {
+    /// Store an outcome with the wall time of the simulation that produced it, s; a cache that
+    /// cannot be written is a warning, not a failed run (the outcome is still returned to the
+    /// caller, only the next run must simulate it again).
+    pub fn store(&self, key: &str, v: &Outcome, seconds: f64) {
+        if let Err(e) = self.cache.put_timed(key, v, Some(seconds)) {
             eprintln!("warning: cache not written: {e}");
         }
     }
@@ -217,6 +324,12 @@ macro_rules! counted_cache_accessors {
         /// Evaluations answered from the cache.
         pub fn cache_hits(&self) -> usize {
             self.cache.hits()
+        }
+
+        /// The drops the cache file holds and the simulation time recorded for them (for a
+        /// folder run from an empty cache: the run's cost, also after a rerun from the cache).
+        pub fn cache_file_time(&self) -> crate::objective::cache::UsedTime {
+            self.cache.file_time()
         }
     };
 }
@@ -261,6 +374,39 @@ mod tests {
         c.put("k4", &Err("x".into())).unwrap();
         let c = Cache::open(&p).unwrap();
         assert_eq!(c.len(), 3);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// The simulation time is kept beside the outcome (not in it), survives a reopen, and
+    /// sums once per key; entries without one are counted apart and named in the sentence.
+    #[test]
+    fn recorded_simulation_times_sum_once_per_key() {
+        let (dir, p) = fresh("times");
+        let mut o = std::collections::BTreeMap::new();
+        o.insert("a".to_string(), 1.5);
+        {
+            let c = Cache::open(&p).unwrap();
+            c.put_timed("k1", &Ok(o.clone()), Some(0.25)).unwrap();
+            c.put_timed("k2", &Err("diverged".into()), Some(0.5)).unwrap();
+            c.put("k3", &Ok(o.clone())).unwrap();
+            // Stored again (two writers): the last line's time counts, once.
+            c.put_timed("k1", &Ok(o.clone()), Some(0.75)).unwrap();
+            // Not a time: dropped, the entry is untimed.
+            c.put_timed("k4", &Ok(o.clone()), Some(f64::NAN)).unwrap();
+        }
+        append_raw(&p, b"{\"key\":\"k5\",\"outp");
+        let c = Cache::open(&p).unwrap();
+        assert_eq!(c.get("k1").unwrap().unwrap(), o, "the time is not an output");
+        assert_eq!(c.get_timed("k1").unwrap().1, Some(0.75));
+        assert_eq!(c.get_timed("k2").unwrap().1, Some(0.5));
+        assert_eq!(c.get_timed("k3").unwrap().1, None);
+        let t = UsedTime::of_file(&p);
+        assert_eq!((t.drops(), t.untimed()), (4, 2));
+        assert_eq!(t.seconds(), 1.25);
+        let s = t.sentence().unwrap();
+        assert!(s.starts_with("This folder's cache holds 4 drops, which took 1.2 s"), "{s}");
+        assert!(s.contains("2 of them have no recorded time"), "{s}");
+        assert_eq!(UsedTime::of_file(&dir.join("absent.jsonl")).sentence(), None);
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -513,8 +513,9 @@ impl DesignProblem {
                     return v;
                 }
                 self.cache.count_simulations(1);
+                let t0 = std::time::Instant::now();
                 let out = simulate_outputs(&m, t_end);
-                self.cache.store(&key, &out);
+                self.cache.store(&key, &out, t0.elapsed().as_secs_f64());
                 out
             }
             Kind::External { command, timeout } => {
@@ -532,12 +533,13 @@ impl DesignProblem {
                     return v;
                 }
                 self.cache.count_simulations(1);
+                let t0 = std::time::Instant::now();
                 match external::run(command, &self.dir, &input, *timeout) {
                     // Not cached: the environment, not the design, failed.
                     Err(f) if f.transient => Err(f.message),
                     r => {
                         let out = r.map_err(|f| f.message);
-                        self.cache.store(&key, &out);
+                        self.cache.store(&key, &out, t0.elapsed().as_secs_f64());
                         out
                     }
                 }

@@ -92,7 +92,7 @@ impl DesignProblem {
                 let cacheable =
                     out.is_ok() || out.as_ref().is_err_and(|e| e.starts_with("simulation failed"));
                 if cacheable {
-                    self.cache.store(&key, &out);
+                    self.cache.store(&key, &out, r.wall_seconds);
                 }
                 per[i][j] = Some(out);
             }

@@ -270,7 +270,12 @@ fn intro(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome, command: &
         + o.seed_simulations
         + o.robustness.as_ref().map_or(0, |r| r.simulations)
         + o.population.as_ref().map_or(0, |r| r.simulations);
-    let _ = writeln!(md, "Regenerate with `{command}` (took {:.1} s wall here, {simulations} simulations; reruns are answered from the cache in this folder).\n", o.wall_seconds);
+    let _ = writeln!(
+        md,
+        "Regenerate with `{command}` (took {:.1} s wall here, {simulations} simulations; reruns are answered from the cache in this folder).{}\n",
+        o.wall_seconds,
+        o.used.sentence().map(|t| format!(" {t}")).unwrap_or_default()
+    );
 }
 
 /// `## Optimum`: the design, the objective, the constraints and the 15 PIs.
