@@ -330,7 +330,14 @@ pub struct ContactSpec {
     #[serde(default = "default_slide_band")]
     pub sliding_band_m_per_s: f64,
     /// Scale of the drag torque's reversal at zero race speed, rad/s (drag is
-    /// `T_d tanh(w / scale)`).
+    /// `T_d tanh(w / scale)`), and likewise of the axial face friction's slip: the face
+    /// torque on the bottom race is `T_za = mu_d R_f F_cz tanh((w_r - w_2) / scale)` (Eq. 13
+    /// with its direction). At the default 1 rad/s the face is near Coulomb and locks the
+    /// bottom race to the rotor's speed once the radial contacts let go; measured on the
+    /// calibrated machine, 30-100 rad/s lets it lag by 80-1130 rpm at t = 1 s as the paper's
+    /// final race speeds (PI 6) do (II-1 39669 rpm at 100 rad/s, the paper 39708), every
+    /// other PI of III-7, II-1, I-3, I-5, III-1 within 1.2 % at 30 rad/s and 3.3 % at 100
+    /// (I-3's peak drag power).
     #[serde(default = "default_drag_reversal")]
     pub drag_reversal_rad_per_s: f64,
     /// Include Palmgren drag torques (set false for idealised checks).
