@@ -94,14 +94,14 @@ fn study_with_parts_sweep_seeds_and_robustness_recheck() {
     assert_eq!(bj["constraints"][0]["holds"], true);
     // Every drop's simulation time is in the cache: the README states the cold cost.
     let cached = std::fs::read_to_string(out.join("cache.jsonl")).unwrap().lines().count();
-    assert_eq!((o.used.drops(), o.used.untimed()), (cached, 0));
-    assert!(o.used.seconds() > 0.0);
+    assert_eq!((o.cache_time.drops(), o.cache_time.untimed()), (cached, 0));
+    assert!(o.cache_time.seconds() > 0.0);
     assert!(text.contains(&format!("This folder's cache holds {cached} drops, which took")));
     // A rerun is answered from the history and the cache: no new simulation, and the
     // same recorded cost (not the rerun's own seconds).
     let (again_study, again) = OptimiseStudy::load(&s).unwrap().run(&out, None).unwrap();
     assert_eq!(again.simulations, 0);
-    assert_eq!(again.used, o.used);
+    assert_eq!(again.cache_time, o.cache_time);
     let text2 = std::fs::read_to_string(
         catcher::report::optimise::write(&again_study, &again, &out, "test").unwrap(),
     )

@@ -944,6 +944,7 @@ impl Calibration {
 
     /// The `--json` summary.
     pub fn summary_json(&self, o: &Outcome, calibrated_machine: &Path) -> serde_json::Value {
+        let cache_time = self.cache_file_time();
         serde_json::json!({
             "parameters": self.parameter_results(o),
             "loss": {"initial": o.loss_initial, "final": o.loss_final},
@@ -951,8 +952,8 @@ impl Calibration {
             "holdout": self.stats(&o.fitted_outputs, true),
             "evaluations": o.evaluations,
             "simulations": self.simulations(),
-            "cache_drops": self.cache_file_time().drops(),
-            "cache_drop_seconds": self.cache_file_time().seconds(),
+            "cache_drops": cache_time.drops(),
+            "cache_drop_seconds": cache_time.seconds(),
             "calibrated_machine": calibrated_machine.display().to_string(),
         })
     }

@@ -50,8 +50,8 @@ pub fn run(a: OptimiseArgs) -> Result<ExitCode, String> {
             "best": v,
             "evaluations": o.run.history.records.len(),
             "simulations": o.simulations,
-            "cache_drops": o.used.drops(),
-            "cache_drop_seconds": o.used.seconds(),
+            "cache_drops": o.cache_time.drops(),
+            "cache_drop_seconds": o.cache_time.seconds(),
             "history_csv": o.history_csv.display().to_string(),
             "report": readme.display().to_string(),
         }))?;

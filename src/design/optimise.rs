@@ -202,7 +202,7 @@ pub struct OptimiseOutcome {
     pub wall_seconds: f64,
     /// The drops the folder's cache holds and their recorded simulation time (every phase
     /// writes there: for a folder run from an empty cache, the run's cost).
-    pub used: crate::objective::cache::UsedTime,
+    pub cache_time: crate::objective::cache::CacheTime,
     /// Files written.
     pub history_csv: PathBuf,
 }
@@ -409,7 +409,7 @@ impl OptimiseStudy {
             let path = out.join("best.json");
             std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
         }
-        let used = crate::objective::cache::UsedTime::of_file(&folder.cache_file());
+        let cache_time = crate::objective::cache::CacheTime::of_file(&folder.cache_file());
         let outcome = OptimiseOutcome {
             run,
             simulations,
@@ -422,7 +422,7 @@ impl OptimiseStudy {
             robustness,
             population,
             wall_seconds: t0.elapsed().as_secs_f64(),
-            used,
+            cache_time,
             history_csv,
         };
         Ok((me, outcome))

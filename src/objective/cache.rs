@@ -41,13 +41,10 @@ struct Line {
     seconds: Option<f64>,
 }
 
-/// One entry in memory: the outcome and, when recorded, how long it took to simulate.
-type Entry = (Outcome, Option<f64>);
-
 /// A persistent cache.
 pub struct Cache {
     path: Option<PathBuf>,
-    map: Mutex<HashMap<String, Entry>>,
+    map: Mutex<HashMap<String, Outcome>>,
     file: Mutex<Option<File>>,
 }
 
@@ -62,39 +59,17 @@ impl Cache {
         if let Some(d) = path.parent() {
             std::fs::create_dir_all(d)?;
         }
-        let mut map = HashMap::new();
-        if let Ok(f) = File::open(path) {
-            let mut bad = Vec::new();
-            for (i, line) in BufReader::new(f).split(b'\n').enumerate() {
-                let Ok(line) = line else { break };
-                if line.iter().all(u8::is_ascii_whitespace) {
-                    continue;
-                }
-                let parsed = std::str::from_utf8(&line)
-                    .ok()
-                    .and_then(|t| serde_json::from_str::<Line>(t).ok());
-                let v = match parsed {
-                    Some(Line { key, outputs: Some(o), seconds, .. }) => (key, (Ok(o), seconds)),
-                    Some(Line { key, outputs: None, error: Some(e), seconds }) => {
-                        (key, (Err(e), seconds))
-                    }
-                    _ => {
-                        bad.push(i + 1);
-                        continue;
-                    }
-                };
-                map.insert(v.0, v.1);
-            }
-            if !bad.is_empty() {
-                let shown: Vec<String> = bad.iter().take(10).map(|n| n.to_string()).collect();
-                eprintln!(
-                    "warning: {}: {} line(s) not a cache entry, skipped (line {}{})",
-                    path.display(),
-                    bad.len(),
-                    shown.join(", "),
-                    if bad.len() > 10 { ", ..." } else { "" }
-                );
-            }
+        let (entries, bad) = read_entries(path);
+        let map: HashMap<String, Outcome> = entries.into_iter().map(|(k, (o, _))| (k, o)).collect();
+        if !bad.is_empty() {
+            let shown: Vec<String> = bad.iter().take(10).map(|n| n.to_string()).collect();
+            eprintln!(
+                "warning: {}: {} line(s) not a cache entry, skipped (line {}{})",
+                path.display(),
+                bad.len(),
+                shown.join(", "),
+                if bad.len() > 10 { ", ..." } else { "" }
+            );
         }
         let mut file = OpenOptions::new().create(true).append(true).open(path)?;
         // A torn last line would glue onto the next entry: start on a fresh line.
@@ -128,12 +103,6 @@ impl Cache {
 
     /// Look up a key.
     pub fn get(&self, key: &str) -> Option<Outcome> {
-        self.get_timed(key).map(|e| e.0)
-    }
-
-    /// Look up a key: the outcome and the recorded simulation time, s (`None` for an entry
-    /// written without one).
-    pub fn get_timed(&self, key: &str) -> Option<(Outcome, Option<f64>)> {
         self.map.lock().expect("cache lock").get(key).cloned()
     }
 
@@ -143,7 +112,8 @@ impl Cache {
     }
 
     /// Store an outcome with the wall time of the simulation that produced it, s (kept in
-    /// the file, so a later run that answers the key from the cache still knows its cost).
+    /// the file only, read back by [`CacheTime::of_file`]: a later run answered from the
+    /// cache still knows the cost).
     pub fn put_timed(&self, key: &str, v: &Outcome, seconds: Option<f64>) -> std::io::Result<()> {
         let seconds = seconds.filter(|s| s.is_finite() && *s >= 0.0);
         let line = match v {
@@ -155,22 +125,52 @@ impl Cache {
         if let Some(f) = self.file.lock().expect("cache file lock").as_mut() {
             crate::lockfile::append_line(f, text.as_bytes())?;
         }
-        self.map.lock().expect("cache lock").insert(key.to_string(), (v.clone(), seconds));
+        self.map.lock().expect("cache lock").insert(key.to_string(), v.clone());
         Ok(())
     }
+}
+
+/// An entry as the file holds it: the outcome and its recorded simulation time, s.
+type TimedOutcome = (Outcome, Option<f64>);
+
+/// Every complete entry of the cache file at `path` (a missing file holds none), each with
+/// its recorded simulation time, the last line of a key winning; and the 1-based numbers of
+/// the lines that are not an entry (torn, not UTF-8, edited), which the caller reports.
+fn read_entries(path: &Path) -> (HashMap<String, TimedOutcome>, Vec<usize>) {
+    let mut map = HashMap::new();
+    let mut bad = Vec::new();
+    let Ok(f) = File::open(path) else { return (map, bad) };
+    for (i, line) in BufReader::new(f).split(b'\n').enumerate() {
+        let Ok(line) = line else { break };
+        if line.iter().all(u8::is_ascii_whitespace) {
+            continue;
+        }
+        let parsed =
+            std::str::from_utf8(&line).ok().and_then(|t| serde_json::from_str::<Line>(t).ok());
+        match parsed {
+            Some(Line { key, outputs: Some(o), seconds, .. }) => {
+                map.insert(key, (Ok(o), seconds));
+            }
+            Some(Line { key, outputs: None, error: Some(e), seconds }) => {
+                map.insert(key, (Err(e), seconds));
+            }
+            _ => bad.push(i + 1),
+        }
+    }
+    (map, bad)
 }
 
 /// The drops a cache file holds and the simulation time recorded for them: for a report
 /// folder regenerated from an empty cache, what the run costs, whatever a later rerun's own
 /// wall time is (a rerun answered from the cache takes seconds). Each key counts once.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct UsedTime {
+pub struct CacheTime {
     /// Every cache key, with its recorded simulation wall time, s (`None`: an entry written
-    /// before times were kept).
-    keys: HashMap<String, Option<f64>>,
+    /// before times were kept); ordered, so the sum does not depend on a hash order.
+    keys: std::collections::BTreeMap<String, Option<f64>>,
 }
 
-impl UsedTime {
+impl CacheTime {
     /// Drops (cache entries, failures included).
     pub fn drops(&self) -> usize {
         self.keys.len()
@@ -178,11 +178,7 @@ impl UsedTime {
 
     /// Sum of their recorded simulation wall times, s (each drop on one thread).
     pub fn seconds(&self) -> f64 {
-        // Summed in key order, so the figure does not depend on the hash map's order.
-        let mut v: Vec<(&String, f64)> =
-            self.keys.iter().filter_map(|(k, s)| s.map(|s| (k, s))).collect();
-        v.sort_by(|a, b| a.0.cmp(b.0));
-        v.iter().map(|(_, s)| s).sum()
+        self.keys.values().flatten().sum()
     }
 
     /// Drops whose entry has no recorded time.
@@ -190,23 +186,11 @@ impl UsedTime {
         self.keys.values().filter(|s| s.is_none()).count()
     }
 
-    /// Read the cache file at `path` (a missing file holds nothing; unreadable lines are
-    /// skipped, as [`Cache::open`] skips them). A key stored twice counts once, with its last
-    /// line's time, as the cache itself keeps the last line.
-    pub fn of_file(path: &Path) -> UsedTime {
-        let mut keys = HashMap::new();
-        if let Ok(f) = File::open(path) {
-            for line in BufReader::new(f).split(b'\n').map_while(Result::ok) {
-                let parsed = std::str::from_utf8(&line)
-                    .ok()
-                    .and_then(|t| serde_json::from_str::<Line>(t).ok())
-                    .filter(|l| l.outputs.is_some() || l.error.is_some());
-                if let Some(l) = parsed {
-                    keys.insert(l.key, l.seconds);
-                }
-            }
-        }
-        UsedTime { keys }
+    /// Read the cache file at `path` (a missing file holds nothing; lines that are not an
+    /// entry are skipped, as [`Cache::open`] skips them; a key stored twice counts once, with
+    /// its last line's time, as the cache keeps its last line).
+    pub fn of_file(path: &Path) -> CacheTime {
+        CacheTime { keys: read_entries(path).0.into_iter().map(|(k, (_, t))| (k, t)).collect() }
     }
 
     /// One sentence for a report about the folder's cache: its drops, their summed
@@ -274,8 +258,8 @@ impl CountedCache {
 
     /// The drops the cache file holds and their recorded simulation time (read from the
     /// file, so entries other writers appended count too; nothing for an in-memory cache).
-    pub fn file_time(&self) -> UsedTime {
-        self.cache.path().map(UsedTime::of_file).unwrap_or_default()
+    pub fn file_time(&self) -> CacheTime {
+        self.cache.path().map(CacheTime::of_file).unwrap_or_default()
     }
 
     /// Count `n` simulations the caller is about to run (cache misses).
@@ -328,7 +312,7 @@ macro_rules! counted_cache_accessors {
 
         /// The drops the cache file holds and the simulation time recorded for them (for a
         /// folder run from an empty cache: the run's cost, also after a rerun from the cache).
-        pub fn cache_file_time(&self) -> crate::objective::cache::UsedTime {
+        pub fn cache_file_time(&self) -> crate::objective::cache::CacheTime {
             self.cache.file_time()
         }
     };
@@ -397,16 +381,16 @@ mod tests {
         append_raw(&p, b"{\"key\":\"k5\",\"outp");
         let c = Cache::open(&p).unwrap();
         assert_eq!(c.get("k1").unwrap().unwrap(), o, "the time is not an output");
-        assert_eq!(c.get_timed("k1").unwrap().1, Some(0.75));
-        assert_eq!(c.get_timed("k2").unwrap().1, Some(0.5));
-        assert_eq!(c.get_timed("k3").unwrap().1, None);
-        let t = UsedTime::of_file(&p);
+        let t = CacheTime::of_file(&p);
+        assert_eq!(t.keys["k1"], Some(0.75));
+        assert_eq!(t.keys["k2"], Some(0.5));
+        assert_eq!(t.keys["k3"], None);
         assert_eq!((t.drops(), t.untimed()), (4, 2));
         assert_eq!(t.seconds(), 1.25);
         let s = t.sentence().unwrap();
         assert!(s.starts_with("This folder's cache holds 4 drops, which took 1.2 s"), "{s}");
         assert!(s.contains("2 of them have no recorded time"), "{s}");
-        assert_eq!(UsedTime::of_file(&dir.join("absent.jsonl")).sentence(), None);
+        assert_eq!(CacheTime::of_file(&dir.join("absent.jsonl")).sentence(), None);
         std::fs::remove_dir_all(&dir).ok();
     }
 

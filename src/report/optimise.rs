@@ -274,7 +274,7 @@ fn intro(md: &mut String, study: &OptimiseStudy, o: &OptimiseOutcome, command: &
         md,
         "Regenerate with `{command}` (took {:.1} s wall here, {simulations} simulations; reruns are answered from the cache in this folder).{}\n",
         o.wall_seconds,
-        o.used.sentence().map(|t| format!(" {t}")).unwrap_or_default()
+        o.cache_time.sentence().map(|t| format!(" {t}")).unwrap_or_default()
     );
 }
 
