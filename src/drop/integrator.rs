@@ -38,6 +38,19 @@
 //! the rotor puts on the races. In the whirl case it is worse (I-5, 0.3 s: 130k steps, 23k
 //! rejected, against 111k). So DP5 stays the default.
 //!
+//! * [`Method::Rk4`] (`simulation.integrator = "rk4"`): the classical 4th-order method with
+//!   the 3rd-order FSAL embedded solution `y + h (k1/6 + k2/3 + k3/3 + k5/6)` (k5 = f(t + h,
+//!   y_new); its order conditions hold to order 3, checked by the convergence test), cubic
+//!   Hermite dense output.
+//!
+//! **Stability on the imaginary axis, the bound of Case I-2.** DP5's stability function leaves
+//! the imaginary axis (|R(iy)| = 1.003 at y = 1.5): on the face mode (-930 +- 1.63e5i rad/s,
+//! 0.6 % damped) it is stable only up to h = 10.6 us, and I-2's mean step is 9.6 us. RK4 keeps
+//! the axis up to 2 sqrt(2) (17.4 us there) but on I-2 its 3rd-order estimate holds it to 5.6
+//! us (+15 % evaluations); on III-3 and II-1 it saves 31-40 % of them but its Hermite dense
+//! output puts the face spike (PI 2) 2.8-4.2 % low. So DP5 stays the default
+//! (reports/integrator/README.md, session 9).
+//!
 //! The error norm is the RMS over the controlled components of
 //! `err_i / (atol_i + rtol * max(|y_i|, |y_new_i|))`; components with `atol_i = inf` are
 //! integrated but not controlled (quadratures: heat, impulses, work). The controlled
@@ -97,15 +110,20 @@ pub enum Method {
     /// implicit (L-stable ESDIRK, linearly implicit: one factorisation a step), the rest
     /// explicit. 6 evaluations a step, cubic Hermite dense output.
     Ark4,
+    /// The classical 4th-order Runge-Kutta method with a 3rd-order FSAL embedded estimate
+    /// (`k1/6 + k2/3 + k3/3 + k5/6`, k5 = f(t + h, y_new)), 4 evaluations a step, cubic
+    /// Hermite dense output.
+    Rk4,
 }
 
 impl Method {
-    /// Parse `"dp5"`, `"dop853"` or `"ark4"`.
+    /// Parse `"dp5"`, `"dop853"`, `"ark4"` or `"rk4"`.
     pub fn parse(s: &str) -> Option<Method> {
         match s {
             "dp5" | "dopri5" => Some(Method::Dp5),
             "dop853" => Some(Method::Dop853),
             "ark4" => Some(Method::Ark4),
+            "rk4" => Some(Method::Rk4),
             _ => None,
         }
     }
@@ -303,6 +321,7 @@ impl<const N: usize> Stepper<N> {
                 Method::Dp5 => self.attempt_dp5(sys, h, &mut ynew),
                 Method::Dop853 => self.attempt_dop853(sys, h, &mut ynew),
                 Method::Ark4 => self.attempt_ark(sys, h, &mut ynew),
+                Method::Rk4 => self.attempt_rk4(sys, h, &mut ynew),
             };
             let s = &self.settings;
             if !finite || !err.is_finite() {
@@ -319,7 +338,7 @@ impl<const N: usize> Stepper<N> {
             let (beta, expo, fac_min, fac_max, safety) = match method {
                 Method::Dp5 => (0.08, 0.2 - 0.08 * 0.75, 0.2, 10.0, 0.9),
                 Method::Dop853 => (0.04, 0.125 - 0.04 * 0.2, 1.0 / 3.0, 6.0, 0.9),
-                Method::Ark4 => (0.08, 0.25 - 0.08 * 0.75, 0.2, 5.0, 0.9),
+                Method::Ark4 | Method::Rk4 => (0.08, 0.25 - 0.08 * 0.75, 0.2, 5.0, 0.9),
             };
             if err <= 1.0 {
                 let mut fac = err.max(1e-10).powf(-expo) * self.err_old.powf(beta) * safety;
@@ -357,6 +376,7 @@ impl<const N: usize> Stepper<N> {
     fn fsal_slot(method: Method) -> usize {
         match method {
             Method::Dp5 => 6,
+            Method::Rk4 => 4,
             Method::Dop853 | Method::Ark4 => 12,
         }
     }
@@ -510,6 +530,45 @@ impl<const N: usize> Stepper<N> {
         (finite, self.error_norm(ynew, e))
     }
 
+    /// One classical RK4 attempt of size `h`: `y_new` and the norm of the difference to
+    /// the embedded 3rd-order FSAL solution, `h (k4 - k5) / 6`.
+    fn attempt_rk4<S: System<N>>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        ynew: &mut [f64; N],
+    ) -> (bool, f64) {
+        let mut tmp = [0.0; N];
+        let t = self.t;
+        let y = &self.y;
+        let k0 = &self.dy;
+        let [_, k1, k2, k3, k4, ..] = &mut self.k;
+        let h2 = 0.5 * h;
+        for i in 0..N {
+            tmp[i] = y[i] + h2 * k0[i];
+        }
+        sys.rhs(t + h2, &tmp, k1);
+        for i in 0..N {
+            tmp[i] = y[i] + h2 * k1[i];
+        }
+        sys.rhs(t + h2, &tmp, k2);
+        for i in 0..N {
+            tmp[i] = y[i] + h * k2[i];
+        }
+        sys.rhs(t + h, &tmp, k3);
+        let mut finite = true;
+        let h6 = h / 6.0;
+        for i in 0..N {
+            ynew[i] = y[i] + h6 * (k0[i] + 2.0 * (k1[i] + k2[i]) + k3[i]);
+            finite &= ynew[i].is_finite();
+        }
+        sys.rhs(t + h, ynew, k4);
+        self.counters.rhs_evaluations += 4;
+        let k = &self.k;
+        let e = |i: usize| h6 * (k[3][i] - k[4][i]);
+        (finite, self.error_norm(ynew, e))
+    }
+
     /// One DOP853 attempt of size `h`: `y_new` and Hairer's combined error norm
     /// `err5^2 / sqrt(err5^2 + 0.01 err3^2)` (it behaves as h^8; sect. II.10).
     fn attempt_dop853<S: System<N>>(
@@ -636,7 +695,7 @@ impl<const N: usize> Stepper<N> {
                     + D[5] * k[5][i]
                     + D[6] * k[6][i])
             }
-            Method::Dop853 | Method::Ark4 => 0.0,
+            Method::Dop853 | Method::Ark4 | Method::Rk4 => 0.0,
         };
         DenseRow { y0, ydiff, bspl, r3, r4 }
     }
@@ -806,6 +865,48 @@ mod tests {
         let e8 = fixed_step_error(Method::Dop853, 0.2);
         let r8 = e8 / fixed_step_error(Method::Dop853, 0.1);
         assert!(r8 > 2f64.powf(7.5) && r8 < 2f64.powf(8.6), "DOP853 ratio {r8}, error {e8}");
+    }
+
+    #[test]
+    fn rk4_converges_at_fourth_order_and_its_estimate_at_third() {
+        let r4 = fixed_step_error(Method::Rk4, 0.04) / fixed_step_error(Method::Rk4, 0.02);
+        assert!(r4 > 2f64.powf(3.6) && r4 < 2f64.powf(4.4), "RK4 ratio {r4}");
+        // The local error estimate of one step from (0, [1, 1]) is O(h^4) (3rd-order
+        // embedded solution): halving h divides it by about 16.
+        let est = |h: f64| {
+            let s = settings(Method::Rk4, 1.0, [1.0; 2], h, h);
+            let mut st = Stepper::new(&mut Smooth, 0.0, [1.0, 1.0], s);
+            let mut ynew = [0.0; 2];
+            st.attempt_rk4(&mut Smooth, h, &mut ynew).1
+        };
+        let r = est(0.02) / est(0.01);
+        assert!(r > 2f64.powf(3.7) && r < 2f64.powf(4.3), "estimate ratio {r}");
+    }
+
+    /// |y1 / y0| after one fixed step of `h` on the undamped oscillator of unit frequency:
+    /// the modulus of the method's stability function at `i h`.
+    fn amplification_on_the_imaginary_axis(method: Method, h: f64) -> f64 {
+        let s = settings(method, 1e-6, [f64::INFINITY; 2], h, h);
+        let mut st = Stepper::new(&mut Osc, 0.0, [1.0, 0.0], s);
+        st.step(&mut Osc, h).unwrap();
+        st.y[0].hypot(st.y[1])
+    }
+
+    /// Why DP5's step sits near 10 us on Case I-2 (reports/integrator/README.md): its
+    /// stability region leaves the imaginary axis, so a lightly damped mode (the face mode,
+    /// -930 +- 1.63e5i rad/s) grows once h |lambda| passes about 1.6, while RK4 stays stable
+    /// up to h |lambda| = 2 sqrt(2).
+    #[test]
+    fn dp5_leaves_the_imaginary_axis_and_rk4_keeps_it_to_two_root_two() {
+        let dp5 = amplification_on_the_imaginary_axis(Method::Dp5, 2.0);
+        assert!(dp5 > 1.03, "DP5 |R(2i)| = {dp5}");
+        for y in [0.5, 1.5, 2.5, 2.8] {
+            let rk4 = amplification_on_the_imaginary_axis(Method::Rk4, y);
+            // |R(iy)|^2 = 1 - y^6/72 + y^8/576 for the classical RK4.
+            let exact = (1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0).sqrt();
+            assert!((rk4 - exact).abs() < 1e-12 && rk4 <= 1.0, "RK4 |R({y}i)| = {rk4}");
+        }
+        assert!(amplification_on_the_imaginary_axis(Method::Rk4, 2.9) > 1.0);
     }
 
     #[test]

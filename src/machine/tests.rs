@@ -165,8 +165,11 @@ fn power_laws_must_be_known_and_stay_out_of_the_toml_at_their_default() {
 
 #[test]
 fn integrator_must_be_known() {
-    let (key, value, msg) = err_of(&[("simulation.integrator", "\"rk4\"")]);
+    let (key, value, msg) = err_of(&[("simulation.integrator", "\"rk45\"")]);
     assert_eq!(key, "simulation.integrator");
-    assert!(value.contains("rk4") && msg.contains("dop853"), "{value} {msg}");
-    assert!(load_with(&[("simulation.integrator", "\"dop853\"")]).is_ok());
+    assert!(value.contains("rk45"), "{value}");
+    for m in ["dp5", "dop853", "ark4", "rk4"] {
+        assert!(msg.contains(&format!("\"{m}\"")), "{msg}");
+        assert!(load_with(&[("simulation.integrator", &format!("\"{m}\""))]).is_ok(), "{m}");
+    }
 }
