@@ -47,8 +47,9 @@
 //! the imaginary axis (|R(iy)| = 1.003 at y = 1.5): on the face mode (-930 +- 1.63e5i rad/s,
 //! 0.6 % damped) it is stable only up to h = 10.6 us, and I-2's mean step is 9.6 us. RK4 keeps
 //! the axis up to 2 sqrt(2) (17.4 us there) but on I-2 its 3rd-order estimate holds it to 5.6
-//! us (+15 % evaluations); on III-3 and II-1 it saves 31-40 % of them but its Hermite dense
-//! output puts the face spike (PI 2) 2.8-4.2 % low. So DP5 stays the default
+//! us (+15 % evaluations); on III-3 and II-1 it saves 31-40 % of them but its trajectory puts
+//! the face spike (PI 2) 2.8-4.2 % low (re-stepping to the peak time instead of reading the
+//! Hermite dense output moves it by 1e-4 %). So DP5 stays the default
 //! (reports/integrator/README.md, session 9).
 //!
 //! The error norm is the RMS over the controlled components of
