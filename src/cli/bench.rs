@@ -65,13 +65,13 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         "kriging: at 200 points in 6 dimensions, one cold fit (5 likelihood starts) {:.2} s, a warm-started refit {:.3} s",
         k.cold_s, k.warm_s
     );
-    let method =
-        match &a.integrator {
-            Some(name) => Some(Method::parse(name).ok_or_else(|| {
-                format!("--integrator {name:?}: expected dp5, dop853, ark4 or rk4")
-            })?),
-            None => None,
-        };
+    let method = match &a.integrator {
+        Some(name) => Some(
+            Method::parse(name)
+                .ok_or_else(|| format!("--integrator {name:?}: expected {}", Method::expected()))?,
+        ),
+        None => None,
+    };
     let overrides = match &a.power_laws {
         Some(p) => Overrides(vec![("simulation.power_laws".into(), format!("{p:?}"))]),
         None => Overrides::none(),

@@ -118,7 +118,10 @@ pub enum Method {
 }
 
 impl Method {
-    /// Parse `"dp5"`, `"dop853"`, `"ark4"` or `"rk4"`.
+    /// The names [`Method::parse`] takes (besides the alias `"dopri5"`), for error messages.
+    pub const NAMES: [&'static str; 4] = ["dp5", "dop853", "ark4", "rk4"];
+
+    /// Parse one of [`Method::NAMES`].
     pub fn parse(s: &str) -> Option<Method> {
         match s {
             "dp5" | "dopri5" => Some(Method::Dp5),
@@ -127,6 +130,13 @@ impl Method {
             "rk4" => Some(Method::Rk4),
             _ => None,
         }
+    }
+
+    /// [`Method::NAMES`] as a list for a message: `"dp5", "dop853", "ark4" or "rk4"`.
+    pub fn expected() -> String {
+        let q: Vec<String> = Self::NAMES.iter().map(|n| format!("{n:?}")).collect();
+        let (last, rest) = q.split_last().expect("names");
+        format!("{} or {last}", rest.join(", "))
     }
 }
 
@@ -659,7 +669,7 @@ impl<const N: usize> Stepper<N> {
 
     /// Dense output of component `i` at time `t` inside the last accepted step, formed from
     /// the stored stages on demand: DP5 with Hairer's 4th-order continuous extension of
-    /// DOPRI5; DOP853 and ARK4 with the cubic Hermite interpolant on (y, y') at the step ends
+    /// DOPRI5; DOP853, ARK4 and RK4 with the cubic Hermite interpolant on (y, y') at the step ends
     /// (the first four terms of the same form).
     #[inline]
     pub fn dense(&self, i: usize, t: f64) -> f64 {
@@ -866,6 +876,14 @@ mod tests {
         let e8 = fixed_step_error(Method::Dop853, 0.2);
         let r8 = e8 / fixed_step_error(Method::Dop853, 0.1);
         assert!(r8 > 2f64.powf(7.5) && r8 < 2f64.powf(8.6), "DOP853 ratio {r8}, error {e8}");
+    }
+
+    #[test]
+    fn every_listed_name_parses_and_the_list_reads_as_a_sentence() {
+        for n in Method::NAMES {
+            assert!(Method::parse(n).is_some(), "{n}");
+        }
+        assert_eq!(Method::expected(), "\"dp5\", \"dop853\", \"ark4\" or \"rk4\"");
     }
 
     #[test]

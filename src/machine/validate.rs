@@ -369,7 +369,7 @@ pub(super) fn validate(s: &MachineSpec, file: &Path) -> Result<(), MachineError>
         c.fail(
             "simulation.integrator",
             format!("{:?}", sim.integrator),
-            "must be \"dp5\", \"dop853\", \"ark4\" or \"rk4\"",
+            format!("must be {}", crate::drop::integrator::Method::expected()),
         )?;
     }
     Ok(())
